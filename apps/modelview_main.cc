@@ -1,0 +1,3 @@
+// Placeholder entry point; replaced by the CLI11 front end.
+#include <cstdio>
+int main() { std::puts("modelview"); return 0; }

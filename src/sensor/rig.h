@@ -1,0 +1,95 @@
+// sensor/rig.h
+// The rig: the network of coupled transforms between the model (world) frame W,
+// a platform frame P and each sensor's frame (color C, FLIR F, LADAR L, ...),
+// paper §5.2, eq 3-7.
+//
+//   x_in_sensor   = sensor_from_platform * x_in_platform
+//   x_in_platform = platform_from_world  * x_in_world
+//   sensor_from_world = sensor_from_platform * platform_from_world        (eq 3)
+//
+// Constrained mode (the paper's, and the default): every sensor_from_platform is a
+// pure translation in the common XY image plane (T_{W,A} of eq 4, Tz = 0), so all
+// sensors share the rotation R_W and the depth T_z of platform_from_world, and any
+// sensor-to-sensor transform is a pure XY translation (eq 5-6).
+//   M_{W,A} = T_{W,A} T_W R_W, with T_W = platform_from_world.translation and
+//   R_W = platform_from_world.rotation. (The paper's T_W carries depth only; here it
+//   may also carry a common XY shift, which is the same family of transforms: the
+//   common XY part is simply shared by every sensor rather than split among them.)
+// Full mode: sensor_from_platform is any rigid transform (KITTI-like rigs).
+//
+// Setting any sensor_from_world (set_sensor_from_world) moves the platform so that
+// every sensor-to-sensor transform stays as it was: the coupled network of §5.2.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "geometry/pinhole.h"
+#include "geometry/rigid3.h"
+
+namespace mv {
+
+enum class SensorKind { color, thermal, range };
+const char* to_string(SensorKind k);
+std::optional<SensorKind> sensor_kind_from_string(std::string_view s);
+
+enum class RigMode { constrained, full };
+const char* to_string(RigMode m);
+std::optional<RigMode> rig_mode_from_string(std::string_view s);
+
+struct RigSensor {
+  std::string name;  // unique within the rig: "color", "flir", "ladar"
+  SensorKind kind = SensorKind::color;
+  Pinhole intrinsics;
+  Rigid3 sensor_from_platform;
+};
+
+class Rig {
+ public:
+  explicit Rig(RigMode mode = RigMode::constrained) : mode_(mode) {}
+
+  RigMode mode() const { return mode_; }
+  // Adds a sensor; returns its index. Throws InputError("<rig>", name, ...) for a
+  // duplicate name, invalid intrinsics, or (constrained mode) a sensor_from_platform
+  // that is not a pure XY translation.
+  std::size_t add_sensor(RigSensor sensor);
+  const std::vector<RigSensor>& sensors() const { return sensors_; }
+  const RigSensor& sensor(std::size_t i) const { return sensors_.at(i); }
+  std::optional<std::size_t> find(std::string_view name) const;
+  // The first sensor of a kind, if any.
+  std::optional<std::size_t> find_kind(SensorKind kind) const;
+
+  // The object's pose relative to the platform: R_W and T_W of eq 4.
+  const Rigid3& platform_from_world() const { return platform_from_world_; }
+  void set_platform_from_world(const Rigid3& platform_from_world) { platform_from_world_ = platform_from_world; }
+
+  // M_{W,A} (eq 3-4).
+  Rigid3 sensor_from_world(std::size_t i) const;
+  // Sets M_{W,A} for sensor i and updates every other sensor_from_world so the
+  // sensor-to-sensor transforms are unchanged. In constrained mode the sensor's own
+  // XY offset is kept and the platform moves. Throws InputError if the transform is
+  // not finite.
+  void set_sensor_from_world(std::size_t i, const Rigid3& sensor_from_world);
+
+  // M_{A,B}: b_from_a between two sensors (eq 5-6; a pure XY translation in
+  // constrained mode).
+  Rigid3 sensor_from_sensor(std::size_t b, std::size_t a) const;
+  // Replaces one sensor's mounting. Constrained mode: must be a pure XY translation.
+  void set_sensor_from_platform(std::size_t i, const Rigid3& sensor_from_platform);
+  // Constrained-mode convenience: the XY offset T_{A,x}, T_{A,y} (metres).
+  Eigen::Vector2d xy_offset(std::size_t i) const;
+  void set_xy_offset(std::size_t i, const Eigen::Vector2d& xy);
+  // Replace one sensor's intrinsics (calibration refinement, §5.3). Validated.
+  void set_intrinsics(std::size_t i, const Pinhole& k);
+
+ private:
+  void check_mounting(const RigSensor& s) const;
+
+  RigMode mode_;
+  std::vector<RigSensor> sensors_;
+  Rigid3 platform_from_world_;
+};
+
+}  // namespace mv
