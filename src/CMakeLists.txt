@@ -1,2 +1,12 @@
 # Layers, in dependency order: each may use only those listed before it.
 add_subdirectory(geometry)
+add_subdirectory(model)
+add_subdirectory(sensor)
+add_subdirectory(scene)
+add_subdirectory(raycast)
+add_subdirectory(sim)
+add_subdirectory(predict)
+add_subdirectory(fusion)
+add_subdirectory(match)
+add_subdirectory(view)
+add_subdirectory(gl)

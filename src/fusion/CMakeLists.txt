@@ -1,0 +1,1 @@
+# layer fusion: not built yet

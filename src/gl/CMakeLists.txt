@@ -1,0 +1,1 @@
+# layer gl: not built yet

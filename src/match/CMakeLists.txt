@@ -1,0 +1,1 @@
+# layer match: not built yet

@@ -1,0 +1,1 @@
+# layer model: not built yet

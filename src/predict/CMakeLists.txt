@@ -1,0 +1,1 @@
+# layer predict: not built yet

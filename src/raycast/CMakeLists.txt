@@ -1,0 +1,1 @@
+# layer raycast: not built yet

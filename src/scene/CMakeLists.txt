@@ -1,0 +1,1 @@
+# layer scene: not built yet

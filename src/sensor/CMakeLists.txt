@@ -1,0 +1,1 @@
+# layer sensor: not built yet

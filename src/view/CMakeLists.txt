@@ -1,0 +1,1 @@
+# layer view: not built yet
