@@ -36,7 +36,11 @@ void write_atomically(const std::string& path, const std::function<void(const st
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(path, "directory " + parent.string() + " does not exist");
   if (fs::is_directory(target, ec)) throw InputError(path, "is a directory, cannot write a file there");
-  const std::string tmp = (parent / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
+  std::string tmp_name = ".";  // built step by step: GCC 12 warns falsely (-Wrestrict) on a + chain here
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp";
+  tmp_name += std::to_string(::getpid());
+  const std::string tmp = (parent / tmp_name).string();
   try {
     write(tmp);
   } catch (...) {
