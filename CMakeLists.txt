@@ -25,6 +25,17 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 
+# OpenCV (core, imgproc, imgcodecs only). Debian's per-component -dev packages ship
+# no OpenCVConfig.cmake, so the headers and libraries are found directly and
+# offered as one target, mv_opencv.
+find_path(MV_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(mv_opencv INTERFACE)
+target_include_directories(mv_opencv SYSTEM INTERFACE ${MV_OPENCV_INCLUDE_DIR})
+foreach(component imgcodecs imgproc core)
+  find_library(MV_OPENCV_${component}_LIBRARY opencv_${component} REQUIRED)
+  target_link_libraries(mv_opencv INTERFACE ${MV_OPENCV_${component}_LIBRARY})
+endforeach()
+
 enable_testing()
 include(GoogleTest)
 

@@ -27,24 +27,25 @@ bool Rigid3::is_approx(const Rigid3& other, double tol) const {
 
 Eigen::Quaterniond rotation_from_heading_pitch_roll(double heading, double pitch, double roll) {
   return (Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .normalized();
 }
 
 Eigen::Vector3d heading_pitch_roll_from_rotation(const Eigen::Quaterniond& r) {
-  // R = Ry(h) Rx(p) Rz(r): R(1,2) = -sin p, R(0,2) = sin h cos p, R(2,2) = cos h cos p,
-  // R(1,0) = cos p sin r, R(1,1) = cos p cos r.
+  // R = Ry(h) Rz(p) Rx(r): R(1,0) = sin p, R(0,0) = cos h cos p, R(2,0) = -sin h cos p,
+  // R(1,1) = cos p cos r, R(1,2) = -cos p sin r.
   const Eigen::Matrix3d m = r.normalized().toRotationMatrix();
-  const double pitch = std::asin(std::clamp(-m(1, 2), -1.0, 1.0));
-  const double heading = std::atan2(m(0, 2), m(2, 2));
-  const double roll = std::atan2(m(1, 0), m(1, 1));
+  const double pitch = std::asin(std::clamp(m(1, 0), -1.0, 1.0));
+  const double heading = std::atan2(-m(2, 0), m(0, 0));
+  const double roll = std::atan2(-m(1, 2), m(1, 1));
   return {heading, pitch, roll};
 }
 
 double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const double d = std::abs(a.normalized().dot(b.normalized()));
-  return 2.0 * std::acos(std::min(1.0, d));
+  // atan2 of the relative rotation keeps full precision for tiny angles (acos does not).
+  const Eigen::Quaterniond rel = a.normalized().conjugate() * b.normalized();
+  return 2.0 * std::atan2(rel.vec().norm(), std::abs(rel.w()));
 }
 
 }  // namespace mv

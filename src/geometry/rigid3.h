@@ -44,8 +44,10 @@ struct Rigid3 {
   bool is_approx(const Rigid3& other, double tol = 1e-12) const;
 };
 
-// Rotation about +y (up in the model frame) by `heading` radians, then about the
-// new +x by `pitch`, then about the new +z by `roll`: R = Ry(heading) Rx(pitch) Rz(roll).
+// Vehicle attitude in the model frame (+x forward, +y up, +z right):
+// R = Ry(heading) Rz(pitch) Rx(roll), radians. Heading turns about +y (up), pitch
+// about the vehicle's lateral +z axis (positive = nose up), roll about its
+// longitudinal +x axis (positive = right side down).
 Eigen::Quaterniond rotation_from_heading_pitch_roll(double heading, double pitch, double roll);
 // Inverse of the above: (heading, pitch, roll) in radians.
 Eigen::Vector3d heading_pitch_roll_from_rotation(const Eigen::Quaterniond& r);

@@ -40,6 +40,20 @@ TEST(Rigid3, HeadingPitchRollRoundTrips) {
   EXPECT_NEAR(fwd.z(), -1.0, 1e-12);
 }
 
+TEST(Rigid3, PitchRaisesTheNoseAndRollLowersTheRightSide) {
+  // +x is the nose, +z the vehicle's right side.
+  const Eigen::Vector3d nose = rotation_from_heading_pitch_roll(0, 0.1, 0) * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(nose.y(), std::sin(0.1), 1e-12);
+  const Eigen::Vector3d right = rotation_from_heading_pitch_roll(0, 0, 0.1) * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(right.y(), -std::sin(0.1), 1e-12);
+}
+
+TEST(Rigid3, TinyRotationsAreResolved) {
+  const Eigen::Quaterniond a(Eigen::AngleAxisd(1e-10, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(rotation_angle_between(a, Eigen::Quaterniond::Identity()), 1e-10, 1e-16);
+  EXPECT_TRUE(Rigid3(a, Eigen::Vector3d::Zero()).is_approx(Rigid3(a, Eigen::Vector3d::Zero()), 1e-15));
+}
+
 TEST(Rigid3, RotationAngleBetween) {
   const Eigen::Quaterniond a(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
   const Eigen::Quaterniond b(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));

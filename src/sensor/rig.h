@@ -63,7 +63,8 @@ class Rig {
 
   // The object's pose relative to the platform: R_W and T_W of eq 4.
   const Rigid3& platform_from_world() const { return platform_from_world_; }
-  void set_platform_from_world(const Rigid3& platform_from_world) { platform_from_world_ = platform_from_world; }
+  // Throws InputError("<rig>", "platform_from_world", ...) if the transform is not finite.
+  void set_platform_from_world(const Rigid3& platform_from_world);
 
   // M_{W,A} (eq 3-4).
   Rigid3 sensor_from_world(std::size_t i) const;
@@ -74,11 +75,17 @@ class Rig {
   void set_sensor_from_world(std::size_t i, const Rigid3& sensor_from_world);
 
   // M_{A,B}: b_from_a between two sensors (eq 5-6; a pure XY translation in
-  // constrained mode).
+  // constrained mode, by xy_offset(b) - xy_offset(a) metres). The paper's eq 6,
+  // T_{A,B} = T_{W,A} - T_{W,B}, is sensor_from_sensor(A, B), the map from B's frame
+  // into A's.
   Rigid3 sensor_from_sensor(std::size_t b, std::size_t a) const;
-  // Replaces one sensor's mounting. Constrained mode: must be a pure XY translation.
+  // Replaces one sensor's mounting. Constrained mode: must be a pure XY translation
+  // (rotation within 1e-9 rad of identity, |z| <= 1e-9 m; it is stored snapped to an
+  // exact XY translation so eq 5-6 hold exactly). Throws InputError as add_sensor.
   void set_sensor_from_platform(std::size_t i, const Rigid3& sensor_from_platform);
-  // Constrained-mode convenience: the XY offset T_{A,x}, T_{A,y} (metres).
+  // Constrained-mode convenience: the XY offset T_{A,x}, T_{A,y} (metres), i.e. the
+  // x and y of sensor_from_platform.translation (in full mode too; there setting it
+  // leaves the mounting's rotation and z alone). The sensor sits at -xy in the platform.
   Eigen::Vector2d xy_offset(std::size_t i) const;
   void set_xy_offset(std::size_t i, const Eigen::Vector2d& xy);
   // Replace one sensor's intrinsics (calibration refinement, §5.3). Validated.
@@ -91,5 +98,29 @@ class Rig {
   std::vector<RigSensor> sensors_;
   Rigid3 platform_from_world_;
 };
+
+// The model's pose for a level sensor platform viewing it from `range_m` metres
+// straight ahead (the model origin on the platform's optical axis at depth range_m):
+// model +x (nose) points to the sensor's +X (right) at heading 0, model +y (up) to
+// sensor -Y, so model +z (the vehicle's right side) faces the sensor. `heading`
+// turns the model about its own +y (radians, see rotation_from_heading_pitch_roll;
+// heading pi/2 points the nose away from the sensor, along +Z), and pitch/roll follow
+// it. `depression` (radians, >= 0 looks down) tilts the platform down by that angle
+// about its +X, so the platform sits range_m sin(depression) above the model origin
+// and the object stays at the optical centre, (0, 0, range_m) in the platform frame.
+// Throws InputError("<standoff>", ...) unless range_m is finite and positive and the
+// angles are finite.
+Rigid3 standoff_platform_from_world(double range_m, double heading, double depression = 0,
+                                    double pitch = 0, double roll = 0);
+
+// The Fort Carson rig (paper §3.2, §5.1, Table 1), constrained mode, sensors in this
+// order: "color" (color), "flir" (thermal), "ladar" (range) with the fort_carson
+// presets. The platform frame is the color camera's frame. The sensors sat as close
+// together as practical and level (§5.1); the paper gives no measured offsets, so
+// these are chosen: the FLIR 0.25 m right of the color camera, the LADAR 0.20 m left
+// of and 0.15 m above it. As sensor_from_platform translations (= minus the sensor's
+// position in the platform frame; +X right, +Y down): color (0, 0), flir (-0.25, 0),
+// ladar (0.20, 0.15). platform_from_world starts at identity.
+Rig fort_carson_rig();
 
 }  // namespace mv
