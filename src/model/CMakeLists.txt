@@ -1,1 +1,7 @@
-# layer model: not built yet
+find_package(assimp REQUIRED)
+
+add_library(mv_model STATIC model.cc brep.cc builtin.cc import.cc)
+target_include_directories(mv_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mv_model PUBLIC mv_geometry PRIVATE assimp::assimp)
+
+modelview_test(model_test brep_test.cc builtin_test.cc import_test.cc LIBS mv_model)

@@ -19,15 +19,24 @@ const char* to_string(Axis a);
 // Parses "+x" / "x" / "-z" ...; empty optional when not an axis.
 std::optional<Axis> axis_from_string(std::string_view s);
 
+// Axis conversion: the source axis `forward` becomes the model's +x, `up` its +y,
+// and forward x up its +z (right-handed, so a rotation, never a mirror):
+//   p_in_model = metres_per_unit * R * (node transform * p_in_source),
+//   R = [forward; up; forward x up] (rows, as source unit vectors); then recentre().
+// Chrono meshes (x forward, y left, z up): up = +z, forward = +x -> model z = -y = right.
 struct ImportOptions {
   Axis up = Axis::pos_y;       // the source's up axis (Chrono meshes: +z)
-  Axis forward = Axis::pos_x;  // the source's forward axis (Chrono meshes: +x)
+  Axis forward = Axis::pos_x;  // the source's forward axis (Chrono meshes: +x); must differ from +-up
   double metres_per_unit = 1.0;  // unit conversion: 0.0254 for inches, 0.001 for mm
-  // Adjacent triangles whose normals differ by less than this merge into one face
-  // when they are also coplanar within `coplanar_tolerance_m`.
+  // Adjacent triangles of the same surface whose normals differ by less than this
+  // merge into one face when each is also within `coplanar_tolerance_m` of the
+  // growing face's (area-weighted) plane — so a finely tessellated curve does not
+  // creep into one non-planar "face". Range [0, 90) degrees; 0 disables merging.
   double merge_angle_deg = 1.0;
-  double coplanar_tolerance_m = 1e-3;
-  // Vertices closer than this are welded into one before building edges.
+  double coplanar_tolerance_m = 1e-3;  // metres, >= 0
+  // Vertices closer than this (metres, >= 0) are welded into the first one seen
+  // before building edges; triangles whose twice-area is below its square, or
+  // that are collinear to rounding, are degenerate and dropped.
   double weld_tolerance_m = 1e-5;
   bool operator==(const ImportOptions&) const = default;
 };
@@ -40,20 +49,44 @@ struct ImportReport {
   std::size_t edges = 0;
 };
 // Throws InputError(path, ...) when the file is missing, a directory, empty,
-// truncated or otherwise unreadable by assimp, or has no non-degenerate triangles.
-// Degenerate (zero-area) triangles are dropped and counted in the report.
-// Every material/mesh of the source becomes one Surface named after it.
+// truncated or otherwise unreadable by assimp, or has no non-degenerate triangles,
+// and InputError(path, "up/forward" | "metres_per_unit" | <option name>, ...) for
+// bad options. Points and lines in the file are ignored. Node transforms are
+// applied (a mirroring one has its triangles re-wound). Degenerate (zero-area)
+// triangles are dropped and counted in the report.
+// Surfaces: one per named material (named after it, albedo = its diffuse or base
+// colour clamped to [0, 1]); meshes with no named material (assimp's
+// "DefaultMaterial") get one surface per mesh name ("mesh_<i>" when unnamed) and
+// the default Material. The model is named after the file's stem.
 Model import_model(const std::string& path, const ImportOptions& options = {}, ImportReport* report = nullptr);
 
 // Builds the BREP from a triangle soup already in the model frame (metres):
 // welds vertices, drops degenerate triangles, merges coplanar neighbours of the
 // same surface into faces, and derives edges (creases and boundaries only).
-// triangle_surface[i] is the surface index of triangle i.
+// triangle_surface[i] is the surface index of triangle i; triangles should be
+// counter-clockwise seen from outside. Does not recentre.
+// - Model::vertices holds only the welded vertices some triangle uses, in order of
+//   first use; faces are ordered by their first triangle.
+// - Face: normal = normalised sum of triangle cross products (area weighted),
+//   offset = normal . area-weighted centroid, area = sum of triangle areas,
+//   boundary_vertices = the longest (by perimeter) loop of the face's boundary
+//   sides, counter-clockwise seen from outside when the input is consistently wound.
+// - Edge: one per triangle side between two different faces (a crease; face_a is
+//   the lower face index and v0 -> v1 runs counter-clockwise around face_a), or on
+//   one face only (a boundary). A model edge split by a vertex is two Edges.
+// - A side shared by more than two triangles (solids touching along an edge,
+//   fins, duplicated triangles) is paired greedily, best first: opposite winding,
+//   then the same surface, then the most nearly parallel normals; leftover sides
+//   are boundary edges. So separate closed solids that touch keep their own creases.
+// Throws InputError(name, key, ...) for out-of-range vertex or surface indices
+// ("triangles[i]", "triangle_surface[i]"), a size mismatch, non-finite positions
+// ("positions[i]"), bad options, or when no non-degenerate triangle remains.
 Model build_brep(std::string name, const std::vector<Eigen::Vector3d>& positions,
                  const std::vector<std::array<int, 3>>& triangles, const std::vector<int>& triangle_surface,
                  std::vector<Surface> surfaces, const ImportOptions& options = {}, ImportReport* report = nullptr);
 
-// Translates the model so its origin is the centre of its bounding box (model.h).
+// Translates the model so its origin is the centre of its bounding box (model.h);
+// face offsets move with it. An empty model is left as it is.
 void recentre(Model& model);
 
 }  // namespace mv

@@ -45,6 +45,7 @@ struct Surface {
 struct Face {
   std::vector<std::array<int, 3>> triangles;  // vertex indices, counter-clockwise seen from outside
   std::vector<int> boundary_vertices;         // vertex indices of the face's outer loop, in order
+                                              // (counter-clockwise seen from outside)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // unit outward normal, model frame
   double offset = 0;                          // plane: normal . x = offset (metres)
   int surface = 0;                            // index into Model::surfaces
@@ -66,10 +67,11 @@ struct Model {
   std::vector<Edge> edges;  // only real model edges: internal triangle edges of merged faces are absent
   std::vector<Surface> surfaces;
 
+  // Axis-aligned bounds of `vertices` (model frame, metres); zero for an empty model.
   Eigen::Vector3d bbox_min() const;
   Eigen::Vector3d bbox_max() const;
   Eigen::Vector3d size() const { return bbox_max() - bbox_min(); }
-  std::size_t triangle_count() const;
+  std::size_t triangle_count() const;  // over all faces
 };
 
 }  // namespace mv
