@@ -1,2 +1,11 @@
-add_executable(modelview modelview_main.cc)
-target_link_libraries(modelview PRIVATE mv_geometry)
+find_package(CLI11 REQUIRED)
+
+# The `modelview` command line: one file per subcommand (apps/commands.h).
+add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc)
+target_include_directories(modelview PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(modelview PRIVATE mv_scene CLI11::CLI11)
+
+# Runs the built executable as a user would.
+modelview_test(modelview_cli_test modelview_cli_test.cc LIBS mv_sensor)
+target_compile_definitions(modelview_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
+add_dependencies(modelview_cli_test modelview)

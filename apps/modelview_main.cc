@@ -1,3 +1,40 @@
-// Placeholder entry point; replaced by the CLI11 front end.
-#include <cstdio>
-int main() { std::puts("modelview"); return 0; }
+// The `modelview` command line: parses with CLI11, runs the chosen subcommand and is
+// the one place errors become messages. Every failure exits 2 with a message on
+// stderr; nothing escapes as an abort.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "apps/commands.h"
+#include "geometry/error.h"
+
+int main(int argc, char** argv) {
+  try {
+    CLI::App app{"ModelView: color, thermal and range sensors and CAD vehicle models in one 3-D frame "
+                 "(Stevens, Beveridge and Goss, 1997)."};
+    app.require_subcommand(1);
+    std::vector<mv::app::Command> commands = {
+        mv::app::add_info_command(app),
+        mv::app::add_demo_command(app),
+    };
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      // --help is a ParseError too, with status 0; app.exit prints help or the message.
+      return app.exit(e) == 0 ? 0 : 2;
+    }
+    for (const auto& c : commands)
+      if (c.app->parsed()) return c.run();
+    std::cerr << "error: no subcommand given (run with --help)\n";
+    return 2;
+  } catch (const mv::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // what() is "<file>: <key>: <problem>"
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (...) {
+    std::cerr << "error: unexpected failure\n";
+    return 2;
+  }
+}

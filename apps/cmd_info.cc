@@ -1,0 +1,153 @@
+// `modelview info`: what a scene holds, in the paper's terms (Table 1, §5.2).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+
+#include "apps/commands.h"
+#include "geometry/fort_carson.h"
+#include "geometry/pinhole.h"
+
+namespace mv::app {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+// Degrees to 0.1, without a "-0.0" for values that round to zero.
+std::string angle(double deg) { return fmt("%.1f", std::abs(deg) < 0.05 ? 0.0 : deg); }
+
+std::string vec3(const Eigen::Vector3d& v) {
+  return "[" + fmt("%.3f", v.x()) + ", " + fmt("%.3f", v.y()) + ", " + fmt("%.3f", v.z()) + "]";
+}
+
+// Translation in metres and R = Ry(heading) Rx(pitch) Rz(roll) in degrees (geometry/rigid3.h).
+std::string pose(const Rigid3& p) {
+  const Eigen::Vector3d hpr = heading_pitch_roll_from_rotation(p.rotation) / kDeg;
+  return "translation " + vec3(p.translation) + " m, heading " + angle(hpr.x()) + ", pitch " + angle(hpr.y()) +
+         ", roll " + angle(hpr.z()) + " deg";
+}
+
+std::string fov(double rad) { return fmt("%.3f", rad) + " rad (" + fmt("%.1f", rad / kDeg) + " deg)"; }
+
+void print_sensors(std::ostream& out, const Scene& scene, const SceneData& data) {
+  out << "sensors: " << scene.sensors.size() << "\n";
+  for (const SensorEntry& e : scene.sensors) {
+    const RigSensor& s = e.sensor;
+    const Pinhole& k = s.intrinsics;
+    out << "  " << s.name << " (" << to_string(s.kind) << "): " << k.width << " x " << k.height << " pixels\n";
+    out << "    su " << fmt("%g", k.su) << "  sv " << fmt("%g", k.sv) << "  tu " << fmt("%g", k.tu) << "  tv "
+        << fmt("%g", k.tv) << " (pixels)\n";
+    out << "    field of view: horizontal " << fov(horizontal_fov(k)) << ", vertical " << fov(vertical_fov(k)) << "\n";
+    if (!k.distortion.is_zero()) {
+      const Distortion& d = k.distortion;
+      out << "    distortion: k1 " << fmt("%g", d.k1) << "  k2 " << fmt("%g", d.k2) << "  p1 " << fmt("%g", d.p1)
+          << "  p2 " << fmt("%g", d.p2) << "  k3 " << fmt("%g", d.k3) << "\n";
+    }
+    if (s.kind == SensorKind::range) {
+      const RangeUnits& u = e.range_units;
+      out << "    range units: "
+          << (u.encoding == RangeUnits::Encoding::raw_counts
+                  ? "raw counts, " + std::to_string(u.max_raw) + " = " + fmt("%.3f", u.max_range_m) + " m (" +
+                        fmt("%.1f", u.max_range_m / fort_carson::kMetresPerFoot) + " ft)"
+                  : std::string("millimetres"))
+          << "\n";
+    }
+    out << "    data: ";
+    if (e.data_file.empty()) {
+      out << "none\n";
+    } else {
+      out << e.data_file;
+      if (const auto r = data.ranges.find(s.name); r != data.ranges.end())
+        out << " (loaded, " << r->second.return_count() << " of " << r->second.range_m.size() << " pixels with a return)";
+      else if (data.images.count(s.name))
+        out << " (loaded)";
+      out << "\n";
+    }
+  }
+}
+
+void print_rig(std::ostream& out, const Scene& scene) {
+  const Rig rig = scene.rig();
+  out << "rig: " << to_string(rig.mode()) << "\n";
+  out << "  platform_from_world: " << pose(rig.platform_from_world()) << "\n";
+  out << "  range to the world origin: " << fmt("%.3f", rig.platform_from_world().translation.norm()) << " m\n";
+  for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
+    const RigSensor& s = rig.sensor(i);
+    if (rig.mode() == RigMode::constrained) {
+      const Eigen::Vector2d xy = rig.xy_offset(i);
+      out << "  " << s.name << ": offset (" << fmt("%.3f", xy.x()) << ", " << fmt("%.3f", xy.y())
+          << ") m in the common XY plane\n";
+    } else {
+      out << "  " << s.name << ": sensor_from_platform " << pose(s.sensor_from_platform) << "\n";
+    }
+    out << "    " << s.name << "_from_world: " << pose(rig.sensor_from_world(i)) << "\n";
+  }
+}
+
+void print_models(std::ostream& out, const Scene& scene, const SceneData& data) {
+  out << "models: " << scene.models.size() << "\n";
+  for (std::size_t i = 0; i < scene.models.size(); ++i) {
+    const ModelEntry& m = scene.models[i];
+    out << "  " << m.name << ": " << m.source << "\n";
+    if (i < data.models.size()) {
+      const Model& model = data.models[i];
+      const Eigen::Vector3d size = model.size();
+      out << "    size: length " << fmt("%.2f", size.x()) << " x height " << fmt("%.2f", size.y()) << " x width "
+          << fmt("%.2f", size.z()) << " m; " << model.faces.size() << " faces, " << model.edges.size() << " edges, "
+          << model.surfaces.size() << " surfaces\n";
+    }
+    out << "    world_from_model: " << pose(m.world_from_model) << "\n";
+  }
+}
+
+void print_truth(std::ostream& out, const Scene& scene) {
+  if (!scene.truth) {
+    out << "truth: none\n";
+    return;
+  }
+  const GroundTruth& t = *scene.truth;
+  out << "truth:\n  platform_from_world: " << pose(t.platform_from_world) << "\n";
+  for (const auto& [name, p] : t.sensor_from_platform) out << "  " << name << " sensor_from_platform: " << pose(p) << "\n";
+  for (std::size_t i = 0; i < t.world_from_model.size(); ++i)
+    out << "  " << (i < scene.models.size() ? scene.models[i].name : "model " + std::to_string(i))
+        << " world_from_model: " << pose(t.world_from_model[i]) << "\n";
+}
+
+}  // namespace
+
+void print_scene_info(std::ostream& out, const std::string& label, const Scene& scene, const SceneData& data) {
+  out << "scene: " << label << "\n";
+  print_sensors(out, scene, data);
+  print_rig(out, scene);
+  print_models(out, scene, data);
+  print_truth(out, scene);
+}
+
+Command add_info_command(CLI::App& modelview) {
+  struct Options {
+    std::string scene, preset;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* info = modelview.add_subcommand(
+      "info", "Print a scene's sensors (intrinsics, fields of view), rig, models and ground truth");
+  CLI::App* source = info->add_option_group("scene", "where the scene comes from: give one");
+  source->add_option("scene", options->scene, "scene file (YAML, docs/scene-format.md)");
+  source->add_option("--preset", options->preset, "a built-in scene: fort-carson");
+  source->require_option(1);
+  return {info, [options] {
+            const Scene scene = options->preset.empty() ? load_scene(options->scene) : preset_scene(options->preset);
+            const SceneData data = load_scene_data(scene);
+            print_scene_info(std::cout, options->preset.empty() ? options->scene : "preset " + options->preset, scene,
+                             data);
+            return 0;
+          }};
+}
+
+}  // namespace mv::app

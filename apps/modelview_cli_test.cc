@@ -1,0 +1,198 @@
+// Runs the built `modelview` executable and checks what a user sees: output, error
+// messages and exit status.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sensor/image.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("mv_cli_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(file(name), std::ios::binary) << text;
+    return file(name);
+  }
+
+ private:
+  fs::path path_;
+};
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs modelview with `args` (already shell-quoted) from inside `dir`.
+Result run(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = "cd " + quote(dir.file("")) + " && " + quote(MODELVIEW_EXE) + " " + args + " >" + quote(out) +
+                          " 2>" + quote(err);
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;  // -1: killed by a signal (a crash)
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+const std::string kExample = std::string(MODELVIEW_SOURCE_DIR) + "/data/scenes/fort-carson.yaml";
+
+// A valid scene (the example file) with one substring replaced, written into `dir`.
+std::string example_with(const TempDir& dir, const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = slurp(kExample);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the example";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return dir.write(name, text);
+}
+
+void expect_input_error(const Result& r, const std::string& path) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("error: " + path + ":", 0), 0u) << "stderr: " << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+}
+
+TEST(ModelviewCli, InfoOnPresetPrintsTable1FieldsOfView) {
+  TempDir dir;
+  const Result r = run(dir, "info --preset fort-carson");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Table 1: color 0.705 rad / 40.4 deg across, 0.496 / 28.4 down; range 0.271 / 15.5.
+  EXPECT_NE(r.out.find("horizontal 0.705 rad (40.4 deg), vertical 0.496 rad (28.4 deg)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("horizontal 0.434 rad (24.9 deg), vertical 0.401 rad (23.0 deg)"), std::string::npos);
+  EXPECT_NE(r.out.find("horizontal 0.271 rad (15.5 deg), vertical 0.060 rad (3.4 deg)"), std::string::npos);
+  EXPECT_NE(r.out.find("color (color): 720 x 480 pixels"), std::string::npos);
+  EXPECT_NE(r.out.find("su 978  sv 947  tu 345  tv 227.8"), std::string::npos);
+  EXPECT_NE(r.out.find("rig: constrained"), std::string::npos);
+  EXPECT_NE(r.out.find("range to the world origin: 100.000 m"), std::string::npos);
+  EXPECT_NE(r.out.find("flir: offset (-0.250, 0.000) m"), std::string::npos);
+  EXPECT_NE(r.out.find("apc: builtin:apc"), std::string::npos);
+  EXPECT_NE(r.out.find(" faces, "), std::string::npos);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(ModelviewCli, InfoOnExampleSceneFile) {
+  TempDir dir;
+  const Result r = run(dir, "info " + quote(kExample));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("scene: " + kExample), std::string::npos);
+  EXPECT_NE(r.out.find("ladar (range): 120 x 24 pixels"), std::string::npos);
+  EXPECT_NE(r.out.find("truth:\n  platform_from_world:"), std::string::npos) << r.out;
+}
+
+TEST(ModelviewCli, EverySubcommandHasHelp) {
+  TempDir dir;
+  for (const char* args : {"--help", "info --help", "demo --help"}) {
+    const Result r = run(dir, args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << args << ": " << r.out;
+  }
+}
+
+TEST(ModelviewCli, CommandLineMistakesExit2WithCli11Message) {
+  TempDir dir;
+  for (const char* args : {"", "frobnicate", "info", "info --preset fort-carson x.yaml", "demo --colour red"}) {
+    const Result r = run(dir, args);
+    EXPECT_EQ(r.status, 2) << "'" << args << "': " << r.out << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+}
+
+TEST(ModelviewCli, BadScenesExit2NamingTheFile) {
+  TempDir dir;
+  fs::create_directories(dir.file("a_folder"));
+  const std::string text = slurp(kExample);
+  const std::vector<std::string> bad = {
+      dir.file("missing.yaml"),
+      dir.write("empty.yaml", ""),
+      dir.write("truncated.yaml", text.substr(0, text.find("intrinsics:") + 15)),
+      dir.file("a_folder"),
+      example_with(dir, "unknown_key.yaml", "modelview_scene: 1\n", "modelview_scene: 1\ncolour: red\n"),
+      example_with(dir, "nan_su.yaml", "su: 978", "su: .nan"),
+      example_with(dir, "negative_sv.yaml", "sv: 947", "sv: -947"),
+  };
+  for (const std::string& path : bad) {
+    SCOPED_TRACE(path);
+    expect_input_error(run(dir, "info " + quote(path)), path);
+  }
+  const Result nan = run(dir, "info " + quote(dir.file("nan_su.yaml")));
+  EXPECT_NE(nan.err.find("sensors[0].intrinsics.su: must be a finite number"), std::string::npos) << nan.err;
+  const Result unknown = run(dir, "info " + quote(dir.file("unknown_key.yaml")));
+  EXPECT_NE(unknown.err.find("unknown key 'colour'"), std::string::npos) << unknown.err;
+}
+
+TEST(ModelviewCli, ImageOfTheWrongSizeExit2) {
+  TempDir dir;
+  mv::save_image(dir.file("color.png"), cv::Mat(48, 72, CV_8UC3, cv::Scalar(1, 2, 3)));  // intrinsics: 720 x 480
+  const std::string path = example_with(dir, "s.yaml", "    kind: color\n", "    kind: color\n    data: color.png\n");
+  const Result r = run(dir, "info " + quote(path));
+  expect_input_error(r, path);
+  EXPECT_NE(r.err.find("sensors[0].data"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("720x480"), std::string::npos) << r.err;
+}
+
+TEST(ModelviewCli, UnknownPresetExit2) {
+  TempDir dir;
+  const Result r = run(dir, "info --preset mars");
+  expect_input_error(r, "<preset>");
+  EXPECT_NE(r.err.find("known: fort-carson"), std::string::npos) << r.err;
+}
+
+TEST(ModelviewCli, DemoWritesASceneThatInfoLoads) {
+  TempDir dir;
+  const Result demo = run(dir, "demo --out results/run1");
+  ASSERT_EQ(demo.status, 0) << demo.err;
+  EXPECT_NE(demo.out.find("horizontal 0.705 rad (40.4 deg)"), std::string::npos);
+  const std::string scene = dir.file("results/run1/scene.yaml");
+  ASSERT_TRUE(fs::is_regular_file(scene));
+  const Result info = run(dir, "info results/run1/scene.yaml");
+  ASSERT_EQ(info.status, 0) << info.err;
+  // Same sensors, rig and models as the preset, apart from the first line naming the source.
+  const Result preset = run(dir, "info --preset fort-carson");
+  EXPECT_EQ(info.out.substr(info.out.find('\n')), preset.out.substr(preset.out.find('\n')));
+}
+
+TEST(ModelviewCli, DemoDefaultsToOutDemo) {
+  TempDir dir;
+  ASSERT_EQ(run(dir, "demo").status, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir.file("out/demo/scene.yaml")));
+}
+
+TEST(ModelviewCli, DemoIntoAFileExit2) {
+  TempDir dir;
+  const std::string blocker = dir.write("blocker", "x");
+  expect_input_error(run(dir, "demo --out " + quote(blocker)), blocker);
+}
+
+}  // namespace
