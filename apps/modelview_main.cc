@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     std::vector<mv::app::Command> commands = {
         mv::app::add_info_command(app),
         mv::app::add_demo_command(app),
+        mv::app::add_render_command(app),
     };
     try {
       app.parse(argc, argv);

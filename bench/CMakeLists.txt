@@ -1,1 +1,3 @@
 find_package(benchmark REQUIRED)
+include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.gl.txt)
+include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.predict.txt)

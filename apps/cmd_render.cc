@@ -1,0 +1,115 @@
+// `modelview render`: any ModelView display of a scene, headless (EGL on Mesa), to PNG;
+// or with --all every display plus the Figure 1 mosaic.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "apps/render_common.h"
+#include "geometry/error.h"
+#include "gl/png_export.h"
+#include "gl/renderer.h"
+#include "view/scene_views.h"
+
+namespace mv::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct RenderArgs {
+  std::string scene_path, view, out, all_dir, size = "1280x720", palette = "pseudo", style = "filled";
+  std::optional<double> az_deg, el_deg, dist_m, fusion_depth_m, gamma;
+  std::vector<double> poi, sensor_depth, viewer_depth;
+  bool constant_depth = false;
+};
+
+std::pair<int, int> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(s);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || w > 8192 || h > 8192)
+    throw InputError("<command line>", "--size", "expected WxH with 1..8192 pixels each, got '" + s + "'");
+  return {w, h};
+}
+
+ViewOptions view_options(const RenderArgs& a) {
+  ViewOptions o;
+  std::tie(o.width, o.height) = parse_size(a.size);
+  constexpr double kDeg = M_PI / 180.0;
+  if (a.az_deg) o.azimuth = *a.az_deg * kDeg;
+  if (a.el_deg) o.elevation = *a.el_deg * kDeg;
+  if (a.dist_m) {
+    if (!(*a.dist_m > 0)) throw InputError("<command line>", "--dist", "must be positive");
+    o.distance = *a.dist_m;
+  }
+  if (!a.poi.empty()) o.point_of_interest = Eigen::Vector3d(a.poi[0], a.poi[1], a.poi[2]);
+  if (a.gamma) {
+    if (!(*a.gamma >= 0 && *a.gamma <= 1)) throw InputError("<command line>", "--gamma", "must be in [0, 1]");
+    o.gamma = *a.gamma;
+  }
+  if (a.fusion_depth_m) {
+    if (!(*a.fusion_depth_m > 0)) throw InputError("<command line>", "--fusion-depth", "must be positive");
+    o.fusion_depth_m = *a.fusion_depth_m;
+  }
+  o.fusion_per_pixel_depth = !a.constant_depth;
+  o.range.palette = load_palette_argument(a.palette);
+  o.range.style = a.style == "outline" ? QuadStyle::outline : QuadStyle::filled;
+  if (!a.sensor_depth.empty()) {
+    o.range.sensor_min_m = a.sensor_depth[0];
+    o.range.sensor_max_m = a.sensor_depth[1];
+    o.range_window_set = true;
+  }
+  if (!a.viewer_depth.empty()) {
+    o.range.viewer_min_m = a.viewer_depth[0];
+    o.range.viewer_max_m = a.viewer_depth[1];
+  }
+  return o;
+}
+
+int run_render(const RenderArgs& a) {
+  if (a.view.empty() == a.all_dir.empty())
+    throw InputError("<command line>", "--view/--all", "give exactly one of --view NAME (with --out) or --all DIR");
+  if (!a.view.empty() && a.out.empty()) throw InputError("<command line>", "--out", "--view needs --out FILE.png");
+  const ViewOptions options = view_options(a);
+  SceneViews views(load_scene(a.scene_path));
+  HeadlessRenderer renderer(4);
+  if (!a.view.empty()) {
+    const Display d = views.build(a.view, options);
+    const auto [w, h] = output_size(d, options);
+    export_png(renderer, d, w, h, a.out);
+    std::cout << "wrote " << a.out << " (" << a.view << ", " << w << "x" << h << ")\n";
+    return 0;
+  }
+  render_all(views, options, renderer, a.all_dir, std::cout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& modelview) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* c = modelview.add_subcommand("render", "Render ModelView displays of a scene to PNG, headless");
+  c->add_option("scene", a->scene_path, "scene file (YAML, docs/scene-format.md)")->required();
+  std::string names;
+  for (const auto& n : SceneViews::names()) names += (names.empty() ? "" : ", ") + n;
+  c->add_option("--view", a->view, "display to render: " + names);
+  c->add_option("--out", a->out, "PNG file to write (with --view)");
+  c->add_option("--all", a->all_dir, "folder: write every display the scene's data allows, and mosaic.png (Figure 1)");
+  c->add_option("--size", a->size, "output size WxH in pixels for 3-D views (images keep their size)")->capture_default_str();
+  c->add_option("--az", a->az_deg, "orbit camera azimuth, degrees about world +y");
+  c->add_option("--el", a->el_deg, "orbit camera elevation, degrees above the horizon");
+  c->add_option("--dist", a->dist_m, "orbit camera distance from the point of interest, metres");
+  c->add_option("--poi", a->poi, "orbit camera point of interest x,y,z in the world (model) frame, metres")->expected(3)->delimiter(',');
+  c->add_option("--gamma", a->gamma, "HSV fusion weight of the FLIR (eq 20-21), default 0.4");
+  c->add_option("--fusion-depth", a->fusion_depth_m, "constant depth D for the eq 19 mapping, metres (default: the model's)");
+  c->add_flag("--constant-depth", a->constant_depth, "map color to FLIR at the constant depth D even when range data exists");
+  c->add_option("--palette", a->palette, "range palette: gray, pseudo, hot, terrain, or a palette file (docs/palette-format.md)")
+      ->capture_default_str();
+  c->add_option("--style", a->style, "range rectangles: filled or outline")->check(CLI::IsMember({"filled", "outline"}))->capture_default_str();
+  c->add_option("--sensor-depth", a->sensor_depth, "show range pixels with range MIN,MAX metres from the sensor")->expected(2)->delimiter(',');
+  c->add_option("--viewer-depth", a->viewer_depth, "show range pixels MIN,MAX metres from the viewer")->expected(2)->delimiter(',');
+  return {c, [a] { return run_render(*a); }};
+}
+
+}  // namespace mv::app

@@ -1,0 +1,27 @@
+// apps/render_common.h
+// Rendering steps shared by `modelview render` and `modelview demo`.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <utility>
+
+#include "gl/renderer.h"
+#include "view/scene_views.h"
+
+namespace mv::app {
+
+// A built-in palette name or a palette file path.
+Palette load_palette_argument(const std::string& name_or_path);
+
+// Output size for a display: image displays keep their image's size (upscaled so
+// the small LADAR image is visible), 3-D displays use the options' size.
+std::pair<int, int> output_size(const Display& display, const ViewOptions& options);
+
+// Writes every display the scene's data allows into `dir` (created if missing) as
+// <name>.png, plus mosaic.png laid out like the paper's Figure 1; says which displays
+// were skipped and why.
+void render_all(const SceneViews& views, const ViewOptions& options, HeadlessRenderer& renderer, const std::string& dir,
+                std::ostream& log);
+
+}  // namespace mv::app

@@ -1,0 +1,36 @@
+#include "raycast/pinhole_rays.h"
+
+#include <tbb/parallel_for.h>
+
+namespace mv {
+
+PinholeRays::PinholeRays(const Pinhole& k, const Rigid3& sensor_from_world)
+    : k_(k),
+      world_from_sensor_(sensor_from_world.inverse()),
+      world_from_sensor_rotation_(world_from_sensor_.rotation_matrix()),
+      origin_(world_from_sensor_.translation) {
+  validate(k_);
+}
+
+Ray PinholeRays::ray(const Eigen::Vector2d& pixel) const {
+  Ray r;
+  r.origin = origin_;
+  r.direction = world_from_sensor_rotation_ * pixel_to_ray(k_, pixel);
+  return r;
+}
+
+std::vector<Ray> PinholeRays::centre_rays() const {
+  std::vector<Ray> rays(static_cast<std::size_t>(k_.width) * k_.height);
+  tbb::parallel_for(0, k_.height, [&](int v) {
+    for (int u = 0; u < k_.width; ++u) rays[static_cast<std::size_t>(v) * k_.width + u] = ray(u, v);
+  });
+  return rays;
+}
+
+std::vector<std::optional<Hit>> cast_pixel_centres(const RayScene& scene, const Pinhole& k,
+                                                   const Rigid3& sensor_from_world) {
+  const std::vector<Ray> rays = PinholeRays(k, sensor_from_world).centre_rays();
+  return scene.intersect(rays);
+}
+
+}  // namespace mv

@@ -1,0 +1,46 @@
+// raycast/pinhole_rays.h
+// Rays through the pixels of a pinhole sensor (geometry/pinhole.h) placed in the
+// scene by its pose sensor_from_world (x_in_sensor = sensor_from_world * x_in_world):
+//   origin    = the sensor centre in the world = sensor_from_world.inverse().translation
+//   direction = world_from_sensor.rotate(pixel_to_ray(k, pixel))      (unit, world frame)
+// Pixels are (u, v) with centres at integers (sensor frame +Z forward, +X right, +Y down).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "geometry/pinhole.h"
+#include "geometry/rigid3.h"
+#include "raycast/ray_scene.h"
+
+namespace mv {
+
+class PinholeRays {
+ public:
+  // Throws InputError as validate(k).
+  PinholeRays(const Pinhole& k, const Rigid3& sensor_from_world);
+
+  // The ray through a (sub-)pixel position; t along it is metres from the sensor centre.
+  Ray ray(const Eigen::Vector2d& pixel) const;
+  Ray ray(double u, double v) const { return ray(Eigen::Vector2d(u, v)); }
+  // The rays through every pixel centre, row-major (index v * width + u), so that
+  // 16 consecutive rays are 16 neighbouring pixels of a row (coherent packets).
+  std::vector<Ray> centre_rays() const;
+
+  const Pinhole& intrinsics() const { return k_; }
+  const Eigen::Vector3d& origin_in_world() const { return origin_; }
+  const Rigid3& world_from_sensor() const { return world_from_sensor_; }
+
+ private:
+  Pinhole k_;
+  Rigid3 world_from_sensor_;
+  Eigen::Matrix3d world_from_sensor_rotation_;  // the rotation as a matrix: cheaper per ray
+  Eigen::Vector3d origin_;
+};
+
+// The closest hit through every pixel centre, row-major; empty where the ray misses.
+std::vector<std::optional<Hit>> cast_pixel_centres(const RayScene& scene, const Pinhole& k,
+                                                   const Rigid3& sensor_from_world);
+
+}  // namespace mv

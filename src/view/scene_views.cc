@@ -1,0 +1,246 @@
+#include "view/scene_views.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "fusion/pixel_mapping.h"
+#include "geometry/error.h"
+
+namespace mv {
+
+struct SceneViews::Impl {
+  Scene scene;
+  SceneData data;
+  Rig rig;
+  std::optional<std::size_t> color, thermal, range;
+  std::unique_ptr<FeaturePredictor> predictor;
+  Rigid3 world_from_model;
+  PredictedEdges color_edges, thermal_edges;
+  SampledSurface samples;
+  std::vector<int> matched;
+
+  const Model& model() const { return data.models.front(); }
+
+  const cv::Mat* image_of(const std::optional<std::size_t>& sensor) const {
+    if (!sensor) return nullptr;
+    const auto it = data.images.find(rig.sensor(*sensor).name);
+    return it == data.images.end() ? nullptr : &it->second;
+  }
+  const RangeImage* range_data() const {
+    if (!range) return nullptr;
+    const auto it = data.ranges.find(rig.sensor(*range).name);
+    return it == data.ranges.end() ? nullptr : &it->second;
+  }
+
+  void predict() {
+    if (color)
+      color_edges = predictor->predict_edges(rig.sensor(*color).intrinsics, rig.sensor_from_world(*color), world_from_model);
+    if (thermal)
+      thermal_edges =
+          predictor->predict_edges(rig.sensor(*thermal).intrinsics, rig.sensor_from_world(*thermal), world_from_model);
+    if (range)
+      samples = predictor->sample_surface(rig.sensor(*range).intrinsics, rig.sensor_from_world(*range), world_from_model);
+  }
+
+  std::size_t reference_sensor() const { return color ? *color : (thermal ? *thermal : 0); }
+
+  OrbitCamera camera(const ViewOptions& o) const {
+    OrbitCamera cam = orbit_camera_for(model(), world_from_model, rig.sensor_from_world(reference_sensor()));
+    if (o.azimuth) cam.azimuth = *o.azimuth;
+    if (o.elevation) cam.elevation = *o.elevation;
+    if (o.distance) cam.distance = *o.distance;
+    if (o.point_of_interest) cam.point_of_interest = *o.point_of_interest;
+    return cam;
+  }
+
+  double depth_in(std::size_t sensor) const {
+    return (rig.sensor_from_world(sensor) * (world_from_model * (0.5 * (model().bbox_min() + model().bbox_max())))).z();
+  }
+
+  RangeDisplayOptions range_options(const ViewOptions& o) const {
+    RangeDisplayOptions r = o.range;
+    if (!o.range_window_set && range) {
+      const double centre_range =
+          (rig.sensor_from_world(*range) * (world_from_model * (0.5 * (model().bbox_min() + model().bbox_max())))).norm();
+      r.sensor_min_m = std::max(0.0, centre_range - 15.0);
+      r.sensor_max_m = centre_range + 15.0;
+    }
+    r.matched_pixels = matched;
+    return r;
+  }
+};
+
+namespace {
+
+const char* needs(const std::string& name) {
+  if (name == "color" || name == "color-overlay" || name == "color-on-model") return "color";
+  if (name == "flir" || name == "flir-overlay" || name == "flir-on-model") return "thermal";
+  if (name == "range" || name == "range-3d" || name == "range-vs-model") return "range";
+  if (name == "range-color" || name == "range-color-averaged") return "range+color";
+  if (name == "range-flir") return "range+thermal";
+  if (name == "fusion-value" || name == "fusion-saturation") return "color+thermal";
+  return "";
+}
+
+}  // namespace
+
+SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
+  if (scene.models.empty()) throw InputError(scene.path.empty() ? "<scene>" : scene.path, "models", "the scene has no model");
+  impl_->data = load_scene_data(scene);
+  impl_->rig = scene.rig();
+  impl_->world_from_model = scene.models.front().world_from_model;
+  impl_->scene = std::move(scene);
+  impl_->color = impl_->rig.find_kind(SensorKind::color);
+  impl_->thermal = impl_->rig.find_kind(SensorKind::thermal);
+  impl_->range = impl_->rig.find_kind(SensorKind::range);
+  impl_->predictor = std::make_unique<FeaturePredictor>(impl_->data.models.front());
+  impl_->predict();
+}
+
+SceneViews::~SceneViews() = default;
+SceneViews::SceneViews(SceneViews&&) noexcept = default;
+SceneViews& SceneViews::operator=(SceneViews&&) noexcept = default;
+
+const std::vector<std::string>& SceneViews::names() {
+  static const std::vector<std::string> kNames = {
+      "model",          "color",          "flir",         "range",          "color-overlay",
+      "flir-overlay",   "color-on-model", "flir-on-model", "range-3d",      "range-vs-model",
+      "range-color",    "range-color-averaged", "range-flir", "fusion-value", "fusion-saturation"};
+  return kNames;
+}
+
+std::string SceneViews::unavailable_reason(const std::string& name) const {
+  const auto& n = names();
+  if (std::find(n.begin(), n.end(), name) == n.end()) return "unknown display";
+  const std::string need = needs(name);
+  const Impl& m = *impl_;
+  auto missing = [&](const char* kind) -> std::string {
+    const std::string k = kind;
+    if (k == "color" && !m.image_of(m.color)) return "needs the color sensor's data";
+    if (k == "thermal" && !m.image_of(m.thermal)) return "needs the thermal sensor's data";
+    if (k == "range" && !m.range_data()) return "needs the range sensor's data";
+    return "";
+  };
+  for (const char* k : {"color", "thermal", "range"})
+    if (need.find(k) != std::string::npos)
+      if (auto why = missing(k); !why.empty()) return why;
+  return "";
+}
+
+Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
+  if (const std::string why = unavailable_reason(name); !why.empty()) {
+    std::string known;
+    for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("<view>", name, why == "unknown display" ? why + "; known: " + known : why);
+  }
+  const Impl& m = *impl_;
+  const OrbitCamera cam = m.camera(o);
+  const Model& model = m.model();
+  if (name == "model") return model_alone("model", model, m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
+  if (name == "color") return image_display("color", *m.image_of(m.color));
+  if (name == "flir") return image_display("flir", *m.image_of(m.thermal));
+  if (name == "range") {
+    const RangeDisplayOptions r = m.range_options(o);
+    return image_display("range", range_picture(*m.range_data(), r.palette, r.sensor_min_m, r.sensor_max_m));
+  }
+  if (name == "color-overlay") return model_over_image("model over color", *m.image_of(m.color), m.color_edges, SensorKind::color);
+  if (name == "flir-overlay") return model_over_image("model over flir", *m.image_of(m.thermal), m.thermal_edges, SensorKind::thermal);
+  if (name == "color-on-model" || name == "flir-on-model") {
+    const std::size_t s = name == "color-on-model" ? *m.color : *m.thermal;
+    return image_over_model(name, model, m.world_from_model, m.rig.sensor(s).intrinsics, m.rig.sensor_from_world(s),
+                            *m.image_of(std::optional<std::size_t>(s)), cam, o.width, o.height);
+  }
+  const std::size_t l = m.range.value_or(0);
+  if (name == "range-3d" || name == "range-vs-model") {
+    RangeDisplayOptions r = m.range_options(o);
+    if (name == "range-vs-model") {
+      r.color_data_by_depth = false;
+      r.style = QuadStyle::outline;
+      r.show_model = false;
+    } else {
+      r.show_samples = false;
+    }
+    return model_and_range(name, *m.range_data(), m.rig.sensor(l).intrinsics, m.rig.sensor_from_world(l), &model,
+                           m.world_from_model, &m.samples, r, cam, o.width, o.height);
+  }
+  if (name == "range-color" || name == "range-color-averaged" || name == "range-flir") {
+    const std::size_t s = name == "range-flir" ? *m.thermal : *m.color;
+    const Rigid3 optical_from_range = m.rig.sensor_from_sensor(s, l);
+    const Pinhole& lk = m.rig.sensor(l).intrinsics;
+    const cv::Mat& img = *m.image_of(std::optional<std::size_t>(s));
+    const RangeColors colors =
+        name == "range-color-averaged"
+            ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img,
+                                             o.fusion_depth_m.value_or(m.depth_in(s)))
+            : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img);
+    return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, cam, o.width, o.height);
+  }
+  // fusion-value / fusion-saturation (eq 19-21).
+  const std::size_t c = *m.color, f = *m.thermal;
+  const Pinhole& ck = m.rig.sensor(c).intrinsics;
+  const Pinhole& fk = m.rig.sensor(f).intrinsics;
+  const Rigid3 flir_from_color = m.rig.sensor_from_sensor(f, c);
+  const double depth = o.fusion_depth_m.value_or(m.depth_in(c));
+  PixelMap map;
+  if (o.fusion_per_pixel_depth && m.range_data())
+    map = per_pixel_depth_map(ck, fk, flir_from_color,
+                              optical_depth_from_range(*m.range_data(), m.rig.sensor(l).intrinsics, m.rig.sensor_from_sensor(c, l), ck),
+                              depth);
+  else
+    map = constant_depth_map(ck, fk, flir_from_color, depth);
+  const HsvMode mode = name == "fusion-value" ? HsvMode::value : HsvMode::saturation;
+  return image_display(name, fuse_hsv(*m.image_of(m.color), *m.image_of(m.thermal), map, mode, o.gamma));
+}
+
+void SceneViews::set_rig(const Rig& rig) {
+  impl_->rig = rig;
+  impl_->predict();
+}
+const Rig& SceneViews::rig() const { return impl_->rig; }
+const Scene& SceneViews::scene() const { return impl_->scene; }
+const SceneData& SceneViews::data() const { return impl_->data; }
+void SceneViews::set_matched_pixels(std::vector<int> pixels) { impl_->matched = std::move(pixels); }
+const PredictedEdges* SceneViews::edges(SensorKind kind) const {
+  if (kind == SensorKind::color) return impl_->color ? &impl_->color_edges : nullptr;
+  if (kind == SensorKind::thermal) return impl_->thermal ? &impl_->thermal_edges : nullptr;
+  return nullptr;
+}
+const SampledSurface* SceneViews::samples() const { return impl_->range ? &impl_->samples : nullptr; }
+double SceneViews::model_depth() const { return impl_->depth_in(impl_->reference_sensor()); }
+
+cv::Mat compose_figure1_mosaic(const std::vector<std::pair<std::string, cv::Mat>>& tiles, int tile_width) {
+  const int w = tile_width, h = tile_width * 9 / 16;  // centre-column slot; side slots are 2h tall
+  cv::Mat out(4 * h, 3 * w, CV_8UC3, cv::Scalar(20, 22, 28));
+  auto find = [&](const std::string& name) -> const cv::Mat* {
+    for (const auto& [n, img] : tiles)
+      if (n == name && !img.empty()) return &img;
+    return nullptr;
+  };
+  auto place = [&](const std::string& name, const std::string& title, cv::Rect slot) {
+    if (const cv::Mat* img = find(name)) {
+      cv::Mat rgb = *img;
+      if (rgb.channels() == 1) cv::cvtColor(rgb, rgb, cv::COLOR_GRAY2RGB);
+      const double s = std::min(double(slot.width - 4) / rgb.cols, double(slot.height - 4) / rgb.rows);
+      cv::Mat scaled;
+      cv::resize(rgb, scaled, cv::Size(std::max(1, int(rgb.cols * s)), std::max(1, int(rgb.rows * s))), 0, 0,
+                 s > 2 ? cv::INTER_NEAREST : cv::INTER_AREA);
+      const cv::Rect dst(slot.x + (slot.width - scaled.cols) / 2, slot.y + (slot.height - scaled.rows) / 2, scaled.cols, scaled.rows);
+      scaled.copyTo(out(dst));
+    }
+    cv::rectangle(out, slot, cv::Scalar(60, 64, 72), 1);
+    cv::putText(out, title, {slot.x + 8, slot.y + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::putText(out, title, {slot.x + 8, slot.y + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
+  };
+  place("color", "color", {0, 0, w, 2 * h});
+  place("color-overlay", "model over color", {0, 2 * h, w, 2 * h});
+  place("range", "LADAR range image", {w, 0, w, h});
+  place("range-3d", "model and LADAR in 3-D", {w, h, w, h});
+  place("range-color", "LADAR textured with color", {w, 2 * h, w, h});
+  place("range-color-2", "LADAR textured with color (other view)", {w, 3 * h, w, h});
+  place("flir", "FLIR", {2 * w, 0, w, 2 * h});
+  place("flir-overlay", "model over FLIR", {2 * w, 2 * h, w, 2 * h});
+  return out;
+}
+
+}  // namespace mv

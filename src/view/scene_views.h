@@ -1,0 +1,83 @@
+// view/scene_views.h
+// Every ModelView display of one scene, by name, for `modelview render`, the viewer
+// and tests. It loads the scene's data once, predicts the model features for the
+// current rig (paper §3.3: edges for each optical sensor, surface samples for the
+// range sensor) and builds each display (view/displays.h) on demand.
+//
+// The primary model is the scene's first model (the paper's world frame W is its
+// model frame); its features drive the overlays and the range samples.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fusion/hsv_fusion.h"
+#include "predict/features.h"
+#include "scene/scene.h"
+#include "view/displays.h"
+
+namespace mv {
+
+struct ViewOptions {
+  int width = 1280, height = 720;  // output size, pixels (3-D views)
+  // Orbit camera overrides (radians, metres, world frame); unset = framed on the model
+  // from the color sensor's side (orbit_camera_for).
+  std::optional<double> azimuth, elevation, distance;
+  std::optional<Eigen::Vector3d> point_of_interest;
+  // HSV fusion (eq 19-21).
+  double gamma = 0.4;
+  // Depth for the eq 19 mapping: per-pixel from the range data when available
+  // (falling back to `fusion_depth_m`), or the constant fusion_depth_m throughout.
+  bool fusion_per_pixel_depth = true;
+  std::optional<double> fusion_depth_m;  // default: the model's depth in the color frame
+  RangeDisplayOptions range;             // 3-D range display; its depth window defaults
+  bool range_window_set = false;         // to the model's range +- 15 m unless this is set
+};
+
+class SceneViews {
+ public:
+  // Loads the scene's models and data (InputError from scene/ for bad files). Throws
+  // InputError(scene.path, "models", "the scene has no model") when there is none.
+  explicit SceneViews(Scene scene);
+  ~SceneViews();
+  SceneViews(SceneViews&&) noexcept;
+  SceneViews& operator=(SceneViews&&) noexcept;
+
+  // Every display name: model, color, flir, range, color-overlay, flir-overlay,
+  // color-on-model, flir-on-model, range-3d, range-vs-model, range-color,
+  // range-color-averaged, range-flir, fusion-value, fusion-saturation.
+  static const std::vector<std::string>& names();
+  // Why a display cannot be built from this scene ("needs the color sensor's data"),
+  // or empty when it can.
+  std::string unavailable_reason(const std::string& name) const;
+  // Throws InputError("<view>", name, ...) for an unknown or unavailable display.
+  Display build(const std::string& name, const ViewOptions& options = {}) const;
+
+  // Moves the rig (pose and sensor offsets) and re-predicts the features.
+  void set_rig(const Rig& rig);
+  const Rig& rig() const;
+  const Scene& scene() const;
+  const SceneData& data() const;
+  // Range pixels (row-major) the matcher used, drawn yellow/cyan (§6.2).
+  void set_matched_pixels(std::vector<int> pixels);
+
+  const PredictedEdges* edges(SensorKind kind) const;  // null without such a sensor
+  const SampledSurface* samples() const;               // null without a range sensor
+  // Depth of the primary model's centre in the color sensor's frame (metres).
+  double model_depth() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Figure 1's layout: left column color and color with the model overlaid, centre
+// column the range image, the model in 3-D, and range textured with optical imagery
+// (two views), right column FLIR and FLIR with the model. `tiles` maps names as in
+// SceneViews::names() to rendered RGB8 images; missing tiles are left dark. Each tile
+// gets its title. Returns an RGB8 image about tile_width x 3 wide.
+cv::Mat compose_figure1_mosaic(const std::vector<std::pair<std::string, cv::Mat>>& tiles, int tile_width = 480);
+
+}  // namespace mv
