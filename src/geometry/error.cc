@@ -3,9 +3,15 @@
 namespace mv {
 namespace {
 std::string compose(const std::string& file, const std::string& key, const std::string& what) {
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on a chain of + here.
   std::string s = file.empty() ? std::string("<input>") : file;
-  if (!key.empty()) s += ": " + key;
-  return s + ": " + what;
+  if (!key.empty()) {
+    s += ": ";
+    s += key;
+  }
+  s += ": ";
+  s += what;
+  return s;
 }
 }  // namespace
 

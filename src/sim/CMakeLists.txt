@@ -1,1 +1,15 @@
-# layer sim: not built yet
+# sim/: sensor simulation — terrain, clutter, sky, sun; colour, thermal and range
+# synthesis with noise; frame directories with ground truth (paper abstract, §3.1-3.2).
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(mv_sim STATIC sun.cc terrain.cc clutter.cc options.cc world.cc render.cc simulate.cc frame_directory.cc)
+target_include_directories(mv_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mv_sim PUBLIC mv_scene mv_raycast mv_sensor mv_model mv_geometry mv_opencv TBB::tbb
+                      PRIVATE nlohmann_json::nlohmann_json)
+
+modelview_test(sim_test sim_test.cc frame_directory_test.cc LIBS mv_sim)
+
+# A developer tool: renders one frame per built-in vehicle as viewable PNGs.
+add_executable(sim_preview sim_preview.cc)
+target_link_libraries(sim_preview PRIVATE mv_sim)

@@ -1,0 +1,433 @@
+#include "sim/render.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "geometry/fort_carson.h"
+#include "raycast/pinhole_rays.h"
+#include "sim/clutter.h"
+#include "sim/random.h"
+
+namespace mv {
+
+RangeUnits ladar_units() { return RangeUnits{}; }  // raw_counts, 1074 ft, 4095 (Fort Carson)
+
+RangeUnits truth_range_units() {
+  RangeUnits u;
+  u.max_raw = 65535;
+  return u;
+}
+
+namespace {
+
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
+// A running vehicle's hull sits above the air temperature from engine heat conducted
+// through it: this is what makes operating vehicles stand out in real FLIR even on
+// their shaded sides.
+constexpr double kOperatingHullWarmthK = 4.0;
+// Temperature rise of a surface facing the full sun, per unit solar absorptivity.
+constexpr double kVehicleSolarGainK = 20.0;
+// Offset of shadow-ray origins along the surface normal: well above float rounding
+// at a few hundred metres (~3e-5 m) and well below any feature size.
+constexpr double kShadowOffsetM = 0.02;
+
+// Light at the frame's time of day, shared by both optical simulators.
+struct Lighting {
+  double sin_elevation = 0;
+  double sun = 0;       // direct irradiance on a surface facing the sun (0 at night); thermal load is sun / kSunNoon
+  double daylight = 0;  // 0 night .. 1 day
+  Eigen::Vector3d sun_colour = Eigen::Vector3d::Ones();
+  double ambient = 0;
+  double exposure = 1;
+};
+constexpr double kSunFull = 2.2;
+
+Lighting lighting(const SimWorld& w) {
+  Lighting l;
+  l.sin_elevation = w.sun.direction_in_site.y();
+  l.daylight = smoothstep(-0.10, 0.10, l.sin_elevation);
+  l.sun = w.sun.is_up() ? kSunFull * smoothstep(0.0, 0.12, l.sin_elevation) : 0.0;
+  const double warm = smoothstep(0.05, 0.4, l.sin_elevation);
+  l.sun_colour = (1 - warm) * Eigen::Vector3d(1.0, 0.72, 0.48) + warm * Eigen::Vector3d(1.0, 0.96, 0.90);
+  l.ambient = 0.02 + 0.45 * l.daylight;
+  // Automatic exposure: level ground of albedo 0.2 at 0.11 linear (about 94 in sRGB).
+  l.exposure = 0.55 / (l.sun * std::max(l.sin_elevation, 0.0) + l.ambient);
+  return l;
+}
+
+// One traced sample: the closest hit, a shading normal facing the viewer, whether the
+// sun reaches it.
+struct Sample {
+  std::optional<Hit> hit;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // world frame
+  bool lit = false;
+};
+
+// Traces up to 16 rays as one packet in the calling thread: closest hits, shading
+// normals (terrain: the smooth field normal; everything else: the faceted geometric
+// normal), then one shadow packet toward the sun for the samples facing it. Adds the
+// rays cast to `count`. Working a packet at a time keeps every intermediate in cache.
+void trace_packet(const SimWorld& w, const Rigid3& world_from_site, const Ray* rays, std::size_t n, Sample* out,
+                  std::size_t& count) {
+  std::array<std::optional<Hit>, 16> hits;
+  w.scene->intersect_packet({rays, n}, {hits.data(), n});
+  count += n;
+  std::array<Ray, 16> shadow;
+  std::array<std::size_t, 16> which;
+  std::size_t m = 0;
+  const bool sun_up = w.sun.is_up();
+  for (std::size_t i = 0; i < n; ++i) {
+    Sample& s = out[i];
+    s.hit = hits[i];
+    s.lit = false;
+    if (!s.hit) continue;
+    const Eigen::Vector3d& d = rays[i].direction;
+    Eigen::Vector3d geometric = s.hit->normal;
+    if (geometric.dot(d) > 0) geometric = -geometric;
+    s.normal = geometric;
+    if (s.hit->mesh == kTerrainMesh) {
+      const Eigen::Vector3d p = w.site_from_world * s.hit->point;
+      const Eigen::Vector3d smooth = world_from_site.rotate(w.terrain->normal(p.x(), p.z()));
+      if (smooth.dot(d) < 0) s.normal = smooth;
+    }
+    if (!sun_up || s.normal.dot(w.sun_in_world) <= 0) continue;
+    Ray& r = shadow[m];
+    r.origin = s.hit->point + kShadowOffsetM * geometric;
+    r.direction = w.sun_in_world;
+    which[m++] = i;
+  }
+  if (m == 0) return;
+  std::array<std::uint8_t, 16> blocked;
+  w.scene->occluded_packet({shadow.data(), m}, {blocked.data(), m});
+  count += m;
+  for (std::size_t k = 0; k < m; ++k) out[which[k]].lit = blocked[k] == 0;
+}
+
+// Renders a pinhole sensor with adaptive antialiasing: every pixel centre first (in
+// 8 x 8 tiles, each 4 packets of 2 rows x 8 columns), then `extra` jittered samples in
+// each pixel whose centre sees another object (or sky vs not-sky) than one of its
+// 4-neighbours; a pixel's value is the mean of its samples.
+template <class V, class Shade>
+std::vector<V> render_pinhole(const SimWorld& w, std::size_t sensor, int extra, std::uint64_t seed, sim::Stream jitter,
+                              const Shade& shade, cv::Mat& mask, std::size_t& count) {
+  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const PinholeRays bundle(k, w.rig.sensor_from_world(sensor));
+  const Rigid3 world_from_site = w.site_from_world.inverse();
+  const std::size_t n = static_cast<std::size_t>(k.width) * k.height;
+  std::vector<V> value(n);
+  std::vector<int> key(n);
+  mask = cv::Mat(k.height, k.width, CV_8UC1);
+  constexpr int kTile = 8;
+  const int tiles_x = (k.width + kTile - 1) / kTile, tiles_y = (k.height + kTile - 1) / kTile;
+  std::atomic<std::size_t> total{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
+    std::size_t local = 0;
+    std::array<Ray, 16> rays;
+    std::array<std::size_t, 16> index;
+    std::array<Sample, 16> samples;
+    for (int t = range.begin(); t < range.end(); ++t) {
+      const int u0 = (t % tiles_x) * kTile, v0 = (t / tiles_x) * kTile;
+      for (int pv = 0; pv < kTile; pv += 2) {
+        std::size_t m = 0;
+        for (int dv = 0; dv < 2; ++dv)
+          for (int du = 0; du < kTile; ++du) {
+            const int u = u0 + du, v = v0 + pv + dv;
+            if (u >= k.width || v >= k.height) continue;
+            rays[m] = bundle.ray(u, v);
+            index[m++] = static_cast<std::size_t>(v) * k.width + u;
+          }
+        if (m == 0) continue;
+        trace_packet(w, world_from_site, rays.data(), m, samples.data(), local);
+        for (std::size_t j = 0; j < m; ++j) {
+          const std::size_t i = index[j];
+          value[i] = shade(samples[j], rays[j]);
+          const int id = samples[j].hit ? samples[j].hit->object_id : -1;
+          key[i] = id;
+          mask.data[i] = static_cast<std::uint8_t>(std::clamp(id, 0, 255));
+        }
+      }
+    }
+    total += local;
+  });
+  if (extra > 0) {
+    std::vector<std::size_t> edges;
+    for (int v = 0; v < k.height; ++v)
+      for (int u = 0; u < k.width; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * k.width + u;
+        if ((u > 0 && key[i - 1] != key[i]) || (u + 1 < k.width && key[i + 1] != key[i]) ||
+            (v > 0 && key[i - k.width] != key[i]) || (v + 1 < k.height && key[i + k.width] != key[i]))
+          edges.push_back(i);
+      }
+    // Sub-sample j belongs to edge pixel j / extra; consecutive sub-samples (the same
+    // or neighbouring pixels) share a packet.
+    const std::size_t subs = edges.size() * static_cast<std::size_t>(extra);
+    std::vector<V> sub_value(subs);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, (subs + 15) / 16, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::size_t local = 0;
+      std::array<Ray, 16> rays;
+      std::array<Sample, 16> samples;
+      for (std::size_t p = r.begin(); p < r.end(); ++p) {
+        const std::size_t first = 16 * p, m = std::min<std::size_t>(16, subs - first);
+        for (std::size_t j = 0; j < m; ++j) {
+          const std::size_t sub = first + j, i = edges[sub / extra];
+          const std::uint64_t h = sim::hash_key(seed, jitter, i, sub % extra);
+          const double du = sim::uniform01(h) - 0.5, dv = sim::uniform01(sim::mix64(h)) - 0.5;
+          rays[j] = bundle.ray(static_cast<double>(i % k.width) + du, static_cast<double>(i / k.width) + dv);
+        }
+        trace_packet(w, world_from_site, rays.data(), m, samples.data(), local);
+        for (std::size_t j = 0; j < m; ++j) sub_value[first + j] = shade(samples[j], rays[j]);
+      }
+      total += local;
+    });
+    tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t e) {
+      V sum = value[edges[e]];
+      for (int s = 0; s < extra; ++s) sum += sub_value[e * extra + s];
+      value[edges[e]] = sum / static_cast<float>(extra + 1);
+    });
+  }
+  count += total;
+  return value;
+}
+
+Eigen::Vector3d clutter_albedo(int surface, int triangle) {
+  // Per-facet variation so foliage and rocks are not flat blobs.
+  const double jitter = 0.85 + 0.3 * sim::uniform01(sim::mix64(static_cast<std::uint64_t>(triangle) * 7 + 1));
+  switch (static_cast<ClutterSurface>(surface)) {
+    case ClutterSurface::foliage: return jitter * Eigen::Vector3d(0.045, 0.075, 0.035);
+    case ClutterSurface::bark: return jitter * Eigen::Vector3d(0.11, 0.08, 0.055);
+    case ClutterSurface::rock: return jitter * Eigen::Vector3d(0.30, 0.29, 0.27);
+    case ClutterSurface::bush: return jitter * Eigen::Vector3d(0.09, 0.10, 0.05);
+  }
+  return {0.2, 0.2, 0.2};
+}
+
+Eigen::Vector3d terrain_albedo(TerrainType t) {
+  switch (t) {
+    case TerrainType::grass: return {0.20, 0.18, 0.095};  // dry November grass
+    case TerrainType::dirt: return {0.27, 0.20, 0.14};
+    case TerrainType::gravel: return {0.33, 0.32, 0.30};
+  }
+  return {0.2, 0.2, 0.2};
+}
+
+// sRGB transfer curve, tabulated: pow() per channel per pixel would cost more than
+// all the ray casting of a frame.
+class SrgbTable {
+ public:
+  SrgbTable() {
+    for (int i = 0; i < kN; ++i) {
+      const double c = static_cast<double>(i) / (kN - 1);
+      table_[i] = static_cast<float>(255.0 * (c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055));
+    }
+  }
+  float operator()(double linear) const {
+    const double x = std::clamp(linear, 0.0, 1.0) * (kN - 1);
+    const int i = std::min(static_cast<int>(x), kN - 2);
+    const double f = x - i;
+    return static_cast<float>((1 - f) * table_[i] + f * table_[i + 1]);
+  }
+
+ private:
+  static constexpr int kN = 4096;
+  std::array<float, kN> table_;
+};
+
+}  // namespace
+
+ColorRender render_color(const SimWorld& w, std::size_t sensor, const SimOptions& o) {
+  const Lighting l = lighting(w);
+  const Eigen::Vector3d zenith = Eigen::Vector3d(0.16, 0.30, 0.64), horizon = Eigen::Vector3d(0.62, 0.70, 0.80);
+  const Eigen::Vector3d ambient_colour(0.78, 0.86, 1.0);
+  auto shade = [&](const Sample& s, const Ray& r) -> Eigen::Vector3f {
+    if (!s.hit) {
+      // Sky: brighter toward the horizon and around the sun; exposure-independent
+      // because the camera exposes for the ground.
+      const Eigen::Vector3d d = w.site_from_world.rotate(r.direction);
+      const double up = std::max(d.y(), 0.0);
+      Eigen::Vector3d c = horizon + (zenith - horizon) * std::sqrt(up);
+      double glow = std::max(0.0, d.dot(w.sun.direction_in_site));  // ^16 by squaring: pow() is slow here
+      glow *= glow, glow *= glow, glow *= glow, glow *= glow;
+      c += 0.25 * glow * Eigen::Vector3d::Ones();
+      return (c * (0.01 + 0.99 * l.daylight)).cast<float>();
+    }
+    const Hit& h = *s.hit;
+    Eigen::Vector3d albedo;
+    if (h.mesh == kTerrainMesh) {
+      const Eigen::Vector3d p = w.site_from_world * h.point;
+      const Terrain::Point tp = w.terrain->at(p.x(), p.z());
+      albedo = terrain_albedo(tp.type) * tp.texture;
+    } else if (h.mesh == kClutterMesh) {
+      albedo = clutter_albedo(h.surface_id, h.triangle);
+    } else {
+      const auto& surfaces = w.vehicle_surfaces[static_cast<std::size_t>(h.mesh - kFirstVehicleMesh)];
+      albedo = h.surface_id >= 0 && h.surface_id < static_cast<int>(surfaces.size())
+                   ? surfaces[static_cast<std::size_t>(h.surface_id)].material.albedo
+                   : Eigen::Vector3d(0.2, 0.2, 0.2);
+    }
+    const double cos_sun = s.lit ? std::max(0.0, s.normal.dot(w.sun_in_world)) : 0.0;
+    const double sky_view = 0.6 + 0.4 * s.normal.y();  // hemispherical ambient: up-facing sees more sky
+    const Eigen::Vector3d light = l.sun * cos_sun * l.sun_colour + l.ambient * sky_view * ambient_colour;
+    return (l.exposure * albedo.cwiseProduct(light)).cast<float>();
+  };
+  ColorRender out;
+  const auto linear = render_pinhole<Eigen::Vector3f>(w, sensor, o.color_edge_samples, o.seed, sim::Stream::color_jitter,
+                                                      shade, out.mask, out.rays);
+  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  out.rgb = cv::Mat(k.height, k.width, CV_8UC3);
+  static const SrgbTable srgb;
+  const std::uint64_t noise_base = sim::hash_key(o.seed, sim::Stream::color_noise, 0);
+  tbb::parallel_for(0, k.height, [&](int v) {
+    auto* row = out.rgb.ptr<std::uint8_t>(v);
+    for (int u = 0; u < k.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * k.width + u;
+      for (int c = 0; c < 3; ++c) {
+        const double noise = o.color_noise_dn * sim::fast_normal(noise_base ^ (3 * i + c) * 0x9E3779B97F4A7C15ULL);
+        row[3 * u + c] = static_cast<std::uint8_t>(std::clamp(srgb(linear[i][c]) + noise + 0.5, 0.0, 255.0));
+      }
+    }
+  });
+  return out;
+}
+
+ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOptions& o) {
+  const Lighting l = lighting(w);
+  const double t_air = w.air_temperature_k;
+  const double night_cooling = w.sun.is_up() ? 0.0 : 2.5;  // clear-sky radiative cooling of the ground
+  const double t_reflected = t_air - 25;  // the cold sky that low-emissivity surfaces reflect
+  auto shade = [&](const Sample& s, const Ray& r) -> float {
+    if (!s.hit) {
+      const Eigen::Vector3d d = w.site_from_world.rotate(r.direction);
+      return static_cast<float>(t_air - 12 - 35 * std::pow(std::max(d.y(), 0.0), 0.4));
+    }
+    const Hit& h = *s.hit;
+    const double q = (s.lit ? std::max(0.0, s.normal.dot(w.sun_in_world)) : 0.0) * l.sun / kSunFull;
+    double t = t_air, emissivity = 0.95;
+    if (h.mesh == kTerrainMesh) {
+      const Eigen::Vector3d p = w.site_from_world * h.point;
+      const Terrain::Point tp = w.terrain->at(p.x(), p.z());
+      switch (tp.type) {
+        case TerrainType::grass: t = t_air - 1.0 + 9 * q - night_cooling, emissivity = 0.97; break;
+        case TerrainType::dirt: t = t_air + 15 * q - night_cooling, emissivity = 0.94; break;
+        case TerrainType::gravel: t = t_air + 12 * q - night_cooling, emissivity = 0.92; break;
+      }
+      // Moisture and cover vary on the metre scale: about +-1.5 K of mottling.
+      t += 6.0 * (tp.texture - 1.0);
+    } else if (h.mesh == kClutterMesh) {
+      switch (static_cast<ClutterSurface>(h.surface_id)) {
+        case ClutterSurface::foliage: t = t_air - 0.5 + 2 * q, emissivity = 0.98; break;  // transpiration keeps leaves cool
+        case ClutterSurface::bush: t = t_air + 3 * q, emissivity = 0.97; break;
+        case ClutterSurface::bark: t = t_air + 6 * q, emissivity = 0.95; break;
+        case ClutterSurface::rock: t = t_air + 12 * q - night_cooling, emissivity = 0.92; break;
+      }
+    } else {
+      const auto& surfaces = w.vehicle_surfaces[static_cast<std::size_t>(h.mesh - kFirstVehicleMesh)];
+      Material m;
+      if (h.surface_id >= 0 && h.surface_id < static_cast<int>(surfaces.size()))
+        m = surfaces[static_cast<std::size_t>(h.surface_id)].material;
+      t = t_air + kOperatingHullWarmthK + kVehicleSolarGainK * m.solar_absorptivity * q + m.internal_heat_k;
+      emissivity = m.emissivity;
+    }
+    // Apparent (radiometric) temperature: emitted plus reflected sky, T^4 law.
+    const double t2 = t * t, r2 = t_reflected * t_reflected;
+    const double radiance = emissivity * t2 * t2 + (1 - emissivity) * r2 * r2;
+    return static_cast<float>(std::sqrt(std::sqrt(radiance)));
+  };
+  ThermalRender out;
+  const auto kelvin = render_pinhole<float>(w, sensor, o.color_edge_samples, o.seed, sim::Stream::thermal_jitter, shade,
+                                            out.mask, out.rays);
+  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  out.kelvin = cv::Mat(k.height, k.width, CV_32FC1);
+  std::copy(kelvin.begin(), kelvin.end(), out.kelvin.ptr<float>());
+  cv::Mat seen;
+  if (o.thermal_blur_px > 0)
+    cv::GaussianBlur(out.kelvin, seen, cv::Size(0, 0), o.thermal_blur_px, o.thermal_blur_px, cv::BORDER_REPLICATE);
+  else
+    seen = out.kelvin.clone();
+  auto* px = seen.ptr<float>();
+  const std::size_t n = kelvin.size();
+  const std::uint64_t noise_base = sim::hash_key(o.seed, sim::Stream::thermal_noise, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    px[i] += static_cast<float>(o.thermal_netd_k * sim::fast_normal(noise_base ^ i * 0x9E3779B97F4A7C15ULL));
+  // Automatic gain: stretch the 1st..99.5th percentile over the full scale, so the
+  // hottest parts (a few hundred pixels of engine and exhaust) saturate as in a real
+  // FLIR's auto gain and the rest of the scene keeps its contrast.
+  std::vector<float> sorted(px, px + n);
+  const auto lo_it = sorted.begin() + static_cast<std::ptrdiff_t>(0.01 * (n - 1));
+  std::nth_element(sorted.begin(), lo_it, sorted.end());
+  const double lo = *lo_it;
+  const auto hi_it = sorted.begin() + static_cast<std::ptrdiff_t>(0.995 * (n - 1));
+  std::nth_element(sorted.begin(), hi_it, sorted.end());
+  const double hi = std::max(static_cast<double>(*hi_it), lo + 1e-3);
+  out.gain_low_k = lo;
+  out.gain_high_k = hi;
+  const double full = o.thermal_bits == 16 ? 65535.0 : 255.0;
+  out.image = cv::Mat(k.height, k.width, o.thermal_bits == 16 ? CV_16UC1 : CV_8UC1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double g = std::clamp((px[i] - lo) / (hi - lo), 0.0, 1.0) * full;
+    if (o.thermal_bits == 16)
+      out.image.ptr<std::uint16_t>()[i] = static_cast<std::uint16_t>(std::lround(g));
+    else
+      out.image.data[i] = static_cast<std::uint8_t>(std::lround(g));
+  }
+  return out;
+}
+
+RangeRender render_range(const SimWorld& w, std::size_t sensor, const SimOptions& o) {
+  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const PinholeRays bundle(k, w.rig.sensor_from_world(sensor));
+  const int g = o.ladar_samples_per_axis, per_pixel = g * g;
+  const std::size_t n = static_cast<std::size_t>(k.width) * k.height;
+  const RangeUnits units = ladar_units();
+  const double max_range = units.max_range_m;
+  // A pixel's samples are consecutive, so a 16-ray packet covers neighbouring footprints.
+  std::vector<Ray> rays(n * per_pixel);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    const double u = static_cast<double>(i % k.width), v = static_cast<double>(i / k.width);
+    for (int a = 0; a < g; ++a)
+      for (int b = 0; b < g; ++b) {
+        Ray r = bundle.ray(u + (b + 0.5) / g - 0.5, v + (a + 0.5) / g - 0.5);
+        r.t_far = max_range;
+        rays[i * per_pixel + a * g + b] = r;
+      }
+  });
+  const auto hits = w.scene->intersect(rays);
+  RangeRender out;
+  out.rays = rays.size();
+  out.raw = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(0));
+  out.mask = cv::Mat(k.height, k.width, CV_8UC1, cv::Scalar(0));
+  out.truth = RangeImage::no_returns(k.width, k.height);
+  out.measured = RangeImage::no_returns(k.width, k.height);
+  for (std::size_t i = 0; i < n; ++i) {
+    // The first return: the nearest sample of the footprint that hit anything.
+    const Hit* first = nullptr;
+    for (int j = 0; j < per_pixel; ++j) {
+      const auto& h = hits[i * per_pixel + j];
+      if (h && (!first || h->t < first->t)) first = &*h;
+    }
+    if (!first || first->t > max_range) continue;
+    const Hit& h = *first;
+    out.truth.range_m[i] = static_cast<float>(h.t);
+    out.mask.data[i] = static_cast<std::uint8_t>(std::clamp(h.object_id, 0, 255));
+    if (sim::uniform01(sim::hash_key(o.seed, sim::Stream::range_dropout, i)) < o.ladar_dropout) continue;
+    const double noisy = h.t + o.ladar_sigma_m * sim::standard_normal(sim::hash_key(o.seed, sim::Stream::range_noise, i));
+    const std::uint16_t raw = range_to_raw(std::max(noisy, 0.0), units);
+    if (raw == 0) continue;  // noise pushed it past the maximum range
+    out.raw.ptr<std::uint16_t>()[i] = raw;
+    out.measured.range_m[i] = static_cast<float>(raw_to_range(raw, units));
+  }
+  return out;
+}
+
+}  // namespace mv
