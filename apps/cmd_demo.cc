@@ -6,7 +6,12 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/render_common.h"
 #include "geometry/error.h"
+#include "gl/renderer.h"
+#include "sim/frame_directory.h"
+#include "sim/simulate.h"
+#include "view/scene_views.h"
 
 namespace mv::app {
 namespace {
@@ -16,6 +21,7 @@ struct DemoRun {
   fs::path out_dir;
   Scene scene;
   SceneData data;
+  std::string frame_scene;  // the simulated frame's scene file
 };
 
 struct DemoStep {
@@ -31,9 +37,23 @@ std::vector<DemoStep> demo_steps() {
        [](DemoRun& r) {
          const std::string path = (r.out_dir / "scene.yaml").string();
          save_scene(r.scene, path);
-         // Later steps write data files beside it, named relative to this path.
          r.scene.path = path;
          std::cout << "wrote " << path << "\n";
+       }},
+      {"simulate the sensors (color, FLIR, LADAR) for the default scene",
+       [](DemoRun& r) {
+         // The simulator's defaults are the default scene's: the apc at 100 m, heading 30 degrees.
+         const SimFrame frame = simulate_frame(SimOptions{}, "<demo>");
+         const std::string dir = (r.out_dir / "frame").string();
+         write_frame_directory(frame, dir);
+         r.frame_scene = (fs::path(dir) / "scene.yaml").string();
+         std::cout << "wrote " << r.frame_scene << " and its color, FLIR, LADAR and truth files\n";
+       }},
+      {"render every display and the Figure 1 mosaic",
+       [](DemoRun& r) {
+         const SceneViews views(load_scene(r.frame_scene));
+         HeadlessRenderer renderer(4);
+         render_all(views, ViewOptions{}, renderer, (r.out_dir / "views").string(), std::cout);
        }},
   };
 }

@@ -41,10 +41,22 @@ void render_all(const SceneViews& views, const ViewOptions& options, HeadlessRen
     tiles.emplace_back(name, export_png(renderer, d, w, h, path));
     log << "wrote " << path << "\n";
   }
+  // Figure 1 shows the overlays enlarged around the model, crisply: render them zoomed
+  // at several times the image's resolution.
+  for (const char* name : {"color-overlay", "flir-overlay"}) {
+    if (!views.unavailable_reason(name).empty()) continue;
+    ViewOptions zoom = options;
+    zoom.zoom_to_model = true;
+    const Display d = views.build(name, zoom);
+    const int scale = std::max(1, 480 / std::max(1, d.width));
+    for (auto& tile : tiles)
+      if (tile.first == name) tile.second = renderer.render(d, d.width * scale, d.height * scale);
+  }
   // Figure 1's second textured view: the same range data from above and to the side.
   if (views.unavailable_reason("range-color").empty()) {
     ViewOptions other = options;
-    other.azimuth = options.azimuth.value_or(0.0) + 0.9;
+    const OrbitCamera base = views.camera(options);
+    other.azimuth = base.azimuth + 0.9;
     other.elevation = 0.6;
     const Display d = views.build("range-color", other);
     tiles.emplace_back("range-color-2", renderer.render(d, options.width, options.height));

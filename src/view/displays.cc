@@ -241,8 +241,8 @@ Display model_and_range(const std::string& title, const RangeImage& range, const
 }
 
 Display range_textured(const std::string& title, const RangeImage& range, const Pinhole& range_sensor,
-                       const Rigid3& range_from_world, const RangeColors& colors, const OrbitCamera& camera, int width,
-                       int height, DisplayStats* stats) {
+                       const Rigid3& range_from_world, const RangeColors& colors, double min_range_m,
+                       double max_range_m, const OrbitCamera& camera, int width, int height, DisplayStats* stats) {
   DisplayStats local;
   DisplayStats& st = stats ? *stats : local;
   st = {};
@@ -259,6 +259,10 @@ Display range_textured(const std::string& title, const RangeImage& range, const 
         continue;
       }
       if (i >= colors.valid.size() || !colors.valid[i]) continue;
+      if (r < min_range_m || r > max_range_m) {
+        ++st.outside_depth;
+        continue;
+      }
       const auto c = range_pixel_corners(range_sensor, u, v, r);
       const Eigen::Vector3f& rgb = colors.rgb[i];
       quads.add(f3(world_from_range * c[0]), f3(world_from_range * c[1]), f3(world_from_range * c[2]),

@@ -85,10 +85,12 @@ Display model_and_range(const std::string& title, const RangeImage& range, const
 
 // 4. Range textured with optical imagery (§4.4, §6): every range pixel's rectangle
 // (eq 16 corners) painted with `colors` (true back-projection or RangeView's
-// averaging, fusion/range_texture.h). Pixels without a color are skipped.
+// averaging, fusion/range_texture.h). Pixels without a color, or whose range lies
+// outside [min_range_m, max_range_m] (de-clutter), are skipped.
 Display range_textured(const std::string& title, const RangeImage& range, const Pinhole& range_sensor,
-                       const Rigid3& range_from_world, const RangeColors& colors, const OrbitCamera& camera,
-                       int width, int height, DisplayStats* stats = nullptr);
+                       const Rigid3& range_from_world, const RangeColors& colors, double min_range_m,
+                       double max_range_m, const OrbitCamera& camera, int width, int height,
+                       DisplayStats* stats = nullptr);
 
 // 5. An image shown as it is (sensor images, the range image in gray, HSV fusion).
 Display image_display(const std::string& title, const cv::Mat& image);

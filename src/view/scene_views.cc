@@ -73,6 +73,31 @@ struct SceneViews::Impl {
 
 namespace {
 
+// The overlay cut down to the model's surroundings: the image cropped and the lines
+// shifted by the crop's origin, so pixel coordinates stay exact within the crop.
+Display zoomed_overlay(const Display& full, const PredictedEdges& edges, double margin) {
+  if (edges.edges.empty()) return full;
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (const auto& e : edges.edges)
+    for (const Eigen::Vector2d& p : {e.a_pixel, e.b_pixel})
+      umin = std::min(umin, p.x()), umax = std::max(umax, p.x()), vmin = std::min(vmin, p.y()), vmax = std::max(vmax, p.y());
+  const double size = std::max({umax - umin, vmax - vmin, 8.0});
+  const cv::Mat& image = full.images.at(0);
+  // A 3:2 window around the model, inside the image.
+  const double half_w = 0.5 * size * (1 + 2 * margin) * 1.5, half_h = half_w / 1.5;
+  const double cu = 0.5 * (umin + umax), cv_ = 0.5 * (vmin + vmax);
+  const int x0 = std::clamp(static_cast<int>(std::floor(cu - half_w)), 0, image.cols - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor(cv_ - half_h)), 0, image.rows - 1);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(cu + half_w)), x0 + 1, image.cols);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(cv_ + half_h)), y0 + 1, image.rows);
+  Display d = full;
+  d.images[0] = image(cv::Rect(x0, y0, x1 - x0, y1 - y0)).clone();
+  d.width = x1 - x0;
+  d.height = y1 - y0;
+  for (auto& p : d.overlay.lines.endpoints) p -= Eigen::Vector2f(static_cast<float>(x0), static_cast<float>(y0));
+  return d;
+}
+
 const char* needs(const std::string& name) {
   if (name == "color" || name == "color-overlay" || name == "color-on-model") return "color";
   if (name == "flir" || name == "flir-overlay" || name == "flir-on-model") return "thermal";
@@ -144,8 +169,14 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
     const RangeDisplayOptions r = m.range_options(o);
     return image_display("range", range_picture(*m.range_data(), r.palette, r.sensor_min_m, r.sensor_max_m));
   }
-  if (name == "color-overlay") return model_over_image("model over color", *m.image_of(m.color), m.color_edges, SensorKind::color);
-  if (name == "flir-overlay") return model_over_image("model over flir", *m.image_of(m.thermal), m.thermal_edges, SensorKind::thermal);
+  if (name == "color-overlay" || name == "flir-overlay") {
+    const bool color = name == "color-overlay";
+    const PredictedEdges& edges = color ? m.color_edges : m.thermal_edges;
+    const Display full = model_over_image(color ? "model over color" : "model over flir",
+                                          *m.image_of(color ? m.color : m.thermal), edges,
+                                          color ? SensorKind::color : SensorKind::thermal);
+    return o.zoom_to_model ? zoomed_overlay(full, edges, o.zoom_margin) : full;
+  }
   if (name == "color-on-model" || name == "flir-on-model") {
     const std::size_t s = name == "color-on-model" ? *m.color : *m.thermal;
     return image_over_model(name, model, m.world_from_model, m.rig.sensor(s).intrinsics, m.rig.sensor_from_world(s),
@@ -174,7 +205,9 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
             ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img,
                                              o.fusion_depth_m.value_or(m.depth_in(s)))
             : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img);
-    return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, cam, o.width, o.height);
+    const RangeDisplayOptions window = m.range_options(o);
+    return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, window.sensor_min_m,
+                          window.sensor_max_m, cam, o.width, o.height);
   }
   // fusion-value / fusion-saturation (eq 19-21).
   const std::size_t c = *m.color, f = *m.thermal;
@@ -207,6 +240,7 @@ const PredictedEdges* SceneViews::edges(SensorKind kind) const {
   return nullptr;
 }
 const SampledSurface* SceneViews::samples() const { return impl_->range ? &impl_->samples : nullptr; }
+OrbitCamera SceneViews::camera(const ViewOptions& options) const { return impl_->camera(options); }
 double SceneViews::model_depth() const { return impl_->depth_in(impl_->reference_sensor()); }
 
 cv::Mat compose_figure1_mosaic(const std::vector<std::pair<std::string, cv::Mat>>& tiles, int tile_width) {

@@ -32,8 +32,13 @@ struct ViewOptions {
   // (falling back to `fusion_depth_m`), or the constant fusion_depth_m throughout.
   bool fusion_per_pixel_depth = true;
   std::optional<double> fusion_depth_m;  // default: the model's depth in the color frame
-  RangeDisplayOptions range;             // 3-D range display; its depth window defaults
+  RangeDisplayOptions range;             // 3-D range displays; their depth window defaults
   bool range_window_set = false;         // to the model's range +- 15 m unless this is set
+  // Overlays (color-overlay, flir-overlay): show only the part of the image around the
+  // model (its predicted edges' bounding box grown by zoom_margin times its size on
+  // each side), as Figure 1's "enlarged portion with the model overlaid".
+  bool zoom_to_model = false;
+  double zoom_margin = 0.6;
 };
 
 class SceneViews {
@@ -65,6 +70,9 @@ class SceneViews {
 
   const PredictedEdges* edges(SensorKind kind) const;  // null without such a sensor
   const SampledSurface* samples() const;               // null without a range sensor
+  // The orbit camera 3-D displays use for `options` (overrides applied to the
+  // default framing of orbit_camera_for).
+  OrbitCamera camera(const ViewOptions& options = {}) const;
   // Depth of the primary model's centre in the color sensor's frame (metres).
   double model_depth() const;
 

@@ -1,0 +1,137 @@
+// `modelview simulate`: color, FLIR and LADAR frames of a vehicle on terrain, with
+// ground truth, written as frame directories the rest of ModelView loads
+// (sim/frame_directory.h). With --count, a dataset of varied frames.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <regex>
+
+#include "apps/commands.h"
+#include "geometry/error.h"
+#include "sim/frame_directory.h"
+#include "sim/simulate.h"
+
+namespace mv::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct SimulateArgs {
+  std::string out, vehicle = "apc", model, up = "+y", forward = "+x", time = "12:00";
+  std::uint64_t seed = 1;
+  double range_m = 100, heading_deg = 30, scale = 1, height_m = 0;
+  int count = 1;
+  bool vehicle_given = false;
+};
+
+double parse_time(const std::string& s) {
+  static const std::regex hhmm(R"(^(\d{1,2}):(\d{2})$)");
+  std::smatch m;
+  if (!std::regex_match(s, m, hhmm)) throw InputError("<command line>", "--time", "expected HH:MM, got '" + s + "'");
+  const int h = std::stoi(m[1]), min = std::stoi(m[2]);
+  if (h > 23 || min > 59) throw InputError("<command line>", "--time", "no such time of day: '" + s + "'");
+  return h + min / 60.0;
+}
+
+Axis parse_axis(const std::string& s, const char* flag) {
+  const auto a = axis_from_string(s);
+  if (!a) throw InputError("<command line>", flag, "expected an axis like +x, -z; got '" + s + "'");
+  return *a;
+}
+
+SimOptions sim_options(const SimulateArgs& a) {
+  SimOptions o;
+  o.seed = a.seed;
+  o.range_m = a.range_m;
+  o.heading_rad = a.heading_deg * M_PI / 180.0;
+  o.time_hours = parse_time(a.time);
+  SimVehicle v;
+  if (!a.model.empty()) {
+    if (a.vehicle_given) throw InputError("<command line>", "--vehicle/--model", "give one of --vehicle or --model, not both");
+    v.model_path = fs::absolute(a.model).string();
+    v.import.up = parse_axis(a.up, "--up");
+    v.import.forward = parse_axis(a.forward, "--forward");
+    v.import.metres_per_unit = a.scale;
+  } else {
+    v.builtin = a.vehicle;
+  }
+  v.height_above_ground_m = a.height_m;
+  o.vehicles = {v};
+  validate(o, "<command line>");
+  return o;
+}
+
+// A dataset root may be new, empty, or a previous dataset (only frame-NNNN folders).
+void check_dataset_root(const fs::path& root) {
+  std::error_code ec;
+  if (!fs::exists(root, ec)) return;
+  if (!fs::is_directory(root, ec)) throw InputError(root.string(), "exists and is not a directory");
+  static const std::regex frame_dir(R"(^frame-\d{4,}$)");
+  for (const auto& entry : fs::directory_iterator(root))
+    if (!entry.is_directory() || !std::regex_match(entry.path().filename().string(), frame_dir))
+      throw InputError(root.string(), "exists and holds other files (" + entry.path().filename().string() +
+                                          "); choose a new or empty folder");
+}
+
+std::string frame_name(int i) {
+  std::ostringstream s;
+  s << "frame-" << std::setw(4) << std::setfill('0') << i;
+  return s.str();
+}
+
+int run_simulate(const SimulateArgs& a) {
+  if (a.count < 1) throw InputError("<command line>", "--count", "must be at least 1 (got " + std::to_string(a.count) + ")");
+  const SimOptions base = sim_options(a);
+  if (a.count == 1) {
+    const SimFrame frame = simulate_frame(base, "<command line>");
+    write_frame_directory(frame, a.out);
+    std::cout << "wrote " << (fs::path(a.out) / "scene.yaml").string() << " (" << frame.model_names.front() << " at "
+              << base.range_m << " m)\n";
+    return 0;
+  }
+  const fs::path root(a.out);
+  check_dataset_root(root);
+  fs::create_directories(root);
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < a.count; ++i) {
+    const SimOptions o = dataset_frame_options(base, i);
+    write_frame_directory(simulate_frame(o, "<command line>"), (root / frame_name(i)).string());
+    const double done = double(i + 1) / a.count;
+    const int bar = static_cast<int>(done * 30);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "\r[" << std::string(bar, '#') << std::string(30 - bar, '.') << "] " << (i + 1) << "/" << a.count << "  "
+              << std::fixed << std::setprecision(1) << (i + 1) / secs << " frames/s" << std::flush;
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << "\n";
+  std::cout << "wrote " << a.count << " frames into " << root.string() << " in " << std::fixed << std::setprecision(2)
+            << secs << " s (" << a.count / secs << " frames per second)\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_simulate_command(CLI::App& modelview) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* c = modelview.add_subcommand("simulate", "Simulate color, FLIR and LADAR frames of a vehicle with ground truth");
+  c->add_option("--out", a->out, "frame directory to write (with --count: a folder of frame-NNNN directories)")->required();
+  c->add_option("--seed", a->seed, "random seed (the same seed gives byte-identical frames)")->capture_default_str();
+  c->add_option("--vehicle", a->vehicle, "built-in vehicle: apc, tank or truck")->capture_default_str()->each([a](const std::string&) {
+    a->vehicle_given = true;
+  });
+  c->add_option("--model", a->model, "a mesh file (OBJ, PLY, STL, OFF, glTF) to simulate instead of a built-in");
+  c->add_option("--up", a->up, "the mesh's up axis (--model)")->capture_default_str();
+  c->add_option("--forward", a->forward, "the mesh's forward axis (--model)")->capture_default_str();
+  c->add_option("--scale", a->scale, "metres per mesh unit (--model)")->capture_default_str();
+  c->add_option("--range", a->range_m, "range from the color camera to the vehicle, metres (LADAR maximum 327 m)")->capture_default_str();
+  c->add_option("--heading", a->heading_deg, "vehicle heading seen from the sensor, degrees (0: right side on)")->capture_default_str();
+  c->add_option("--height-above-ground", a->height_m, "vehicle's lowest point above the terrain, metres")->capture_default_str();
+  c->add_option("--time", a->time, "local solar time HH:MM")->capture_default_str();
+  c->add_option("--count", a->count, "frames to simulate; more than 1 varies vehicle, heading, range (80-150 m) and time")
+      ->capture_default_str();
+  return {c, [a] { return run_simulate(*a); }};
+}
+
+}  // namespace mv::app

@@ -1,0 +1,88 @@
+// `modelview simulate` and `modelview render` as a user runs them: the files they
+// write, and their refusals of bad input (exit 2, nothing overwritten).
+#include <gtest/gtest.h>
+
+#include "apps/cli_test_support.h"
+
+namespace {
+using namespace mv_cli_test;
+
+void expect_refused(const Result& r, const std::string& needle) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
+}
+
+TEST(SimulateCli, WritesAFrameThatRenderTurnsIntoEveryDisplay) {
+  TempDir dir;
+  const Result sim = run(dir, "simulate --out frame --vehicle tank --range 120 --time 09:30 --seed 4");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  for (const char* f : {"scene.yaml", "color.png", "flir.png", "ladar.png", "truth_mask_color.png", "truth.json"})
+    EXPECT_TRUE(fs::file_size(dir.file(std::string("frame/") + f)) > 0) << f;
+  const Result all = run(dir, "render frame/scene.yaml --all views --size 320x200");
+  ASSERT_EQ(all.status, 0) << all.err;
+  for (const char* v : {"model", "color-overlay", "flir-overlay", "color-on-model", "range-3d", "range-color",
+                        "range-color-averaged", "fusion-value", "fusion-saturation", "mosaic"})
+    EXPECT_TRUE(fs::exists(dir.file(std::string("views/") + v + ".png"))) << v;
+  const Result one = run(dir, "render frame/scene.yaml --view range-vs-model --out one.png --az 40 --el 20 --dist 15 --style outline");
+  EXPECT_EQ(one.status, 0) << one.err;
+  EXPECT_TRUE(fs::file_size(dir.file("one.png")) > 0);
+}
+
+TEST(SimulateCli, SameSeedSameBytes) {
+  TempDir dir;
+  ASSERT_EQ(run(dir, "simulate --out a --seed 9").status, 0);
+  ASSERT_EQ(run(dir, "simulate --out b --seed 9").status, 0);
+  for (const char* f : {"color.png", "flir.png", "ladar.png"})
+    EXPECT_EQ(slurp(dir.file(std::string("a/") + f)), slurp(dir.file(std::string("b/") + f))) << f;
+}
+
+TEST(SimulateCli, RefusesBadInput) {
+  TempDir dir;
+  expect_refused(run(dir, "simulate --out f --vehicle hovercraft"), "hovercraft");
+  expect_refused(run(dir, "simulate --out f --model missing.obj"), "missing.obj");
+  dir.write("garbage.obj", "this is not a mesh\n");
+  expect_refused(run(dir, "simulate --out f --model garbage.obj"), "garbage.obj");
+  expect_refused(run(dir, "simulate --out f --range 400"), "range");
+  expect_refused(run(dir, "simulate --out f --height-above-ground -1"), "height_above_ground");
+  expect_refused(run(dir, "simulate --out f --count 0"), "--count");
+  expect_refused(run(dir, "simulate --out f --time 25:00"), "--time");
+  EXPECT_FALSE(fs::exists(dir.file("f")));
+  // An output folder holding someone else's files is left exactly as it was.
+  fs::create_directories(dir.file("mine"));
+  dir.write("mine/notes.txt", "keep me");
+  expect_refused(run(dir, "simulate --out mine"), "other files");
+  expect_refused(run(dir, "simulate --out mine --count 2"), "other files");
+  EXPECT_EQ(slurp(dir.file("mine/notes.txt")), "keep me");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("mine")), fs::directory_iterator()), 1);
+}
+
+TEST(SimulateCli, DatasetOfFramesWithProgress) {
+  TempDir dir;
+  const Result r = run(dir, "simulate --out set --count 3 --seed 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"set/frame-0000/scene.yaml", "set/frame-0001/scene.yaml", "set/frame-0002/scene.yaml"})
+    EXPECT_TRUE(fs::exists(dir.file(f))) << f;
+  EXPECT_NE(r.err.find("3/3"), std::string::npos);
+  EXPECT_NE(r.out.find("frames per second"), std::string::npos);
+  // Running again into the same dataset replaces it.
+  EXPECT_EQ(run(dir, "simulate --out set --count 3 --seed 2").status, 0);
+}
+
+TEST(RenderCli, RefusesBadInput) {
+  TempDir dir;
+  const std::string example = std::string(MODELVIEW_SOURCE_DIR) + "/data/scenes/fort-carson.yaml";
+  expect_refused(run(dir, "render " + quote(example) + " --view nonsense --out x.png"), "unknown display");
+  // The example scene has no data files: overlays need the color image.
+  expect_refused(run(dir, "render " + quote(example) + " --view color-overlay --out x.png"), "needs the color sensor's data");
+  expect_refused(run(dir, "render " + quote(example) + " --view model --out x.png --size 0x10"), "--size");
+  expect_refused(run(dir, "render " + quote(example) + " --view model"), "--out");
+  expect_refused(run(dir, "render missing.yaml --view model --out x.png"), "missing.yaml");
+  dir.write("bad_palette.txt", "1 2\n");
+  expect_refused(run(dir, "render " + quote(example) + " --view model --out x.png --palette bad_palette.txt"), "line 1");
+  EXPECT_FALSE(fs::exists(dir.file("x.png")));
+  // The model alone needs no data.
+  EXPECT_EQ(run(dir, "render " + quote(example) + " --view model --out model.png --size 200x100").status, 0);
+}
+
+}  // namespace
