@@ -15,3 +15,6 @@ modelview_test(simulate_render_cli_test simulate_render_cli_test.cc LIBS mv_geom
 target_compile_definitions(simulate_render_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
 add_dependencies(simulate_render_cli_test modelview)
 target_include_directories(simulate_render_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The displays rendered headless and checked pixel by pixel.
+modelview_test(rendered_views_test rendered_views_test.cc LIBS mv_gl mv_view mv_sim)

@@ -23,35 +23,48 @@ std::vector<float> normalised_flir(const cv::Mat& flir) {
   return lut;
 }
 
+// Rounds a non-negative value to the nearest integer (halves up), clamped to 255;
+// cheaper than std::lround in the per-pixel loop.
+inline uchar to_u8(float x) { return static_cast<uchar>(std::min(255.0f, x + 0.5f)); }
+
 template <typename Sample>
-void fuse(const cv::Mat& color, const cv::Mat& flir, const PixelMap& map, HsvMode mode, float gamma, cv::Mat& out) {
+void fuse(const cv::Mat& color, const cv::Mat& flir_in, const PixelMap& map, HsvMode mode, float gamma, cv::Mat& out) {
+  // Continuous FLIR rows let target_index address the samples directly.
+  const cv::Mat flir = flir_in.isContinuous() ? flir_in : flir_in.clone();
   const std::vector<float> f01 = normalised_flir(flir);
   std::array<float, 256> inverse{};  // 1 / x for the 8-bit channel values, avoiding a divide per pixel
   for (int i = 1; i < 256; ++i) inverse[i] = 1.0f / static_cast<float>(i);
+  // gamma F[0,255] (value mode) or gamma F[0,1] (saturation mode) per FLIR sample value.
+  std::vector<float> weighted(f01.size());
+  for (std::size_t i = 0; i < f01.size(); ++i) weighted[i] = gamma * f01[i] * (mode == HsvMode::value ? 255.0f : 1.0f);
   const Sample* flir_data = flir.ptr<Sample>(0);
-  const int flir_stride = static_cast<int>(flir.step1());
-  const int fw = flir.cols;
+  const float keep = 1.0f - gamma;
   for (int v = 0; v < map.height; ++v) {
     const cv::Vec3b* in = color.ptr<cv::Vec3b>(v);
     cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
-    const std::int32_t* idx = map.target_index.data() + static_cast<std::size_t>(v) * map.width;
+    // Per pixel: target = (row base) + (column), or the general per-pixel index.
+    const std::int32_t* idx = map.separable ? map.column.data() : map.target_index.data() + static_cast<std::size_t>(v) * map.width;
+    const std::int32_t base = map.separable ? map.row_offset[v] : 0;
+    if (base < 0) {  // the whole row maps outside the FLIR
+      std::copy(in, in + map.width, o);
+      continue;
+    }
     for (int u = 0; u < map.width; ++u) {
       const cv::Vec3b c = in[u];
       if (idx[u] < 0) {
         o[u] = c;
         continue;
       }
-      const int fu = idx[u] % fw, fv = idx[u] / fw;
-      const float f = f01[flir_data[fv * flir_stride + fu]];
+      const float wf = weighted[flir_data[base + idx[u]]];
       const int iv = std::max({c[0], c[1], c[2]});
       if (mode == HsvMode::value) {
-        const float ov = gamma * 255.0f * f + (1.0f - gamma) * iv;  // eq 20
+        const float ov = wf + keep * iv;  // eq 20
         if (iv == 0) {
-          const auto g = static_cast<uchar>(std::lround(ov));
+          const uchar g = to_u8(ov);
           o[u] = {g, g, g};
         } else {
           const float k = ov * inverse[iv];
-          for (int ch = 0; ch < 3; ++ch) o[u][ch] = static_cast<uchar>(std::min(255L, std::lround(c[ch] * k)));
+          o[u] = {to_u8(c[0] * k), to_u8(c[1] * k), to_u8(c[2] * k)};
         }
       } else {
         const int imin = std::min({c[0], c[1], c[2]});
@@ -60,10 +73,9 @@ void fuse(const cv::Mat& color, const cv::Mat& flir, const PixelMap& map, HsvMod
           continue;
         }
         const float is = (iv - imin) * inverse[iv];
-        const float os = gamma * f + (1.0f - gamma) * is;  // eq 21
-        const float k = os / is;
-        for (int ch = 0; ch < 3; ++ch)
-          o[u][ch] = static_cast<uchar>(std::clamp(std::lround(iv - (iv - c[ch]) * k), 0L, 255L));
+        const float k = (wf + keep * is) / is;  // O_s / I_s, eq 21
+        o[u] = {to_u8(std::max(0.0f, iv - (iv - c[0]) * k)), to_u8(std::max(0.0f, iv - (iv - c[1]) * k)),
+                to_u8(std::max(0.0f, iv - (iv - c[2]) * k))};
       }
     }
   }

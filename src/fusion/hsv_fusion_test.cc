@@ -39,7 +39,12 @@ struct Fixture {
   cv::Mat color = (cv::Mat_<cv::Vec3b>(2, 2) << cv::Vec3b(200, 100, 50), cv::Vec3b(20, 180, 90),
                    cv::Vec3b(60, 60, 60), cv::Vec3b(0, 0, 0));
   cv::Mat flir = (cv::Mat_<std::uint8_t>(2, 2) << 0, 100, 255, 30);
-  PixelMap map{2, 2, 2, 2, {0, 1, 2, 3}};
+  PixelMap map = [] {
+    PixelMap m;
+    m.width = m.height = m.target_width = m.target_height = 2;
+    m.target_index = {0, 1, 2, 3};
+    return m;
+  }();
 };
 
 void expect_pixel(const cv::Mat& out, int u, int v, const cv::Vec3d& expected) {

@@ -35,8 +35,17 @@ PixelMap empty_map(const Pinhole& a, const Pinhole& b) {
 
 }  // namespace
 
+std::vector<std::int32_t> PixelMap::indices() const {
+  if (!separable) return target_index;
+  std::vector<std::int32_t> all(static_cast<std::size_t>(width) * height);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) all[static_cast<std::size_t>(v) * width + u] = at(u, v);
+  return all;
+}
+
 std::size_t PixelMap::outside_count() const {
-  return static_cast<std::size_t>(std::count(target_index.begin(), target_index.end(), -1));
+  const std::vector<std::int32_t> all = indices();
+  return static_cast<std::size_t>(std::count(all.begin(), all.end(), -1));
 }
 
 std::optional<Eigen::Vector2d> map_pixel(const Pinhole& a, const Pinhole& b, const Rigid3& b_from_a,
@@ -54,25 +63,29 @@ std::optional<Eigen::Vector2d> map_pixel(const Pinhole& a, const Pinhole& b, con
 }
 
 PixelMap constant_depth_map(const Pinhole& a, const Pinhole& b, const Rigid3& b_from_a, double depth_m) {
-  PixelMap m = empty_map(a, b);
-  if (!(depth_m > 0)) return m;
-  if (is_xy_translation(b_from_a)) {
+  if (depth_m > 0 && is_xy_translation(b_from_a)) {
     // Eq 19 separates: one column lookup and one row lookup.
+    PixelMap m;
+    m.width = a.width;
+    m.height = a.height;
+    m.target_width = b.width;
+    m.target_height = b.height;
+    m.separable = true;
+    m.column.assign(a.width, -1);
+    m.row_offset.assign(a.height, -1);
     const Eigen::Vector3d& t = b_from_a.translation;
-    std::vector<long> col(a.width), row(a.height);
-    for (int u = 0; u < a.width; ++u)
-      col[u] = std::lround(eq19(u, a.su, a.tu, b.su, b.tu, t.x(), depth_m));
-    for (int v = 0; v < a.height; ++v)
-      row[v] = std::lround(eq19(v, a.sv, a.tv, b.sv, b.tv, t.y(), depth_m));
+    for (int u = 0; u < a.width; ++u) {
+      const long col = std::lround(eq19(u, a.su, a.tu, b.su, b.tu, t.x(), depth_m));
+      if (col >= 0 && col < b.width) m.column[u] = static_cast<std::int32_t>(col);
+    }
     for (int v = 0; v < a.height; ++v) {
-      if (row[v] < 0 || row[v] >= b.height) continue;
-      std::int32_t* out = m.target_index.data() + static_cast<std::size_t>(v) * a.width;
-      const long base = row[v] * b.width;
-      for (int u = 0; u < a.width; ++u)
-        if (col[u] >= 0 && col[u] < b.width) out[u] = static_cast<std::int32_t>(base + col[u]);
+      const long row = std::lround(eq19(v, a.sv, a.tv, b.sv, b.tv, t.y(), depth_m));
+      if (row >= 0 && row < b.height) m.row_offset[v] = static_cast<std::int32_t>(row * b.width);
     }
     return m;
   }
+  PixelMap m = empty_map(a, b);
+  if (!(depth_m > 0)) return m;
   for (int v = 0; v < a.height; ++v)
     for (int u = 0; u < a.width; ++u)
       if (auto p = map_pixel(a, b, b_from_a, {u, v}, depth_m))

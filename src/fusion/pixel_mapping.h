@@ -29,10 +29,25 @@ std::optional<Eigen::Vector2d> map_pixel(const Pinhole& a, const Pinhole& b, con
 // For every pixel of A (row-major, a.width x a.height), the index v_b * b.width + u_b
 // of the nearest pixel of B, or -1 where the mapped point falls outside B (or
 // behind it) — the "nearest pixel" of §7.1.2.
+// Two representations: a general map stores target_index per pixel; a separable map
+// (constant depth with a pure-translation rig, where u_b depends on u_a alone and v_b
+// on v_a alone) stores one row offset per row and one column per column, so building
+// and applying it touch no per-pixel table.
 struct PixelMap {
-  int width = 0, height = 0;       // A's size
+  int width = 0, height = 0;                // A's size
   int target_width = 0, target_height = 0;  // B's size
-  std::vector<std::int32_t> target_index;
+  std::vector<std::int32_t> target_index;   // general: per pixel of A
+  bool separable = false;
+  std::vector<std::int32_t> row_offset;     // separable: v_b * target_width per row of A, or -1
+  std::vector<std::int32_t> column;         // separable: u_b per column of A, or -1
+
+  // The target index of pixel (u, v) of A, or -1.
+  std::int32_t at(int u, int v) const {
+    if (!separable) return target_index[static_cast<std::size_t>(v) * width + u];
+    return row_offset[v] < 0 || column[u] < 0 ? -1 : row_offset[v] + column[u];
+  }
+  // Every pixel's target index, row-major (the general representation).
+  std::vector<std::int32_t> indices() const;
   std::size_t outside_count() const;
 };
 

@@ -26,10 +26,11 @@ TEST(PixelMapping, ConstantDepthEqualsPerPixelWhenEveryDepthIsD) {
   const PixelMap constant = constant_depth_map(c, f, kFlirFromColor, d);
   const std::vector<float> depth(static_cast<std::size_t>(c.width) * c.height, static_cast<float>(d));
   const PixelMap per_pixel = per_pixel_depth_map(c, f, kFlirFromColor, depth, 1.0);
-  EXPECT_EQ(constant.target_index, per_pixel.target_index);
+  EXPECT_TRUE(constant.separable);
+  EXPECT_EQ(constant.indices(), per_pixel.indices());
   // The FLIR's narrower field of view leaves much of the color image unmapped.
   EXPECT_GT(constant.outside_count(), 0u);
-  EXPECT_LT(constant.outside_count(), constant.target_index.size());
+  EXPECT_LT(constant.outside_count(), constant.indices().size());
 }
 
 TEST(PixelMapping, NearestPixelOfTheMappedPoint) {
@@ -40,7 +41,7 @@ TEST(PixelMapping, NearestPixelOfTheMappedPoint) {
       const auto p = map_pixel(c, f, kFlirFromColor, {u, v}, 50.0);
       ASSERT_TRUE(p);
       const int expected = static_cast<int>(std::lround(p->y()) * f.width + std::lround(p->x()));
-      EXPECT_EQ(m.target_index[v * c.width + u], expected);
+      EXPECT_EQ(m.at(u, v), expected);
     }
 }
 
@@ -54,14 +55,14 @@ TEST(PixelMapping, GeneralTransformBackProjectsAndReprojects) {
   ASSERT_TRUE(expected);
   EXPECT_LT((*p - *expected).norm(), 1e-9);
   const PixelMap m = constant_depth_map(c, f, rotated, 40.0);
-  EXPECT_EQ(m.target_index[200 * c.width + 300], static_cast<int>(std::lround(p->y()) * f.width + std::lround(p->x())));
+  EXPECT_EQ(m.at(300, 200), static_cast<int>(std::lround(p->y()) * f.width + std::lround(p->x())));
 }
 
 TEST(PixelMapping, UnknownDepthFallsBackAndNonPositiveDepthMapsNothing) {
   const Pinhole c = fort_carson::color(), f = fort_carson::flir();
   const std::vector<float> nan_depth(static_cast<std::size_t>(c.width) * c.height, std::nanf(""));
-  EXPECT_EQ(per_pixel_depth_map(c, f, kFlirFromColor, nan_depth, 60.0).target_index,
-            constant_depth_map(c, f, kFlirFromColor, 60.0).target_index);
+  EXPECT_EQ(per_pixel_depth_map(c, f, kFlirFromColor, nan_depth, 60.0).indices(),
+            constant_depth_map(c, f, kFlirFromColor, 60.0).indices());
   EXPECT_EQ(constant_depth_map(c, f, kFlirFromColor, 0.0).outside_count(), static_cast<std::size_t>(c.width) * c.height);
 }
 

@@ -1,1 +1,13 @@
-# layer match: not built yet
+# match/: coregistration of model pose and sensor alignment (paper §4.3, §8) —
+# error terms, local search with a Ceres polish, the search trace.
+find_package(Ceres REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(mv_match STATIC hypothesis.cc match_error.cc search.cc trace.cc run_match.cc image_alignment.cc)
+target_include_directories(mv_match PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mv_match
+  PUBLIC mv_predict mv_scene mv_sensor mv_model mv_geometry mv_opencv TBB::tbb
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+
+modelview_test(match_test match_test.cc LIBS mv_match mv_sim)

@@ -1,0 +1,135 @@
+// The displays as they come out of the GPU (headless EGL): pixels checked against the
+// paper's equations computed independently.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "geometry/error.h"
+#include "geometry/range_projection.h"
+#include "gl/renderer.h"
+#include "sim/frame_directory.h"
+#include "sim/simulate.h"
+#include "view/scene_views.h"
+
+namespace mv {
+namespace {
+namespace fs = std::filesystem;
+
+// A simulated Fort Carson frame (apc, 100 m) on disk, loaded as a scene.
+struct Frame {
+  fs::path dir = fs::temp_directory_path() / ("mv_rendered_views_" + std::to_string(::getpid()));
+  std::unique_ptr<SceneViews> views;
+  Frame() {
+    SimOptions o;
+    o.range_m = 60;  // close enough that the model spans many pixels
+    write_frame_directory(simulate_frame(o), dir.string());
+    views = std::make_unique<SceneViews>(load_scene((dir / "scene.yaml").string()));
+  }
+  ~Frame() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+std::unique_ptr<HeadlessRenderer> renderer_or_skip(int samples) {
+  try {
+    return std::make_unique<HeadlessRenderer>(samples);
+  } catch (const InputError& e) {
+    return nullptr;
+  }
+}
+
+TEST(RenderedViews, OverlayDrawsModelVerticesWhereEquation8PutsThem) {
+  auto renderer = renderer_or_skip(1);
+  if (!renderer) GTEST_SKIP() << "no EGL display";
+  Frame f;
+  const SceneViews& v = *f.views;
+  Display d = v.build("color-overlay");
+  d.images[0] = cv::Mat::zeros(d.images[0].size(), CV_8UC3);  // lines alone on black
+  // Silhouette (red) lines only: internal (green) ones share vertices and would paint over them.
+  Lines2D red;
+  for (std::size_t i = 0; i < d.overlay.lines.size(); ++i)
+    if (d.overlay.lines.colors[i] == Rgba{1, 0, 0, 1})
+      red.add(d.overlay.lines.endpoints[2 * i], d.overlay.lines.endpoints[2 * i + 1], Rgba{1, 0, 0, 1}, d.overlay.lines.widths[i]);
+  d.overlay.lines = red;
+  const cv::Mat out = renderer->render(d, d.width, d.height);
+  const Rig& rig = v.rig();
+  const std::size_t c = *rig.find_kind(SensorKind::color);
+  const Model& model = v.data().models.front();
+  const Rigid3 world_from_model = v.scene().models.front().world_from_model;
+  int checked = 0;
+  for (const PredictedEdge& e : v.edges(SensorKind::color)->edges) {
+    if (e.kind != EdgeKind::silhouette || e.s0 != 0.0) continue;  // runs that start at the edge's vertex v0
+    // Eq 8, p = O_C M_{W,C} P_W, from the model vertex itself.
+    const Eigen::Vector3d p_model = model.vertices[model.edges[e.edge].v0];
+    const auto p = project(rig.sensor(c).intrinsics, rig.sensor_from_world(c) * (world_from_model * p_model));
+    ASSERT_TRUE(p);
+    const int u = static_cast<int>(std::lround(p->x())), vv = static_cast<int>(std::lround(p->y()));
+    if (u < 2 || vv < 2 || u >= out.cols - 2 || vv >= out.rows - 2) continue;
+    // The pixel holding the projected vertex (within 0.5 px of it) is red.
+    const cv::Vec3b px = out.at<cv::Vec3b>(vv, u);
+    EXPECT_GT(px[0], 120) << "vertex at (" << p->x() << ", " << p->y() << ")";
+    EXPECT_LT(px[1], 100);
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+TEST(RenderedViews, RangeRectangleCoversTheAreaItsCornersProjectTo) {
+  auto renderer = renderer_or_skip(1);
+  if (!renderer) GTEST_SKIP() << "no EGL display";
+  const Pinhole k{440, 400, 59.5, 11.5, 120, 24, {}};  // the LADAR of Table 1
+  RangeImage r = RangeImage::no_returns(k.width, k.height);
+  r.range_m[10 * k.width + 70] = 20.0f;
+  OrbitCamera cam;
+  cam.point_of_interest = back_project_range(k, 70, 10, 20.0);
+  cam.azimuth = 0.4;  // seen obliquely, so the rectangle projects to a general quadrilateral
+  cam.elevation = 0.3;
+  cam.distance = 0.25;
+  RangeDisplayOptions o;
+  o.color_data_by_depth = false;
+  o.show_model = false;
+  const Display d = model_and_range("one", r, k, Rigid3(), nullptr, Rigid3(), nullptr, o, cam, 400, 300);
+  const cv::Mat out = renderer->render(d, 400, 300);
+  int lit = 0;
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x) lit += out.at<cv::Vec3b>(y, x)[2] > 128;  // blue data
+  // The four eq 16 corners through the orbit camera's pinhole: shoelace area and perimeter.
+  const Pinhole view = cam.pinhole(400, 300);
+  const auto corners = range_pixel_corners(k, 70, 10, 20.0);
+  std::array<Eigen::Vector2d, 4> q;
+  for (int i = 0; i < 4; ++i) q[i] = *project(view, cam.camera_from_world() * corners[i]);
+  double area = 0, perimeter = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& a = q[i];
+    const auto& b = q[(i + 1) % 4];
+    area += a.x() * b.y() - b.x() * a.y();
+    perimeter += (b - a).norm();
+  }
+  area = std::abs(area) / 2;
+  ASSERT_GT(area, 2000);  // big enough to mean something
+  EXPECT_NEAR(lit, area, 0.5 * perimeter + 4);
+}
+
+TEST(RenderedViews, EveryDisplayOfASimulatedFrameDrawsSomething) {
+  auto renderer = renderer_or_skip(4);
+  if (!renderer) GTEST_SKIP() << "no EGL display";
+  Frame f;
+  ViewOptions o;
+  o.width = 320;
+  o.height = 200;
+  for (const std::string& name : SceneViews::names()) {
+    ASSERT_EQ(f.views->unavailable_reason(name), "") << name;
+    const Display d = f.views->build(name, o);
+    const cv::Mat out = renderer->render(d, d.scene.empty() ? d.width : o.width, d.scene.empty() ? d.height : o.height);
+    cv::Mat gray;
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(out, mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 3.0) << name << " looks empty";
+  }
+}
+
+}  // namespace
+}  // namespace mv

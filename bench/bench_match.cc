@@ -1,0 +1,259 @@
+// bench_match: coregistration accuracy and speed (issue 5).
+//
+//   bench_match --accuracy [--frames 60] [--seed 1]
+//       Simulates the frames (all built-in vehicles in turn, 80-150 m, 08:00 / 12:00 /
+//       16:00), perturbs the truth (±1 m across and down, ±3 m depth, ±15° heading,
+//       ±2° pitch and roll, ±4 px FLIR, ±1 px LADAR; seeded per frame) and runs: the
+//       full match, range only, optical only and (when built with Open3D) a
+//       point-to-plane ICP baseline. Prints one table.
+//   bench_match [Google Benchmark flags]
+//       One match-error evaluation at the Fort Carson preset on one core, and one whole
+//       search (median per frame).
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "geometry/range_projection.h"
+#include "match/sim_inputs.h"
+#include "model/builtin.h"
+
+#ifdef MV_HAVE_OPEN3D
+#include <open3d/Open3D.h>
+#endif
+
+namespace mv {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+SimOptions frame_options(int i, std::uint64_t seed) {
+  SimOptions base;
+  base.seed = seed;
+  SimOptions o = dataset_frame_options(base, i);  // seed, heading, range 80-150 m, bearing vary per frame
+  const char* vehicles[3] = {"apc", "tank", "truck"};
+  o.vehicles[0] = SimVehicle{};
+  o.vehicles[0].builtin = vehicles[i % 3];
+  const double hours[3] = {8.0, 12.0, 16.0};  // morning, noon, evening
+  o.time_hours = hours[(i / 3) % 3];
+  return o;
+}
+
+struct Outcome {
+  PoseErrors e;
+  double seconds = 0;
+  bool success = false;
+};
+
+struct Variant {
+  std::string name;
+  std::vector<Outcome> runs;
+  bool judges_flir = true, judges_ladar = true;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
+}
+
+bool success(const PoseErrors& e, bool flir, bool ladar) {
+  return e.position_m <= 0.25 && e.heading_deg <= 2.0 && (!flir || e.flir_px <= 1.0) && (!ladar || e.ladar_px <= 0.5);
+}
+
+#ifdef MV_HAVE_OPEN3D
+// Range-only ICP baseline: model surface points (visible from the LADAR at the start
+// pose, 3x3 per pixel, model frame) to the LADAR points near the start (a pixel box
+// around the predicted model grown by 4 px, within 5 m of its range), point-to-plane,
+// target normals from 10 neighbours. The LADAR offset stays at the start's: ICP only
+// moves the object.
+Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis& truth, const Hypothesis& start) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const FeaturePredictor pred(model);
+  const std::size_t li = *start.range;
+  const Pinhole& k = start.rig.sensor(li).intrinsics;
+  Pinhole fine = k;
+  fine.su *= 3, fine.sv *= 3, fine.tu = k.tu * 3 + 1, fine.tv = k.tv * 3 + 1, fine.width *= 3, fine.height *= 3;
+  const Rigid3 ladar_from_world = start.rig.sensor_from_world(li);
+  const SampledSurface s = pred.sample_surface(fine, ladar_from_world, start.world_from_model);
+  open3d::geometry::PointCloud src, dst;
+  int u0 = k.width, u1 = -1, v0 = k.height, v1 = -1;
+  double rmin = 1e9, rmax = -1e9;
+  const Rigid3 model_from_world = start.world_from_model.inverse();
+  for (const SurfaceSample& p : s.samples) {
+    src.points_.push_back(model_from_world * p.p_in_world);
+    u0 = std::min(u0, p.u / 3), u1 = std::max(u1, p.u / 3), v0 = std::min(v0, p.v / 3), v1 = std::max(v1, p.v / 3);
+    rmin = std::min(rmin, p.range_m), rmax = std::max(rmax, p.range_m);
+  }
+  const RangeImage& r = *in.data.range;
+  for (int v = std::max(0, v0 - 4); v <= std::min(k.height - 1, v1 + 4); ++v)
+    for (int u = std::max(0, u0 - 4); u <= std::min(k.width - 1, u1 + 4); ++u)
+      if (r.has_return(u, v) && r.at(u, v) > rmin - 5 && r.at(u, v) < rmax + 5)
+        dst.points_.push_back(back_project_range(k, u, v, r.at(u, v)));
+  Outcome o;
+  if (src.points_.size() < 10 || dst.points_.size() < 10) {
+    o.e = pose_errors(truth, start.rig);
+  } else {
+    dst.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(10));
+    const Rigid3 ladar_from_model = ladar_from_world * start.world_from_model;
+    const Eigen::Matrix4d init = ladar_from_model.matrix();
+    const auto res = open3d::pipelines::registration::RegistrationICP(
+        src, dst, 1.0, init, open3d::pipelines::registration::TransformationEstimationPointToPlane(),
+        open3d::pipelines::registration::ICPConvergenceCriteria(1e-6, 1e-6, 50));
+    const Rigid3 ladar_from_model_icp = Rigid3::from_matrix(res.transformation_);
+    Rig rig = start.rig;
+    const Rigid3 platform_from_ladar = rig.sensor(li).sensor_from_platform.inverse();
+    rig.set_platform_from_world(platform_from_ladar * ladar_from_model_icp * start.world_from_model.inverse());
+    o.e = pose_errors(truth, rig);
+  }
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  o.success = success(o.e, false, false);
+  return o;
+}
+#endif
+
+int accuracy(int frames, std::uint64_t seed) {
+  std::vector<Variant> variants = {{"full (color+FLIR+LADAR)", {}, true, true},
+                                   {"range only", {}, false, false},
+                                   {"optical only", {}, true, false}};
+#ifdef MV_HAVE_OPEN3D
+  variants.push_back({"ICP point-to-plane (Open3D)", {}, false, false});
+#endif
+  for (int i = 0; i < frames; ++i) {
+    const SimOptions so = frame_options(i, seed);
+    const SimFrame f = simulate_frame(so);
+    const Model model = load_vehicle_models(so)[0];
+    const MatchInputs in = match_inputs_from_sim(f);
+    MatchOptions mo;
+    mo.init = MatchInit::perturb;
+    mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      Outcome o;
+      if (variants[v].name.starts_with("ICP")) {
+#ifdef MV_HAVE_OPEN3D
+        const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+        const Hypothesis start = truth.moved_to(sample_perturbation(truth, mo.perturbation, mo.seed));
+        o = icp_baseline(model, in, truth, start);
+#endif
+      } else {
+        MatchOptions m = mo;
+        if (v == 1) {  // range only: the LADAR offset cannot be told from the position, so it stays
+          m.error.weights = {1, 0, 0};
+          m.free = pose_only_params();
+        } else if (v == 2) {
+          m.error.weights = {0, 1, 1};
+          MatchParamMask fm = pose_only_params();
+          fm[kFlirDx] = fm[kFlirDy] = true;
+          m.free = fm;
+        }
+        const MatchResult r = match_frame(model, in, m);
+        o.e = *r.errors;
+        o.seconds = r.seconds;
+        o.success = success(o.e, variants[v].judges_flir, variants[v].judges_ladar);
+      }
+      variants[v].runs.push_back(o);
+    }
+    const Outcome& full = variants[0].runs.back();
+    std::fprintf(stderr, "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg flir %.2f px ladar %.2f px %s %.2f s\n", i,
+                 so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
+                 full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds);
+  }
+  std::printf("\nCoregistration accuracy: %d simulated frames (apc, tank, truck; 80-150 m; 08/12/16 h), seed %llu\n", frames,
+              static_cast<unsigned long long>(seed));
+  std::printf("start: ±1 m across/down, ±3 m depth, ±15° heading, ±2° pitch/roll, ±4 px FLIR, ±1 px LADAR\n");
+  std::printf("success: ≤ 0.25 m, ≤ 2° heading, ≤ 1 px FLIR, ≤ 0.5 px LADAR (offsets only where the variant estimates them)\n\n");
+  std::printf("| variant | success | position m (median / p90) | heading ° (median / p90) | FLIR px (median / p90) | LADAR px (median / p90) | time / frame (median) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const Variant& v : variants) {
+    std::vector<double> p, h, fl, la, t;
+    int ok = 0;
+    for (const Outcome& o : v.runs) {
+      p.push_back(o.e.position_m), h.push_back(o.e.heading_deg), fl.push_back(o.e.flir_px), la.push_back(o.e.ladar_px);
+      t.push_back(o.seconds);
+      ok += o.success;
+    }
+    auto cell = [](const std::vector<double>& x, bool used) {
+      char b[64];
+      if (!used) return std::string("(start kept)");
+      std::snprintf(b, sizeof b, "%.3f / %.3f", quantile(x, 0.5), quantile(x, 0.9));
+      return std::string(b);
+    };
+    std::printf("| %s | %d/%d = %.0f%% | %s | %s | %s | %s | %.3f s |\n", v.name.c_str(), ok, static_cast<int>(v.runs.size()),
+                100.0 * ok / std::max<std::size_t>(1, v.runs.size()), cell(p, true).c_str(), cell(h, true).c_str(),
+                cell(fl, v.judges_flir).c_str(), cell(la, v.judges_ladar).c_str(), quantile(t, 0.5));
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- speed
+
+struct SpeedFixture {
+  SimFrame frame;
+  Model model;
+  MatchInputs inputs;
+  SpeedFixture() {
+    SimOptions o;  // the Fort Carson preset: APC at 100 m
+    o.seed = 3;
+    frame = simulate_frame(o);
+    model = load_vehicle_models(o)[0];
+    inputs = match_inputs_from_sim(frame);
+  }
+};
+const SpeedFixture& fixture() {
+  static const SpeedFixture f;
+  return f;
+}
+
+void BM_MatchErrorEvaluation(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const SpeedFixture& f = fixture();
+  const FeaturePredictor pred(f.model);
+  const MatchError err(pred, Hypothesis::from_rig(f.inputs.rig, f.inputs.world_from_model), f.inputs.data);
+  MatchParams p{};
+  int i = 0;
+  for (auto _ : state) {
+    p[kDx] = 0.01 * (i++ % 7);  // a different pose each time, as in a search
+    benchmark::DoNotOptimize(err.evaluate(p).total);
+  }
+  state.counters["evaluations/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MatchErrorEvaluation)->Unit(benchmark::kMicrosecond);
+
+void BM_WholeSearchFromPerturbation(benchmark::State& state) {
+  const SpeedFixture& f = fixture();
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    MatchOptions o;
+    o.init = MatchInit::perturb;
+    o.seed = seed++;
+    benchmark::DoNotOptimize(match_frame(f.model, f.inputs, o).search.terms.total);
+  }
+}
+BENCHMARK(BM_WholeSearchFromPerturbation)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace mv
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--accuracy") == 0) {
+      int frames = 60;
+      std::uint64_t seed = 1;
+      for (int j = 1; j + 1 < argc; ++j) {
+        if (std::strcmp(argv[j], "--frames") == 0) frames = std::atoi(argv[j + 1]);
+        if (std::strcmp(argv[j], "--seed") == 0) seed = std::strtoull(argv[j + 1], nullptr, 10);
+      }
+      return mv::accuracy(frames, seed);
+    }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,50 @@
+// match/image_alignment.h
+// The 2-DOF optical search between two images of one scene (e.g. a visible and a
+// thermal image, paper §5.4: for distant objects a sensor-to-sensor misalignment is an
+// image-plane translation). Features of the reference image — edge points where its
+// gradient is strong and locally maximal across the edge, each with the unit normal of
+// that edge — are scored in the moving image exactly as the match error's optical term
+// scores predicted model edges (match/match_error.h): s = tanh(|g . n| / g_sat),
+// error = 1 - mean s, so edges of either contrast polarity match (visible and thermal
+// contrasts often have opposite signs). The search: a 1-pixel grid over
+// +-max_shift_px on strongly blurred gradients (a wide capture range), then the local
+// search of §4.3 (+- step in u and v, best improvement, halve to the floor) on the
+// fine gradients.
+//
+// Convention: moving(p + shift) shows what reference(p) shows; pixels, u right, v down.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "match/match_error.h"
+
+namespace mv {
+
+struct ImageAlignmentOptions {
+  double max_shift_px = 12;        // the grid covers [-max, max]^2
+  double coarse_blur_px = 3.0;     // Gaussian sigma for the grid stage
+  double fine_blur_px = 1.0;       // and for the local search
+  double feature_quantile = 0.9;   // reference points: |g| above this quantile, and a local maximum across the edge
+  int max_features = 4000;         // evenly thinned to at most this many
+  double initial_step_px = 1.0;    // local search
+  double floor_step_px = 0.05;
+  double saturation_quantile = 0.95;
+};
+
+struct ImageAlignment {
+  Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();
+  double error = 1;        // 1 - mean score at the shift, [0, 1]
+  double error_at_zero = 1;
+  int features = 0;
+  int evaluations = 0;
+};
+
+// Both images single-channel (8 or 16 bit) or RGB, same size. Throws InputError
+// ("<align>", ...) for empty images, different sizes, or a reference without edges.
+ImageAlignment align_images(const cv::Mat& reference, const cv::Mat& moving, const ImageAlignmentOptions& options);
+
+// The image's content moved by `shift_px` (bilinear, borders replicated): out(p + s) = in(p).
+cv::Mat shift_image(const cv::Mat& image, const Eigen::Vector2d& shift_px);
+
+}  // namespace mv

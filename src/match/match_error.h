@@ -1,0 +1,185 @@
+// match/match_error.h
+// The match error of one hypothesis (paper §4.3, §8): how well the model's predicted
+// features explain the colour image, the FLIR image and the LADAR range image at once.
+// Each term lies in [0, 1] (0 = perfect, 1 = nothing explained), is reported on its
+// own and enters a weighted mean:
+//
+//   total = (w_range E_range + w_color E_color + w_flir E_flir) / (sum of the weights of
+//           the terms that have data and a positive weight)
+//
+// Range term E_range (LADAR pixels; metres). The model is sampled with the LADAR's
+// own footprint (n x n rays per pixel, the nearest hit kept — a first-pulse sensor,
+// like the simulator's) so that predicted and measured silhouettes have the same
+// extent. For every pixel with a model range m and data range d, r = d - m:
+//   fit / sees through:  cost = r^2 / (r^2 + tau^2)  (-> 1 when the data lies far
+//                         behind the model: the omission penalty, smoothly reached)
+//   no return at all:    cost = 1                    (omission: the data sees through)
+//   data in front:       cost = min(r^2/(r^2+tau^2), occluded_cost)  (something occludes
+//                         the model: no reward, but no more than a mediocre fit)
+// plus, within the model's pixel box grown by `window_px`, every pixel where the model
+// predicts nothing but the data returns at the model's range (within tau of its
+// nearest..farthest sample): cost = unexplained_cost (the data shows vehicle the model
+// does not cover). E_range = sum of costs / number of pixels counted (1 when none).
+// This makes the term two-sided at the silhouette, so it pins the LADAR's XY offset.
+//
+// Optical terms E_color, E_flir (pixels). The image's gradient g (grey levels per
+// pixel, after a Gaussian blur of sigma blur_px) is computed once per frame. Along
+// every visible predicted edge a sample is taken every `sample_spacing_px`; each
+// scores s = tanh(|g . n| / g_sat), n the edge's image normal, so only the gradient
+// component ACROSS the edge counts (a model edge is pulled to an image edge of the same
+// direction, never to one crossing it) and tanh saturates so that strong clutter cannot
+// dominate. g_sat = the `saturation_quantile` of |g| over the image (per image, so the
+// colour and FLIR terms are on the same scale whatever the images' contrast).
+// E = 1 - mean(s) over all samples: normalised by the number of samples, so hiding
+// edges earns nothing. Polarity: |g . n| rather than a signed g . n, because an edge's
+// contrast sign is not known a priori and changes ALONG one silhouette edge (a vehicle
+// darker than the sky above it may be lighter than the shaded ground below it; in the
+// FLIR a sun-lit cold side can be darker than warm soil in the evening), so a signed
+// score would reward the wrong edges as often as the right ones.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+#include "match/hypothesis.h"
+#include "predict/features.h"
+#include "sensor/range_image.h"
+
+namespace mv {
+
+struct MatchWeights {
+  // Equal weights on the normalised terms: each sensor's term is already in [0, 1]
+  // with 0 at a perfect explanation, so equal weights let no sensor dominate.
+  // 0 locks a sensor out of the match.
+  double range = 1, color = 1, flir = 1;
+};
+
+struct RangeTermOptions {
+  double tau_m = 1.0;            // scale of the robust residual, metres (about 3 sigma of a 1 ft LADAR)
+  double occluded_cost = 0.5;    // cap of the cost where the data is in front of the model
+  double unexplained_cost = 1.0; // a return at model range that no model sample explains
+  int window_px = 3;             // how far around the model's pixels unexplained returns count
+  int footprint_samples = 3;     // n: n x n rays per LADAR pixel (1 = pixel centres only)
+};
+
+struct OpticalTermOptions {
+  double blur_px = 0.7;               // Gaussian sigma before the gradient, pixels (sharp: less bias from clipped, saturated edges)
+  double sample_spacing_px = 2.0;     // along each edge, pixels
+  double saturation_quantile = 0.95;  // of |g| over the image: the tanh scale g_sat
+  double match_search_px = 4.0;       // (trace only) how far along the normal to look for the matched image edge
+  // Which predicted edges each optical sensor scores. Internal edges are predicted from
+  // a shading difference under a light (features.h), which is what a colour camera
+  // sees; a thermal image's contrast follows the parts' temperatures, not the facets'
+  // orientation, so by default the FLIR scores silhouettes only.
+  // Score max(0, |g.n| - k |g.t|) instead of |g.n| (t the edge's direction): textured
+  // clutter (foliage, rocks) has gradients of every direction and so earns little,
+  // while a real edge of the right direction has g.t ~ 0 and keeps its full score.
+  double tangential_weight = 1.0;
+  bool color_internal_edges = true;
+  bool flir_internal_edges = false;
+};
+
+struct MatchErrorOptions {
+  MatchWeights weights;
+  RangeTermOptions range;
+  OpticalTermOptions optical;
+  EdgePredictionOptions edges;
+};
+
+// One frame of sensor data. Empty images / no range image = that sensor has no data.
+struct MatchData {
+  cv::Mat color;    // CV_8UC3 RGB (or CV_8UC1), the colour sensor's size
+  cv::Mat thermal;  // CV_8UC1 or CV_16UC1, the thermal sensor's size
+  std::optional<RangeImage> range;  // metres, NaN = no return, the range sensor's size
+};
+
+// A precomputed gradient image (paper §6.1.1's edge features' data side).
+struct GradientImage {
+  cv::Mat g;               // CV_32FC2: (d/du, d/dv) of the blurred grey image, grey levels per pixel
+  double saturation = 1;   // g_sat, grey levels per pixel
+  int width = 0, height = 0;
+  bool empty() const { return g.empty(); }
+};
+// Grey (RGB -> luma; 16-bit scaled to 0..255), Gaussian blur, Sobel / 8.
+GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions& options);
+// Bilinear gradient at (u, v) (pixel centres at integers); zero outside [0, w-1] x [0, h-1].
+Eigen::Vector2d sample_gradient(const GradientImage& image, const Eigen::Vector2d& pixel);
+
+inline constexpr double kNoTerm = std::numeric_limits<double>::quiet_NaN();
+
+struct ErrorTerms {
+  double range = kNoTerm;  // E_range in [0, 1]; NaN when the term is not used (no data or weight 0)
+  double color = kNoTerm;  // E_color
+  double flir = kNoTerm;   // E_flir
+  double total = 1;        // the weighted mean of the used terms
+  int range_pixels = 0;    // LADAR pixels with a model range
+  int range_unexplained = 0;  // data pixels at model range the model does not cover
+  int color_samples = 0, flir_samples = 0;  // edge samples inside each image
+  int color_edges = 0, flir_edges = 0;      // visible predicted edges
+};
+
+// What matched what, for the trace and the display (§6.2's yellow/cyan pairs).
+struct MatchedEdge {
+  int edge = 0;                  // Model::edges index
+  EdgeKind kind = EdgeKind::silhouette;
+  Eigen::Vector2d model_a, model_b;  // predicted segment, pixels
+  Eigen::Vector2d data_a, data_b;    // the image edge it matched: the model segment moved along its
+                                     // normal by the median offset of the strongest |g.n| within
+                                     // +-match_search_px of each sample, pixels
+  double score = 0;                  // mean tanh(|g.n| / g_sat) over its samples, [0, 1]
+};
+enum class RangeMatchKind { fit, omission, occluded, unexplained };
+const char* to_string(RangeMatchKind k);
+struct MatchedRangePixel {
+  int u = 0, v = 0;
+  double model_range_m = kNoTerm;  // NaN for an unexplained pixel
+  double data_range_m = kNoTerm;   // NaN for no return
+  RangeMatchKind kind = RangeMatchKind::fit;
+  double cost = 0;
+};
+struct MatchDetails {
+  std::vector<MatchedEdge> color, flir;
+  std::vector<MatchedRangePixel> range;
+};
+
+// Scores hypotheses of one model against one frame. The predictor is referenced, not
+// owned: it must outlive this object. evaluate() is const and thread-safe.
+class MatchError {
+ public:
+  // Throws InputError("<match>", ...) when a data image's size differs from its sensor's.
+  MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
+             MatchErrorOptions options = {});
+
+  // The error at parameters p around the start hypothesis (match/hypothesis.h).
+  ErrorTerms evaluate(const MatchParams& p, MatchDetails* details = nullptr) const;
+  // The error of a whole rig (same sensors as the hypothesis).
+  ErrorTerms evaluate_rig(const Rig& rig, MatchDetails* details = nullptr) const;
+
+  const Hypothesis& hypothesis() const { return start_; }
+  const MatchErrorOptions& options() const { return options_; }
+  bool uses_range() const { return use_range_; }
+  bool uses_color() const { return use_color_; }
+  bool uses_flir() const { return use_flir_; }
+  const FeaturePredictor& predictor() const { return *predictor_; }
+  const GradientImage& color_gradient() const { return color_grad_; }
+  const GradientImage& flir_gradient() const { return flir_grad_; }
+  const std::optional<RangeImage>& range_data() const { return range_; }
+
+  // The individual terms (for tests and the benchmark), at a full rig.
+  double range_term(const Rig& rig, ErrorTerms& counts, std::vector<MatchedRangePixel>* details) const;
+  double optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
+                      int& samples, int& edges, std::vector<MatchedEdge>* details) const;
+
+ private:
+  const FeaturePredictor* predictor_;  // not owned
+  Hypothesis start_;
+  MatchErrorOptions options_;
+  GradientImage color_grad_, flir_grad_;
+  std::optional<RangeImage> range_;
+  bool use_range_ = false, use_color_ = false, use_flir_ = false;
+};
+
+}  // namespace mv

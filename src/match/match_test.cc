@@ -1,0 +1,507 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <thread>
+
+#include "geometry/error.h"
+#include "geometry/fort_carson.h"
+#include "match/hypothesis.h"
+#include "match/image_alignment.h"
+#include "match/match_error.h"
+#include "match/run_match.h"
+#include "match/search.h"
+#include "match/sim_inputs.h"
+#include "match/trace.h"
+#include "model/builtin.h"
+#include "sensor/image.h"
+#include "sim/simulate.h"
+#include "sim/world.h"
+
+namespace mv {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// ---------------------------------------------------------------- helpers
+
+SimOptions frame_options(const std::string& vehicle, double range_m, double hours, std::uint64_t seed) {
+  SimOptions o;
+  o.seed = seed;
+  o.vehicles[0].builtin = vehicle;
+  o.range_m = range_m;
+  o.time_hours = hours;
+  o.heading_rad = 0.5;
+  return o;
+}
+
+// One simulated frame with its model, kept for the tests of this file (simulating
+// takes a moment; every test that can shares it).
+struct Frame {
+  SimFrame sim;
+  Model model;
+  MatchInputs inputs;
+};
+const Frame& apc_frame() {
+  static const Frame f = [] {
+    const SimOptions o = frame_options("apc", 100, 12, 11);
+    Frame fr{simulate_frame(o), load_vehicle_models(o)[0], MatchInputs{Rig(), {}, {}, {}, "<test>"}};
+    fr.inputs = match_inputs_from_sim(fr.sim);
+    return fr;
+  }();
+  return f;
+}
+
+// The same world rendered with the vehicle taken out (its mesh emptied): terrain,
+// clutter, sun and noise unchanged.
+MatchInputs vehicle_absent_inputs(const SimOptions& o) {
+  const std::vector<Model> models = load_vehicle_models(o);
+  SimWorld w = build_world(o, models);
+  std::vector<TriangleMesh> meshes;
+  for (std::size_t i = 0; i < w.scene->mesh_count(); ++i) meshes.push_back(w.scene->mesh(i));
+  meshes[kFirstVehicleMesh].vertices.clear();
+  meshes[kFirstVehicleMesh].triangles.clear();
+  meshes[kFirstVehicleMesh].face_ids.clear();
+  meshes[kFirstVehicleMesh].surface_ids.clear();
+  w.scene = std::make_unique<RayScene>(std::move(meshes));
+  return match_inputs_from_sim(render_frame(w, o, models));
+}
+
+Hypothesis truth_hypothesis(const Frame& f) { return Hypothesis::from_rig(*f.inputs.truth, f.inputs.world_from_model); }
+
+// ---------------------------------------------------------------- hypothesis
+
+TEST(Hypothesis, ZeroParametersReproduceTheStartRig) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  const Rig r = h.rig_at(MatchParams{});
+  for (std::size_t i = 0; i < r.sensors().size(); ++i)
+    EXPECT_TRUE(r.sensor_from_world(i).is_approx(h.rig.sensor_from_world(i), 1e-12)) << i;
+}
+
+TEST(Hypothesis, HeadingTurnsAboutTheModelsUpAndTranslationIsInThePlatformFrame) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  MatchParams p{};
+  p[kDheading] = 20 * kDeg;
+  p[kDx] = 0.3;
+  p[kDz] = -1.0;
+  const Rigid3 a = h.platform_from_model(p), a0 = h.platform_from_model0();
+  // The model's up axis keeps its direction; its nose turns by 20 degrees about it.
+  const Eigen::Vector3d up0 = a0.rotate(Eigen::Vector3d::UnitY()), up = a.rotate(Eigen::Vector3d::UnitY());
+  EXPECT_NEAR((up - up0).norm(), 0, 1e-12);
+  const Eigen::Vector3d nose0 = a0.rotate(Eigen::Vector3d::UnitX()), nose = a.rotate(Eigen::Vector3d::UnitX());
+  EXPECT_NEAR(std::acos(nose0.dot(nose)), 20 * kDeg, 1e-9);
+  EXPECT_NEAR((a.translation - a0.translation - Eigen::Vector3d(0.3, 0, -1.0)).norm(), 0, 1e-12);
+  // The object's centre moves by exactly that in the colour (= platform) frame.
+  const Rig r = h.rig_at(p);
+  const Eigen::Vector3d c_color = r.sensor_from_world(*h.color) * h.world_from_model.translation;
+  EXPECT_NEAR((c_color - (a0.translation + Eigen::Vector3d(0.3, 0, -1.0))).norm(), 0, 1e-9);
+}
+
+TEST(Hypothesis, OffsetChangeOfZOverSuMetresIsOnePixel) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  const double z = h.platform_from_model0().translation.z();
+  MatchParams p{};
+  p[kFlirDx] = z / fort_carson::flir().su;        // one FLIR pixel across
+  p[kLadarDy] = 2 * z / fort_carson::ladar().sv;  // two LADAR pixels down
+  const PoseErrors e = pose_errors(h, h.rig_at(p));
+  EXPECT_NEAR(e.flir_px, 1.0, 1e-9);
+  EXPECT_NEAR(e.ladar_px, 2.0, 1e-9);
+  EXPECT_NEAR(e.position_m, 0, 1e-12);
+  // And the FLIR image of the object centre really moves by one pixel.
+  const Eigen::Vector3d c = h.world_from_model.translation;
+  const auto u0 = project(fort_carson::flir(), h.rig.sensor_from_world(*h.thermal) * c);
+  const auto u1 = project(fort_carson::flir(), h.rig_at(p).sensor_from_world(*h.thermal) * c);
+  EXPECT_NEAR((*u1 - *u0).x(), 1.0, 1e-9);
+}
+
+TEST(Perturbation, IsDeterministicPerSeedAndWithinItsRanges) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  const PerturbationRanges r;
+  const double z = h.platform_from_model0().translation.z();
+  EXPECT_EQ(sample_perturbation(h, r, 5), sample_perturbation(h, r, 5));
+  EXPECT_NE(sample_perturbation(h, r, 5), sample_perturbation(h, r, 6));
+  double max_heading = 0;
+  for (std::uint64_t s = 1; s <= 200; ++s) {
+    const MatchParams p = sample_perturbation(h, r, s);
+    EXPECT_LE(std::abs(p[kDx]), 1.0);
+    EXPECT_LE(std::abs(p[kDz]), 3.0);
+    EXPECT_LE(std::abs(p[kDheading]), 15 * kDeg);
+    EXPECT_LE(std::abs(p[kFlirDx]) * fort_carson::flir().su / z, 4.0 + 1e-9);
+    EXPECT_LE(std::abs(p[kLadarDy]) * fort_carson::ladar().sv / z, 1.0 + 1e-9);
+    max_heading = std::max(max_heading, std::abs(p[kDheading]));
+  }
+  EXPECT_GT(max_heading, 12 * kDeg);  // the range is actually used
+}
+
+// ---------------------------------------------------------------- error terms
+
+TEST(Gradient, StepEdgeGivesHalfTheStepPerPixelAcrossIt) {
+  // A vertical step of 80 grey levels between columns 9 and 10: the Sobel/8 gradient is
+  // 80 * (1 + 2 + 1) / 8 / 2 ... = 40 per pixel on both columns, pointing +u; none along v.
+  cv::Mat img(20, 20, CV_8UC1, cv::Scalar(50));
+  img.colRange(10, 20).setTo(130);
+  OpticalTermOptions o;
+  o.blur_px = 0;
+  const GradientImage g = make_gradient_image(img, o);
+  const Eigen::Vector2d at = sample_gradient(g, {9.5, 10});
+  EXPECT_NEAR(at.x(), 40.0, 1e-4);
+  EXPECT_NEAR(at.y(), 0.0, 1e-4);
+  EXPECT_NEAR(sample_gradient(g, {3, 10}).norm(), 0.0, 1e-6);
+  EXPECT_EQ(sample_gradient(g, {-1, 10}).norm(), 0.0);  // outside the image
+}
+
+TEST(MatchError, EachTermIsLowestNearTheTruth) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const MatchError err(pred, truth_hypothesis(f), f.inputs.data);
+  const ErrorTerms at = err.evaluate(MatchParams{});
+  EXPECT_GT(at.range_pixels, 50);
+  EXPECT_GT(at.color_samples, 50);
+  EXPECT_GT(at.flir_samples, 20);
+  MatchParams off{};
+  off[kDx] = 0.8;  // the object 0.8 m to the right in every sensor
+  const ErrorTerms moved = err.evaluate(off);
+  EXPECT_LT(at.range + 0.1, moved.range);
+  EXPECT_LT(at.color + 0.03, moved.color);
+  EXPECT_LT(at.flir + 0.03, moved.flir);
+  EXPECT_LT(at.total, moved.total);
+  // Depth: only the range term sees 2 m clearly.
+  MatchParams deeper{};
+  deeper[kDz] = 2.0;
+  EXPECT_LT(at.range + 0.2, err.evaluate(deeper).range);
+}
+
+TEST(MatchError, RangeTermClassifiesOmissionAndUnexplainedPixels) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const MatchError err(pred, truth_hypothesis(f), f.inputs.data);
+  MatchParams p{};
+  p[kDx] = 1.5;  // model 1.5 m right: its right part sees through, the data's left part is unexplained
+  MatchDetails d;
+  const ErrorTerms e = err.evaluate(p, &d);
+  int omission = 0, unexplained = 0;
+  double cost = 0;
+  for (const MatchedRangePixel& r : d.range) {
+    omission += r.kind == RangeMatchKind::omission;
+    unexplained += r.kind == RangeMatchKind::unexplained;
+    cost += r.cost;
+    if (r.kind == RangeMatchKind::omission) {
+      EXPECT_TRUE(!std::isfinite(r.data_range_m) || r.data_range_m > r.model_range_m + 1.0);
+    }
+  }
+  EXPECT_GT(omission, 5);
+  EXPECT_GT(unexplained, 5);
+  EXPECT_EQ(unexplained, e.range_unexplained);
+  EXPECT_NEAR(e.range, cost / static_cast<double>(d.range.size()), 1e-9);
+}
+
+// ---------------------------------------------------------------- search
+
+TEST(Search, StartingAtTheTruthStaysWithinNoise) {
+  const Frame& f = apc_frame();
+  MatchOptions o;
+  o.init = MatchInit::truth;
+  const MatchResult r = match_frame(f.model, f.inputs, o);
+  ASSERT_TRUE(r.errors);
+  EXPECT_LT(r.errors->position_m, 0.15);
+  EXPECT_LT(r.errors->heading_deg, 1.5);
+  EXPECT_LT(r.errors->flir_px, 1.0);
+  EXPECT_LT(r.errors->ladar_px, 0.5);
+  EXPECT_LE(r.search.terms.total, r.search.start_terms.total);
+}
+
+TEST(Search, EachTermAlonePullsTowardTheTruth) {
+  const Frame& f = apc_frame();
+  const Hypothesis truth = truth_hypothesis(f);
+  const double z = truth.platform_from_model0().translation.z();
+  const FeaturePredictor pred(f.model);
+  struct Case {
+    const char* name;
+    MatchWeights w;
+    std::vector<int> free;
+    MatchParams start;
+  };
+  MatchParams range_start{}, color_start{}, flir_start{};
+  range_start[kDz] = 1.5, range_start[kDx] = 0.5;
+  color_start[kDx] = -0.4, color_start[kDy] = 0.2, color_start[kDheading] = 6 * kDeg;
+  flir_start[kFlirDx] = 2.5 * z / fort_carson::flir().su, flir_start[kFlirDy] = -2 * z / fort_carson::flir().sv;
+  const std::vector<Case> cases = {{"range", {1, 0, 0}, {kDx, kDy, kDz}, range_start},
+                                   {"color", {0, 1, 0}, {kDx, kDy, kDheading}, color_start},
+                                   {"flir", {0, 0, 1}, {kFlirDx, kFlirDy}, flir_start}};
+  for (const Case& c : cases) {
+    // The whole pipeline (coarse then fine gradients) from the moved start, one sensor only.
+    MatchInputs in = f.inputs;
+    in.rig = truth.rig_at(c.start);
+    MatchOptions o;
+    o.init = MatchInit::pose;
+    o.error.weights = c.w;
+    MatchParamMask m{};
+    for (int i : c.free) m[i] = true;
+    o.free = m;
+    const MatchResult r = match_frame(f.model, in, o);
+    ASSERT_TRUE(r.errors && r.start_errors);
+    const PoseErrors& before = *r.start_errors;
+    const PoseErrors& after = *r.errors;
+    SCOPED_TRACE(c.name);
+    EXPECT_LT(r.search.terms.total, r.search.start_terms.total);
+    if (std::string(c.name) == "flir") {
+      EXPECT_LT(after.flir_px, 1.0);
+      EXPECT_GT(before.flir_px, 3.0);
+    } else {
+      EXPECT_LT(after.position_m, 0.35 * before.position_m);
+    }
+    if (std::string(c.name) == "color") {
+      EXPECT_LT(after.heading_deg, 3.0);
+    }
+  }
+  (void)pred;
+  (void)z;
+}
+
+TEST(Search, VehicleAbsentGivesAClearlyWorseBestError) {
+  const SimOptions o = frame_options("apc", 100, 12, 11);
+  const Frame& f = apc_frame();
+  const MatchInputs absent = vehicle_absent_inputs(o);
+  MatchOptions mo;
+  mo.init = MatchInit::perturb;
+  mo.seed = 3;
+  const MatchResult with = match_frame(f.model, f.inputs, mo);
+  const MatchResult without = match_frame(f.model, absent, mo);
+  std::printf("best error with the vehicle %.3f (range %.3f color %.3f flir %.3f), without %.3f (range %.3f color %.3f flir %.3f)\n",
+              with.search.terms.total, with.search.terms.range, with.search.terms.color, with.search.terms.flir,
+              without.search.terms.total, without.search.terms.range, without.search.terms.color,
+              without.search.terms.flir);
+  EXPECT_GT(without.search.terms.total, with.search.terms.total + 0.15);
+  EXPECT_GT(without.search.terms.range, with.search.terms.range + 0.3);
+}
+
+TEST(Search, IsDeterministicForASeed) {
+  const Frame& f = apc_frame();
+  MatchOptions o;
+  o.init = MatchInit::perturb;
+  o.seed = 9;
+  const MatchResult a = match_frame(f.model, f.inputs, o);
+  const MatchResult b = match_frame(f.model, f.inputs, o);
+  EXPECT_EQ(a.search.params, b.search.params);
+  EXPECT_EQ(a.search.evaluations, b.search.evaluations);
+}
+
+TEST(MatchJob, CancellingStopsWithin100Milliseconds) {
+  const Frame& f = apc_frame();
+  Scene scene = default_scene();
+  scene.platform_from_world = f.sim.rig.platform_from_world();
+  SceneData data;
+  data.models.push_back(f.model);
+  data.images["color"] = f.inputs.data.color;
+  data.images["flir"] = f.inputs.data.thermal;
+  data.ranges["ladar"] = *f.inputs.data.range;
+  MatchOptions o;
+  o.init = MatchInit::headings;  // many searches: long enough to be cancelled in the middle
+  o.headings = 36;
+  MatchJob job(scene, data, o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_FALSE(job.done());
+  const auto t0 = std::chrono::steady_clock::now();
+  job.cancel();
+  const MatchResult r = job.wait();
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(ms, 100.0);
+  EXPECT_TRUE(r.search.cancelled);
+}
+
+// ---------------------------------------------------------------- trace
+
+TEST(Trace, EveryAcceptedStepIsALineThatRoundTripsAndReplays) {
+  const Frame& f = apc_frame();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "mv_match_trace_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "trace.jsonl").string();
+  MatchOptions o;
+  o.init = MatchInit::perturb;
+  o.seed = 4;
+  MatchResult r;
+  {
+    TraceWriter w(path);
+    r = match_frame(f.model, f.inputs, o, w.sink());
+    EXPECT_FALSE(std::filesystem::exists(path));  // only the temporary until close()
+    w.close();
+  }
+  const std::vector<TraceStep> steps = load_trace(path);
+  // The start, one line per accepted move of each pass, and nothing else.
+  ASSERT_EQ(static_cast<int>(steps.size()), 2 + r.search.accepted_steps);
+  EXPECT_EQ(steps.front().phase, "start");
+  EXPECT_FALSE(steps.back().matched.color.empty());
+  EXPECT_FALSE(steps.back().matched.range.empty());
+  // The last step is the result.
+  EXPECT_NEAR(steps.back().terms.total, r.search.terms.total, 1e-9);
+  EXPECT_TRUE(steps.back().platform_from_world.is_approx(r.rig.platform_from_world(), 1e-9));
+  // Errors fall along the accepted steps of one pass.
+  for (std::size_t k = 2; k < steps.size(); ++k)
+    if (steps[k].step == steps[k - 1].step + 1 && steps[k].phase == steps[k - 1].phase) {
+      EXPECT_LT(steps[k].terms.total, steps[k - 1].terms.total + 1e-12) << k;
+    }
+  // Round trip of one line.
+  const TraceStep again = trace_step_from_json(trace_step_to_json(steps.back()));
+  EXPECT_EQ(again.params, steps.back().params);
+  EXPECT_EQ(again.matched.color.size(), steps.back().matched.color.size());
+  // A scene at the last step has the result's rig.
+  Scene scene = default_scene();
+  const Scene at = scene_at_trace_step(scene, steps.back());
+  const Rig rig = at.rig();
+  EXPECT_TRUE(rig.sensor_from_world(1).is_approx(r.rig.sensor_from_world(1), 1e-9));
+  EXPECT_TRUE(rig.sensor_from_world(2).is_approx(r.rig.sensor_from_world(2), 1e-9));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Trace, BadLineNamesTheFileAndLine) {
+  try {
+    trace_step_from_json("{\"step\": 1}", "t.jsonl", 7);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "t.jsonl");
+    EXPECT_EQ(e.key(), "line 7");
+  }
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST(BadInput, SceneWithoutAModelIsAnInputError) {
+  Scene s = default_scene();
+  s.models.clear();
+  SceneData d;
+  EXPECT_THROW(run_match(s, d, MatchOptions{}), InputError);
+}
+
+TEST(BadInput, ModelOutsideEverySensorsViewIsAnInputError) {
+  const Frame& f = apc_frame();
+  MatchInputs in = f.inputs;
+  Rigid3 away = in.rig.platform_from_world();
+  away.translation.x() += 500;  // far to the right of every field of view
+  in.rig.set_platform_from_world(away);
+  try {
+    match_frame(f.model, in, MatchOptions{});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside every sensor's view"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadInput, AllEmptyRangeDataIsAnInputErrorAndNoResultIsWritten) {
+  const Frame& f = apc_frame();
+  Scene scene = default_scene();
+  SceneData data;
+  data.models.push_back(f.model);
+  data.images["color"] = f.inputs.data.color;
+  data.ranges["ladar"] = RangeImage::no_returns(120, 24);
+  const std::string out = (std::filesystem::temp_directory_path() / "mv_match_never_written.yaml").string();
+  std::filesystem::remove(out);
+  try {
+    const MatchResult r = run_match(scene, data, MatchOptions{});
+    save_match_result(r, out);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no returns"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(BadInput, PerturbWithoutTruthIsAnInputError) {
+  const Frame& f = apc_frame();
+  MatchInputs in = f.inputs;
+  in.truth.reset();
+  MatchOptions o;
+  o.init = MatchInit::perturb;
+  EXPECT_THROW(match_frame(f.model, in, o), InputError);
+}
+
+// ---------------------------------------------------------------- result file
+
+TEST(RunMatch, ResultIsASceneWithTheRefinedRigThatLoadsBack) {
+  const Frame& f = apc_frame();
+  Scene scene = default_scene();
+  scene.platform_from_world = f.sim.rig.platform_from_world();
+  GroundTruth t;
+  t.platform_from_world = f.sim.rig.platform_from_world();
+  for (const RigSensor& s : f.sim.rig.sensors()) t.sensor_from_platform[s.name] = s.sensor_from_platform;
+  scene.truth = t;
+  SceneData data;
+  data.models.push_back(f.model);
+  data.images["color"] = f.inputs.data.color;
+  data.images["flir"] = f.inputs.data.thermal;
+  data.ranges["ladar"] = *f.inputs.data.range;
+  MatchOptions o;
+  o.init = MatchInit::perturb;
+  o.seed = 2;
+  const MatchResult r = run_match(scene, data, o);
+  const std::string out = (std::filesystem::temp_directory_path() / "mv_match_result_test.yaml").string();
+  save_match_result(r, out);
+  const Scene back = load_scene(out);
+  const Rig rig = back.rig();
+  for (std::size_t i = 0; i < rig.sensors().size(); ++i)
+    EXPECT_TRUE(rig.sensor_from_world(i).is_approx(r.rig.sensor_from_world(i), 1e-9)) << i;
+  ASSERT_TRUE(r.errors);
+  ASSERT_TRUE(r.start_errors);
+  EXPECT_LT(r.errors->position_m, r.start_errors->position_m);
+  std::filesystem::remove(out);
+}
+
+// ---------------------------------------------------------------- real imagery
+
+TEST(ImageAlignment, RecoversAKnownThermalShiftOnTnoPairs) {
+  const std::filesystem::path root = std::filesystem::path(MODELVIEW_SHARED_DIR) / "data" / "tno-vis-ir";
+  if (!std::filesystem::exists(root)) GTEST_SKIP() << "no ../shared/data/tno-vis-ir";
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"tank/Vis.tif", "tank/LWIR.tif"},
+      {"Athena_images/APC_1/view_1/VIS_fk_06_005.bmp", "Athena_images/APC_1/view_1/IR_fk_06_005.bmp"},
+      {"Athena_images/APC_1/view_2/VIS_fk_ref_01_005.bmp", "Athena_images/APC_1/view_2/IR_fk_ref_01_005.bmp"},
+      {"Athena_images/APC_1/view_3/VIS_fk_ref_02_005.bmp", "Athena_images/APC_1/view_3/IR_fk_ref_02_005.bmp"},
+      {"Athena_images/APC_4/VIS_fennek01_005.bmp", "Athena_images/APC_4/IR_fennek01_005.bmp"},
+      {"Triclobs_images/soldiers_with_jeep/Jeep_Vis.bmp", "Triclobs_images/soldiers_with_jeep/Jeep_IR.bmp"},
+  };
+  const std::vector<Eigen::Vector2d> shifts = {{5.0, -3.0}, {-7.5, 2.0}, {2.5, 7.0}, {-4.0, -6.5}};
+  int total = 0, consistent = 0, absolute = 0;
+  for (const auto& [vis, ir] : pairs) {
+    const cv::Mat a = read_image_file((root / vis).string()), b = read_image_file((root / ir).string());
+    cv::Mat ga, gb;
+    if (a.channels() == 3) cv::cvtColor(a, ga, cv::COLOR_BGR2GRAY); else ga = a;
+    if (b.channels() == 3) cv::cvtColor(b, gb, cv::COLOR_BGR2GRAY); else gb = b;
+    // What the search finds with no shift applied: the pair's own residual offset as
+    // the optical term sees it (the camera's registration is not perfect to the pixel,
+    // and visible and thermal edges of one object need not coincide).
+    const Eigen::Vector2d own = align_images(ga, gb, ImageAlignmentOptions{}).shift_px;
+    for (const Eigen::Vector2d& s : shifts) {
+      const ImageAlignment r = align_images(ga, shift_image(gb, s), ImageAlignmentOptions{});
+      const double err = (r.shift_px - s).norm(), rel = (r.shift_px - s - own).norm();
+      std::printf("%-48s own (%5.2f, %5.2f) shift (%4.1f, %4.1f) found (%6.2f, %6.2f) error %5.2f px, after own %5.2f px\n",
+                  ir.c_str(), own.x(), own.y(), s.x(), s.y(), r.shift_px.x(), r.shift_px.y(), err, rel);
+      ++total;
+      consistent += rel <= 0.5;
+      absolute += err <= 1.0;
+    }
+  }
+  std::printf("within 1 px of the applied shift: %d/%d; within 0.5 px of applied + own offset: %d/%d\n", absolute, total,
+              consistent, total);
+  // The applied shift must be recovered on top of the pair's own offset on most pairs.
+  EXPECT_GE(consistent, total * 3 / 4);
+}
+
+TEST(ImageAlignment, RecoversAShiftBetweenTwoRenderingsOfOneScene) {
+  const Frame& f = apc_frame();
+  // The colour image against the same image shifted by a known amount: exact answer.
+  cv::Mat grey;
+  cv::cvtColor(f.inputs.data.color, grey, cv::COLOR_RGB2GRAY);
+  const Eigen::Vector2d s(3.25, -5.5);
+  const ImageAlignment r = align_images(grey, shift_image(grey, s), ImageAlignmentOptions{});
+  EXPECT_NEAR(r.shift_px.x(), s.x(), 0.2);
+  EXPECT_NEAR(r.shift_px.y(), s.y(), 0.2);
+}
+
+}  // namespace
+}  // namespace mv

@@ -1,0 +1,264 @@
+#include "match/run_match.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "geometry/error.h"
+
+namespace mv {
+
+const char* to_string(MatchInit i) {
+  switch (i) {
+    case MatchInit::pose: return "pose";
+    case MatchInit::truth: return "truth";
+    case MatchInit::perturb: return "perturb";
+    case MatchInit::headings: return "headings";
+  }
+  return "?";
+}
+
+std::optional<MatchInit> match_init_from_string(const std::string& s) {
+  for (MatchInit i : {MatchInit::pose, MatchInit::truth, MatchInit::perturb, MatchInit::headings})
+    if (s == to_string(i)) return i;
+  return std::nullopt;
+}
+
+MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  // Drawn by hand from the raw 64-bit stream rather than with
+  // std::uniform_real_distribution, whose algorithm the standard leaves open: the
+  // same seed gives the same perturbation with any standard library.
+  auto uniform = [&](double half) {
+    const double unit = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+    return (2 * unit - 1) * half;
+  };
+  constexpr double deg = std::numbers::pi / 180.0;
+  const double z = std::max(1.0, h.platform_from_model0().translation.z());
+  MatchParams p{};
+  p[kDx] = uniform(r.across_m);
+  p[kDy] = uniform(r.across_m);
+  p[kDz] = uniform(r.depth_m);
+  p[kDheading] = uniform(r.heading_deg * deg);
+  p[kDpitch] = uniform(r.pitch_roll_deg * deg);
+  p[kDroll] = uniform(r.pitch_roll_deg * deg);
+  if (h.thermal) {
+    const Pinhole& k = h.rig.sensor(*h.thermal).intrinsics;
+    p[kFlirDx] = uniform(r.flir_px) * z / k.su;
+    p[kFlirDy] = uniform(r.flir_px) * z / k.sv;
+  }
+  if (h.range) {
+    const Pinhole& k = h.rig.sensor(*h.range).intrinsics;
+    p[kLadarDx] = uniform(r.ladar_px) * z / k.su;
+    p[kLadarDy] = uniform(r.ladar_px) * z / k.sv;
+  }
+  return p;
+}
+
+namespace {
+
+SearchOptions search_options(const Hypothesis& h, const MatchOptions& o) {
+  SearchOptions s = default_search_options(h);
+  if (o.free) s.free = *o.free;
+  s.polish = o.polish;
+  s.parallel = o.parallel;
+  s.max_evaluations = o.max_evaluations;
+  // A parameter of an absent (or locked-out) sensor has nothing to pull on it.
+  const MatchWeights& w = o.error.weights;
+  if (!h.thermal || w.flir <= 0) s.free[kFlirDx] = s.free[kFlirDy] = false;
+  if (!h.range || w.range <= 0) s.free[kLadarDx] = s.free[kLadarDy] = false;
+  if (!h.color || w.color <= 0) s.free[kColorSuScale] = s.free[kColorSvScale] = false;
+  return s;
+}
+
+}  // namespace
+
+MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOptions& o, const TraceSink& sink,
+                        const std::atomic<bool>* cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string& src = in.source;
+  if (model.faces.empty()) throw InputError(src, "models", "the model to match has no faces");
+  const bool has_color = !in.data.color.empty(), has_thermal = !in.data.thermal.empty(), has_range = in.data.range.has_value();
+  if (!has_color && !has_thermal && !has_range) throw InputError(src, "sensors", "no sensor has data to match against");
+  if (has_range && in.data.range->return_count() == 0)
+    throw InputError(src, "sensors.range", "the range data has no returns (every pixel is empty)");
+
+  Hypothesis base = Hypothesis::from_rig(in.rig, in.world_from_model);
+  std::optional<Hypothesis> truth;
+  if (in.truth) truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  Hypothesis start = base;
+  switch (o.init) {
+    case MatchInit::pose:
+    case MatchInit::headings: break;
+    case MatchInit::truth:
+    case MatchInit::perturb:
+      if (!truth) throw InputError(src, "truth", std::string("--init ") + to_string(o.init) + " needs ground truth in the scene");
+      start = *truth;
+      if (o.init == MatchInit::perturb) start = truth->moved_to(sample_perturbation(*truth, o.perturbation, o.seed));
+      break;
+  }
+  if (!start.color && !start.thermal && !start.range) throw InputError(src, "sensors", "the rig has no sensor");
+
+  const FeaturePredictor predictor(model);
+  const MatchError error(predictor, start, in.data, o.error);
+  if (!error.uses_range() && !error.uses_color() && !error.uses_flir())
+    throw InputError(src, "weights", "every sensor with data has weight 0");
+  const ErrorTerms at_start = error.evaluate(MatchParams{});
+  if (at_start.color_samples == 0 && at_start.flir_samples == 0 && at_start.range_pixels == 0)
+    throw InputError(src, "models", "model '" + model.name + "' is outside every sensor's view at the start pose");
+
+  const SearchOptions so = search_options(start, o);
+  std::optional<MatchError> coarse;
+  if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {
+    MatchErrorOptions co = o.error;
+    co.optical.blur_px = o.coarse_blur_px;
+    coarse.emplace(predictor, start, in.data, co);
+  }
+  // One search from parameters s: the coarse pass, then the fine one.
+  auto search = [&](const MatchParams& s0, const TraceSink& trace) {
+    if (!coarse) return local_search(error, so, trace, cancel, s0);
+    SearchOptions c = so;
+    c.polish = false;
+    for (double& f : c.floor_steps) f *= o.coarse_floor_factor;
+    const SearchResult rc = local_search(*coarse, c, trace, cancel, s0);
+    if (rc.cancelled) return rc;
+    SearchOptions fine = so;
+    for (int i = 0; i < kMatchParamCount; ++i)
+      fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor);
+    SearchResult rf = local_search(error, fine, trace, cancel, rc.params);
+    rf.evaluations += rc.evaluations;
+    rf.accepted_steps += rc.accepted_steps;
+    rf.seconds += rc.seconds;
+    rf.start_terms = error.evaluate(s0);
+    return rf;
+  };
+  MatchResult r;
+  r.start = start;
+  if (o.init != MatchInit::headings) {
+    r.search = search(MatchParams{}, sink);
+  } else {
+    // Recognition from a detection: every start heading searched, the best kept. Only
+    // the winner's trace is passed on, so a replay shows one coherent search.
+    const int n = std::max(1, o.headings);
+    std::vector<TraceStep> best_trace;
+    bool have = false;
+    for (int i = 0; i < n; ++i) {
+      if (cancel && cancel->load()) break;
+      MatchParams s{};
+      s[kDheading] = 2 * std::numbers::pi * i / n;
+      std::vector<TraceStep> trace;
+      TraceSink collect;
+      if (sink) collect = [&trace](const TraceStep& t) { trace.push_back(t); };
+      SearchResult sr = search(s, collect);
+      const int evaluations_before = have ? r.search.evaluations : 0;
+      if (!have || sr.terms.total < r.search.terms.total) {
+        sr.evaluations += evaluations_before;
+        r.search = sr;
+        best_trace = std::move(trace);
+        have = true;
+      } else {
+        r.search.evaluations += sr.evaluations;
+      }
+      r.search.cancelled = sr.cancelled;
+    }
+    r.search.start_terms = at_start;
+    if (sink)
+      for (const TraceStep& t : best_trace) sink(t);
+  }
+  r.rig = start.rig_at(r.search.params);
+  const double depth = (r.rig.platform_from_world() * start.world_from_model).translation.z();
+  r.offsets_px = offsets_in_pixels(start, r.rig, depth);
+  if (truth) {
+    r.start_errors = pose_errors(*truth, start.rig);
+    r.errors = pose_errors(*truth, r.rig);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+
+// The first sensor of a kind with data, as the matcher uses it.
+std::optional<std::size_t> first_of(const Scene& s, SensorKind k) {
+  for (std::size_t i = 0; i < s.sensors.size(); ++i)
+    if (s.sensors[i].sensor.kind == k) return i;
+  return std::nullopt;
+}
+
+}  // namespace
+
+MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOptions& o, const TraceSink& sink,
+                      const std::atomic<bool>* cancel) {
+  const std::string src = scene.path.empty() ? "<scene>" : scene.path;
+  if (scene.models.empty() || data.models.empty()) throw InputError(src, "models", "the scene has no model to match");
+  if (o.model >= scene.models.size() || o.model >= data.models.size())
+    throw InputError(src, "models", "no model " + std::to_string(o.model) + " (the scene has " +
+                                        std::to_string(scene.models.size()) + ")");
+  MatchInputs in;
+  in.source = src;
+  in.rig = scene.rig();
+  in.world_from_model = scene.models[o.model].world_from_model;
+  if (scene.truth) {
+    // Express the true object pose with the scene's world_from_model, so one hypothesis
+    // frame serves both: platform_from_model_true = truth.pfw * truth.wfm.
+    Rig t = in.rig;
+    const Rigid3 wfm_true = o.model < scene.truth->world_from_model.size() ? scene.truth->world_from_model[o.model]
+                                                                           : in.world_from_model;
+    t.set_platform_from_world(scene.truth->platform_from_world * wfm_true * in.world_from_model.inverse());
+    for (const auto& [name, sfp] : scene.truth->sensor_from_platform)
+      if (auto i = t.find(name)) t.set_sensor_from_platform(*i, sfp);
+    in.truth = t;
+  }
+  if (auto i = first_of(scene, SensorKind::color))
+    if (auto it = data.images.find(scene.sensors[*i].sensor.name); it != data.images.end()) in.data.color = it->second;
+  if (auto i = first_of(scene, SensorKind::thermal))
+    if (auto it = data.images.find(scene.sensors[*i].sensor.name); it != data.images.end()) in.data.thermal = it->second;
+  if (auto i = first_of(scene, SensorKind::range))
+    if (auto it = data.ranges.find(scene.sensors[*i].sensor.name); it != data.ranges.end()) in.data.range = it->second;
+
+  MatchResult r = match_frame(data.models[o.model], in, o, sink, cancel);
+  r.scene = scene;
+  r.scene.platform_from_world = r.rig.platform_from_world();
+  for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
+    r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;
+    r.scene.sensors[i].sensor.intrinsics = r.rig.sensor(i).intrinsics;
+  }
+  return r;
+}
+
+MatchResult run_match(const Scene& scene, const MatchOptions& options, const TraceSink& sink,
+                      const std::atomic<bool>* cancel) {
+  if (scene.models.empty())
+    throw InputError(scene.path.empty() ? "<scene>" : scene.path, "models", "the scene has no model to match");
+  return run_match(scene, load_scene_data(scene), options, sink, cancel);
+}
+
+void save_match_result(const MatchResult& result, const std::string& path) { save_scene(result.scene, path); }
+
+MatchJob::MatchJob(Scene scene, SceneData data, MatchOptions options, TraceSink sink)
+    : cancel_(std::make_shared<std::atomic<bool>>(false)) {
+  std::packaged_task<MatchResult()> task(
+      [scene = std::move(scene), data = std::move(data), options, sink = std::move(sink), flag = cancel_]() {
+        return run_match(scene, data, options, sink, flag.get());
+      });
+  result_ = task.get_future();
+  thread_ = std::thread(std::move(task));
+}
+
+MatchJob::~MatchJob() {
+  cancel();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool MatchJob::done() const {
+  return result_.valid() && result_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+}
+
+MatchResult MatchJob::wait() {
+  MatchResult r = result_.get();
+  if (thread_.joinable()) thread_.join();
+  return r;
+}
+
+}  // namespace mv

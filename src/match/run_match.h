@@ -1,0 +1,131 @@
+// match/run_match.h
+// Coregistration of one model with one frame of colour, FLIR and LADAR data, as one
+// call (what `modelview match` runs): pick the start hypothesis, run the local search
+// (match/search.h), and return the refined pose and rig as a scene.
+//
+//   run_match(scene, data, options, sink, cancel) -> MatchResult
+//   save_match_result(result, "RESULT.yaml")          (atomic: temporary + rename)
+//
+// Starts (MatchInit):
+//   pose      the scene's own platform_from_world and sensor mountings;
+//   truth     the scene's ground truth (scene.truth) — a search from there should stay;
+//   perturb   the truth moved by a seeded random perturbation (PerturbationRanges);
+//   headings  recognition from a detection: the scene's pose with `headings` evenly
+//             spaced headings about the model's up axis; the best result wins.
+// Everything is deterministic for a given seed. Frames and units: match/hypothesis.h.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "match/hypothesis.h"
+#include "match/match_error.h"
+#include "match/search.h"
+#include "model/model.h"
+#include "scene/scene.h"
+
+namespace mv {
+
+enum class MatchInit { pose, truth, perturb, headings };
+const char* to_string(MatchInit i);
+std::optional<MatchInit> match_init_from_string(const std::string& s);
+
+// Uniform perturbations in [-x, x] of each (the benchmark's defaults, the issue's).
+struct PerturbationRanges {
+  double across_m = 1.0;        // object X and Y in the platform frame, metres
+  double depth_m = 3.0;         // object Z, metres
+  double heading_deg = 15.0;
+  double pitch_roll_deg = 2.0;
+  double flir_px = 4.0;         // each axis, FLIR pixels at the object's depth
+  double ladar_px = 1.0;        // each axis, LADAR pixels at the object's depth
+};
+// A perturbation of hypothesis h (parameters relative to it), drawn with std::mt19937_64
+// seeded by `seed`. Offsets are converted from pixels to metres at h's depth.
+MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& ranges, std::uint64_t seed);
+
+struct MatchOptions {
+  MatchInit init = MatchInit::pose;
+  std::uint64_t seed = 1;
+  PerturbationRanges perturbation;
+  std::size_t model = 0;          // which scene model to match (Scene::models index)
+  int headings = 12;              // MatchInit::headings: starts every 360/headings degrees
+  MatchErrorOptions error;
+  // Overrides default_search_options(start) field by field when set.
+  std::optional<MatchParamMask> free;
+  bool polish = false;
+  bool parallel = true;
+  // Coarse-to-fine: first a search on gradients blurred by coarse_blur_px (a wide
+  // capture range for starts several pixels off) down to coarse_floor_factor x the
+  // floor steps, then the fine search (error.optical.blur_px) from there with the
+  // steps at fine_start_factor x the initial ones. 0 = no coarse pass.
+  double coarse_blur_px = 3.0;
+  double coarse_floor_factor = 8.0;
+  double fine_start_factor = 0.25;
+  int max_evaluations = 20000;
+};
+
+// One frame, in memory (what a scene and its data files give, or a simulated frame).
+struct MatchInputs {
+  Rig rig;                      // the scene's rig at its own pose ("pose" start)
+  Rigid3 world_from_model;      // the matched model's pose in W
+  std::optional<Rig> truth;     // the true rig (scene ground truth), if known
+  MatchData data;
+  std::string source = "<match>";  // for error messages (the scene file)
+};
+
+struct MatchResult {
+  Rig rig;                          // the refined rig: platform_from_world and mountings
+  Scene scene;                      // the input scene with the refined rig (run_match on a scene)
+  Hypothesis start;                 // where the search began (absolute)
+  SearchResult search;              // params relative to `start`, terms, counts, time
+  OffsetsPx offsets_px;             // refined FLIR / LADAR offsets relative to colour, pixels at the object's depth
+  std::optional<PoseErrors> start_errors, errors;  // against the truth, when known
+  double seconds = 0;               // wall time of the whole call
+};
+
+// The core: match `model` against `inputs`. Throws InputError(inputs.source, key, ...)
+// for: no sensor with data, a range image with no returns at all, a start that needs
+// truth when there is none, or a model outside every sensor's view at the start (no
+// predicted edge sample inside any optical image and no range sample). `sink` may be empty,
+// `cancel` may be null (see local_search).
+MatchResult match_frame(const Model& model, const MatchInputs& inputs, const MatchOptions& options,
+                        const TraceSink& sink = {}, const std::atomic<bool>* cancel = nullptr);
+
+// The same from a scene and its loaded data (scene/scene.h load_scene_data). Throws
+// InputError(scene.path, "models", "the scene has no model to match") and the above.
+MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOptions& options,
+                      const TraceSink& sink = {}, const std::atomic<bool>* cancel = nullptr);
+// Loads the scene's data files first.
+MatchResult run_match(const Scene& scene, const MatchOptions& options, const TraceSink& sink = {},
+                      const std::atomic<bool>* cancel = nullptr);
+
+// Writes result.scene as a scene file (save_scene: temporary file + rename, so no half
+// file is ever left). Throws InputError(path, ...).
+void save_match_result(const MatchResult& result, const std::string& path);
+
+// run_match on a worker thread, cancellable (a viewer keeps drawing while it runs).
+class MatchJob {
+ public:
+  // Copies the scene, data and options; starts at once.
+  MatchJob(Scene scene, SceneData data, MatchOptions options, TraceSink sink = {});
+  ~MatchJob();  // cancels and joins
+  MatchJob(const MatchJob&) = delete;
+  MatchJob& operator=(const MatchJob&) = delete;
+
+  void cancel() { cancel_->store(true); }
+  bool done() const;
+  // Waits for the result; rethrows the search's exception (e.g. InputError). Call once.
+  MatchResult wait();
+
+ private:
+  std::shared_ptr<std::atomic<bool>> cancel_;
+  std::future<MatchResult> result_;
+  std::thread thread_;
+};
+
+}  // namespace mv

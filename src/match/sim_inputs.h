@@ -1,0 +1,24 @@
+// match/sim_inputs.h
+// A simulated frame (sim/simulate.h) as matcher inputs: the true rig is both the
+// "pose" start and the truth. Header-only so that mv_match itself does not link the
+// simulator; tests and the benchmark (which do) include it.
+#pragma once
+
+#include "match/run_match.h"
+#include "sim/simulate.h"
+
+namespace mv {
+
+inline MatchInputs match_inputs_from_sim(const SimFrame& f, std::size_t vehicle = 0) {
+  MatchInputs in;
+  in.rig = f.rig;
+  in.truth = f.rig;
+  in.world_from_model = f.world_from_model.at(vehicle);
+  in.data.color = f.color.rgb;
+  in.data.thermal = f.thermal.image;
+  in.data.range = f.range.measured;
+  in.source = "<simulated frame>";
+  return in;
+}
+
+}  // namespace mv
