@@ -11,6 +11,7 @@
 #include "geometry/error.h"
 #include "gl/png_export.h"
 #include "gl/renderer.h"
+#include "match/trace.h"
 #include "view/scene_views.h"
 
 namespace mv::app {
@@ -22,6 +23,8 @@ struct RenderArgs {
   std::optional<double> az_deg, el_deg, dist_m, fusion_depth_m, gamma;
   std::vector<double> poi, sensor_depth, viewer_depth;
   bool constant_depth = false;
+  std::string trace;
+  int step = -1;
 };
 
 std::pair<int, int> parse_size(const std::string& s) {
@@ -72,7 +75,27 @@ int run_render(const RenderArgs& a) {
     throw InputError("<command line>", "--view/--all", "give exactly one of --view NAME (with --out) or --all DIR");
   if (!a.view.empty() && a.out.empty()) throw InputError("<command line>", "--out", "--view needs --out FILE.png");
   const ViewOptions options = view_options(a);
-  SceneViews views(load_scene(a.scene_path));
+  Scene scene = load_scene(a.scene_path);
+  std::vector<std::pair<int, int>> matched_uv;
+  if (!a.trace.empty()) {
+    // Step K of a search: its pose and offsets, and the range pixels it matched (§6.2's yellow/cyan).
+    const std::vector<TraceStep> steps = load_trace(a.trace);
+    if (steps.empty()) throw InputError(a.trace, "the trace has no steps");
+    const int k = a.step < 0 ? static_cast<int>(steps.size()) - 1 : a.step;
+    if (k >= static_cast<int>(steps.size()))
+      throw InputError(a.trace, "--step", "no step " + std::to_string(k) + " (the trace has " + std::to_string(steps.size()) + ")");
+    scene = scene_at_trace_step(scene, steps[k]);
+    for (const MatchedRangePixel& p : steps[k].matched.range)
+      if (p.kind == RangeMatchKind::fit) matched_uv.emplace_back(p.u, p.v);
+  } else if (a.step >= 0) {
+    throw InputError("<command line>", "--step", "needs --trace FILE");
+  }
+  SceneViews views(std::move(scene));
+  if (const auto range = views.rig().find_kind(SensorKind::range); range && !matched_uv.empty()) {
+    std::vector<int> pixels;
+    for (const auto& [u, v] : matched_uv) pixels.push_back(v * views.rig().sensor(*range).intrinsics.width + u);
+    views.set_matched_pixels(std::move(pixels));
+  }
   HeadlessRenderer renderer(4);
   if (!a.view.empty()) {
     const Display d = views.build(a.view, options);
@@ -108,6 +131,8 @@ Command add_render_command(CLI::App& modelview) {
       ->capture_default_str();
   c->add_option("--style", a->style, "range rectangles: filled or outline")->check(CLI::IsMember({"filled", "outline"}))->capture_default_str();
   c->add_option("--sensor-depth", a->sensor_depth, "show range pixels with range MIN,MAX metres from the sensor")->expected(2)->delimiter(',');
+  c->add_option("--trace", a->trace, "a search trace (modelview match --trace): draw the scene as it stood at --step");
+  c->add_option("--step", a->step, "trace step K to draw (default: the last)");
   c->add_option("--viewer-depth", a->viewer_depth, "show range pixels MIN,MAX metres from the viewer")->expected(2)->delimiter(',');
   return {c, [a] { return run_render(*a); }};
 }

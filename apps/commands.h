@@ -26,6 +26,7 @@ Command add_info_command(CLI::App& modelview);  // apps/cmd_info.cc
 Command add_demo_command(CLI::App& modelview);  // apps/cmd_demo.cc
 Command add_render_command(CLI::App& modelview);  // apps/cmd_render.cc
 Command add_simulate_command(CLI::App& modelview);  // apps/cmd_simulate.cc
+Command add_match_command(CLI::App& modelview);  // apps/cmd_match.cc
 
 // What `modelview info` prints: every sensor (intrinsics in pixels, fields of view in
 // radians and degrees as in the paper's Table 1, data file), the rig (platform_from_world,

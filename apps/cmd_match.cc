@@ -1,0 +1,80 @@
+// `modelview match`: coregistration of the scene's model with its color, FLIR and
+// LADAR data (paper §4.3, §8): the local search over pose and sensor offsets.
+// The result is a scene file with the refined pose and rig, loadable everywhere;
+// --trace writes every accepted step as a JSON line (match/trace.h).
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "geometry/error.h"
+#include "match/run_match.h"
+#include "match/trace.h"
+
+namespace mv::app {
+namespace {
+
+struct MatchArgs {
+  std::string scene, out, trace, init = "pose";
+  std::uint64_t seed = 1;
+  bool polish = false;
+};
+
+void print_terms(const char* label, const ErrorTerms& t) {
+  auto term = [](double x) {
+    std::ostringstream s;
+    if (std::isnan(x)) s << "  -  ";
+    else s << std::fixed << std::setprecision(4) << x;
+    return s.str();
+  };
+  std::cout << label << " error: total " << term(t.total) << "  range " << term(t.range) << "  color " << term(t.color)
+            << "  flir " << term(t.flir) << "\n";
+}
+
+int run(const MatchArgs& a) {
+  const auto init = match_init_from_string(a.init);
+  if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose or headings; got '" + a.init + "'");
+  const Scene scene = load_scene(a.scene);
+  MatchOptions options;
+  options.init = *init;
+  options.seed = a.seed;
+  options.polish = a.polish;
+  std::unique_ptr<TraceWriter> trace;
+  if (!a.trace.empty()) trace = std::make_unique<TraceWriter>(a.trace);
+  const MatchResult result = run_match(scene, options, trace ? trace->sink() : TraceSink{});
+  save_match_result(result, a.out);
+  if (trace) trace->close();
+
+  const auto& steps = result.search;
+  print_terms("start", steps.start_terms);
+  print_terms("final", steps.terms);
+  std::cout << std::fixed << std::setprecision(2) << "offsets relative to color: FLIR (" << result.offsets_px.flir.x()
+            << ", " << result.offsets_px.flir.y() << ") px, LADAR (" << result.offsets_px.ladar.x() << ", "
+            << result.offsets_px.ladar.y() << ") px\n";
+  if (result.errors) {
+    const PoseErrors& e = *result.errors;
+    std::cout << std::setprecision(3) << "against the truth: position " << e.position_m << " m, heading " << e.heading_deg
+              << " deg, FLIR " << e.flir_px << " px, LADAR " << e.ladar_px << " px\n";
+  }
+  std::cout << "accepted steps " << steps.accepted_steps << ", evaluations " << steps.evaluations << ", " << std::setprecision(2)
+            << result.seconds << " s\n";
+  std::cout << "wrote " << a.out << (trace ? " and " + a.trace : std::string()) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_match_command(CLI::App& modelview) {
+  auto a = std::make_shared<MatchArgs>();
+  CLI::App* c = modelview.add_subcommand("match", "Recover the model's pose and the sensor offsets from color, FLIR and LADAR together");
+  c->add_option("scene", a->scene, "scene file with data files (docs/scene-format.md)")->required();
+  c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed) or headings")
+      ->capture_default_str();
+  c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str();
+  c->add_option("--out", a->out, "result scene file (written atomically)")->required();
+  c->add_option("--trace", a->trace, "write every accepted search step as a JSON line");
+  c->add_flag("--polish", a->polish, "finish with a Ceres least-squares polish");
+  return {c, [a] { return run(*a); }};
+}
+
+}  // namespace mv::app
