@@ -1,9 +1,11 @@
 find_package(CLI11 REQUIRED)
 
 # The `modelview` command line: one file per subcommand (apps/commands.h).
-add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc render_common.cc)
+add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc cmd_view.cc render_common.cc)
 target_include_directories(modelview PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(modelview PRIVATE mv_gl mv_view mv_match mv_sim mv_scene CLI11::CLI11)
+target_link_libraries(modelview PRIVATE mv_viewer)  # `modelview view` (apps/viewer)
+add_subdirectory(viewer)
 
 # Runs the built executable as a user would.
 modelview_test(modelview_cli_test modelview_cli_test.cc LIBS mv_sensor)
@@ -11,7 +13,7 @@ target_compile_definitions(modelview_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FI
 target_include_directories(modelview_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(modelview_cli_test modelview)
 
-modelview_test(simulate_render_cli_test simulate_render_cli_test.cc LIBS mv_geometry)
+modelview_test(simulate_render_cli_test simulate_render_cli_test.cc LIBS mv_sensor)
 target_compile_definitions(simulate_render_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
 add_dependencies(simulate_render_cli_test modelview)
 target_include_directories(simulate_render_cli_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -25,6 +25,7 @@ struct Command {
 Command add_info_command(CLI::App& modelview);  // apps/cmd_info.cc
 Command add_demo_command(CLI::App& modelview);  // apps/cmd_demo.cc
 Command add_render_command(CLI::App& modelview);  // apps/cmd_render.cc
+Command add_view_command(CLI::App& modelview);  // apps/cmd_view.cc
 Command add_simulate_command(CLI::App& modelview);  // apps/cmd_simulate.cc
 Command add_match_command(CLI::App& modelview);  // apps/cmd_match.cc
 

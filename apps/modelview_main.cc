@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
         mv::app::add_info_command(app),
         mv::app::add_demo_command(app),
         mv::app::add_render_command(app),
+        mv::app::add_view_command(app),
         mv::app::add_simulate_command(app),
         mv::app::add_match_command(app),
     };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/cli_test_support.h"
+#include "sensor/range_image.h"
 
 namespace {
 using namespace mv_cli_test;
@@ -83,6 +84,55 @@ TEST(RenderCli, RefusesBadInput) {
   EXPECT_FALSE(fs::exists(dir.file("x.png")));
   // The model alone needs no data.
   EXPECT_EQ(run(dir, "render " + quote(example) + " --view model --out model.png --size 200x100").status, 0);
+}
+
+}  // namespace
+
+namespace {
+using namespace mv_cli_test;
+
+// Rewrites frame/scene.yaml with `from` replaced by `to` (the first occurrence).
+void edit_scene(const TempDir& dir, const std::string& from, const std::string& to) {
+  std::string text = slurp(dir.file("frame/scene.yaml"));
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  dir.write("frame/scene.yaml", text);
+}
+
+TEST(MatchCli, RefinesAPerturbedStartAndWritesALoadableResultAndTrace) {
+  TempDir dir;
+  ASSERT_EQ(run(dir, "simulate --out frame --seed 3").status, 0);
+  const Result r = run(dir, "match frame/scene.yaml --init perturb --seed 5 --out result.yaml --trace trace.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("against the truth"), std::string::npos) << r.out;
+  EXPECT_EQ(run(dir, "info result.yaml").status, 0);
+  const std::string trace = slurp(dir.file("trace.jsonl"));
+  EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 1);
+  EXPECT_EQ(run(dir, "render frame/scene.yaml --trace trace.jsonl --step 1 --view range-vs-model --out step1.png --size 320x200").status, 0);
+  EXPECT_TRUE(fs::exists(dir.file("step1.png")));
+  const Result beyond = run(dir, "render frame/scene.yaml --trace trace.jsonl --step 100000 --view model --out x.png");
+  expect_refused(beyond, "no step 100000");
+}
+
+TEST(MatchCli, RefusesScenesItCannotMatchAndWritesNothing) {
+  TempDir dir;
+  ASSERT_EQ(run(dir, "simulate --out frame --seed 3").status, 0);
+  const std::string scene = slurp(dir.file("frame/scene.yaml"));
+  // The model moved 500 m sideways: outside every sensor's view.
+  edit_scene(dir, "translation: [0, 0, 100]", "translation: [500, 0, 100]");
+  expect_refused(run(dir, "match frame/scene.yaml --out result.yaml"), "view");
+  EXPECT_FALSE(fs::exists(dir.file("result.yaml")));
+  // No model at all.
+  dir.write("frame/scene.yaml", scene.substr(0, scene.find("models:")));
+  expect_refused(run(dir, "match frame/scene.yaml --out result.yaml"), "model");
+  EXPECT_FALSE(fs::exists(dir.file("result.yaml")));
+  // All-empty range data: every LADAR pixel "no return".
+  dir.write("frame/scene.yaml", scene);
+  mv::save_range_image(dir.file("frame/ladar.png"), mv::RangeImage::no_returns(120, 24), mv::RangeUnits{});
+  expect_refused(run(dir, "match frame/scene.yaml --out result.yaml"), "no returns");
+  EXPECT_FALSE(fs::exists(dir.file("result.yaml")));
+  expect_refused(run(dir, "match frame/scene.yaml --init sideways --out result.yaml"), "--init");
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <string>
@@ -33,6 +34,7 @@ namespace mv {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kLadarSigmaM = 0.3048;  // 1 ft (geometry/fort_carson.h)
 
 SimOptions frame_options(int i, std::uint64_t seed) {
   SimOptions base;
@@ -69,45 +71,75 @@ bool success(const PoseErrors& e, bool flir, bool ladar) {
 }
 
 #ifdef MV_HAVE_OPEN3D
-// Range-only ICP baseline: model surface points (visible from the LADAR at the start
-// pose, 3x3 per pixel, model frame) to the LADAR points near the start (a pixel box
-// around the predicted model grown by 4 px, within 5 m of its range), point-to-plane,
-// target normals from 10 neighbours. The LADAR offset stays at the start's: ICP only
-// moves the object.
+// Range-only ICP baseline, point-to-plane (Open3D), from the same start as the others.
+//   target: the model surface visible from the LADAR at the start pose, sampled 3x3 per
+//           LADAR pixel (about 8 cm apart at 100 m), model frame, each with its face's
+//           exact outward normal, turned toward the sensor;
+//   source: the LADAR returns in the predicted model's pixel box grown by 3 px and
+//           within 3.5 m of its range span (the start's depth error is up to 3 m), in the
+//           LADAR frame;
+//   correspondences within 2 m, then 1 m, then 0.5 m (coarse to fine), 30 iterations
+//   each, Tukey-weighted (k = min(max distance, 3 sigma of the LADAR's range noise)):
+//   without a robust kernel, terrain returns next to the vehicle and the near-planar
+//   side views (a degenerate point-to-plane system) flip some solutions by 180 deg. The LADAR offset stays at the start's: ICP only moves the object.
 Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis& truth, const Hypothesis& start) {
   const auto t0 = std::chrono::steady_clock::now();
   const FeaturePredictor pred(model);
   const std::size_t li = *start.range;
   const Pinhole& k = start.rig.sensor(li).intrinsics;
-  Pinhole fine = k;
-  fine.su *= 3, fine.sv *= 3, fine.tu = k.tu * 3 + 1, fine.tv = k.tv * 3 + 1, fine.width *= 3, fine.height *= 3;
+  constexpr int n = 3;
+  Pinhole fine = k;  // the footprint pattern of match_error.cc: sub-pixel rays n x n per pixel
+  fine.su *= n, fine.sv *= n, fine.tu = k.tu * n + (n - 1) / 2.0, fine.tv = k.tv * n + (n - 1) / 2.0;
+  fine.width *= n, fine.height *= n;
   const Rigid3 ladar_from_world = start.rig.sensor_from_world(li);
   const SampledSurface s = pred.sample_surface(fine, ladar_from_world, start.world_from_model);
-  open3d::geometry::PointCloud src, dst;
+  open3d::geometry::PointCloud model_pts, data_pts;
   int u0 = k.width, u1 = -1, v0 = k.height, v1 = -1;
   double rmin = 1e9, rmax = -1e9;
   const Rigid3 model_from_world = start.world_from_model.inverse();
+  const Rigid3 model_from_ladar = model_from_world * ladar_from_world.inverse();
+  const Eigen::Vector3d sensor_in_model = model_from_ladar.translation;
   for (const SurfaceSample& p : s.samples) {
-    src.points_.push_back(model_from_world * p.p_in_world);
-    u0 = std::min(u0, p.u / 3), u1 = std::max(u1, p.u / 3), v0 = std::min(v0, p.v / 3), v1 = std::max(v1, p.v / 3);
+    const Eigen::Vector3d q = model_from_world * p.p_in_world;
+    Eigen::Vector3d nrm = model.faces[static_cast<std::size_t>(p.face)].normal;
+    if (nrm.dot(sensor_in_model - q) < 0) nrm = -nrm;
+    model_pts.points_.push_back(q);
+    model_pts.normals_.push_back(nrm);
+    u0 = std::min(u0, p.u / n), u1 = std::max(u1, p.u / n), v0 = std::min(v0, p.v / n), v1 = std::max(v1, p.v / n);
     rmin = std::min(rmin, p.range_m), rmax = std::max(rmax, p.range_m);
   }
   const RangeImage& r = *in.data.range;
-  for (int v = std::max(0, v0 - 4); v <= std::min(k.height - 1, v1 + 4); ++v)
-    for (int u = std::max(0, u0 - 4); u <= std::min(k.width - 1, u1 + 4); ++u)
-      if (r.has_return(u, v) && r.at(u, v) > rmin - 5 && r.at(u, v) < rmax + 5)
-        dst.points_.push_back(back_project_range(k, u, v, r.at(u, v)));
+  for (int v = std::max(0, v0 - 3); v <= std::min(k.height - 1, v1 + 3); ++v)
+    for (int u = std::max(0, u0 - 3); u <= std::min(k.width - 1, u1 + 3); ++u)
+      if (r.has_return(u, v) && r.at(u, v) > rmin - 3.5 && r.at(u, v) < rmax + 3.5)
+        data_pts.points_.push_back(back_project_range(k, u, v, r.at(u, v)));
   Outcome o;
-  if (src.points_.size() < 10 || dst.points_.size() < 10) {
+  if (model_pts.points_.size() < 10 || data_pts.points_.size() < 10) {
     o.e = pose_errors(truth, start.rig);
   } else {
-    dst.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(10));
-    const Rigid3 ladar_from_model = ladar_from_world * start.world_from_model;
-    const Eigen::Matrix4d init = ladar_from_model.matrix();
-    const auto res = open3d::pipelines::registration::RegistrationICP(
-        src, dst, 1.0, init, open3d::pipelines::registration::TransformationEstimationPointToPlane(),
-        open3d::pipelines::registration::ICPConvergenceCriteria(1e-6, 1e-6, 50));
-    const Rigid3 ladar_from_model_icp = Rigid3::from_matrix(res.transformation_);
+    Eigen::Matrix4d model_from_ladar_m = model_from_ladar.matrix();
+    if (std::getenv("MV_ICP_DEBUG")) {
+      std::vector<double> d;
+      for (const Eigen::Vector3d& p : data_pts.points_) {
+        const Eigen::Vector3d q = model_from_ladar * p;
+        double b = 1e9;
+        for (const Eigen::Vector3d& m : model_pts.points_) b = std::min(b, (m - q).norm());
+        d.push_back(b);
+      }
+      std::fprintf(stderr, "    init nn distance median %.3f p90 %.3f\n", quantile(d, 0.5), quantile(d, 0.9));
+    }
+    for (double max_d : {1.5, 1.0, 0.5}) {
+      const auto res = open3d::pipelines::registration::RegistrationICP(
+          data_pts, model_pts, max_d, model_from_ladar_m,
+          open3d::pipelines::registration::TransformationEstimationPointToPlane(
+              std::make_shared<open3d::pipelines::registration::TukeyLoss>(std::min(max_d, 3 * kLadarSigmaM))),
+          open3d::pipelines::registration::ICPConvergenceCriteria(1e-7, 1e-7, 30));
+      model_from_ladar_m = res.transformation_;
+      if (std::getenv("MV_ICP_DEBUG"))
+        std::fprintf(stderr, "    icp d %.1f: %zu data, %zu model, fitness %.3f rmse %.3f\n", max_d, data_pts.points_.size(),
+                     model_pts.points_.size(), res.fitness_, res.inlier_rmse_);
+    }
+    const Rigid3 ladar_from_model_icp = Rigid3::from_matrix(model_from_ladar_m).inverse();
     Rig rig = start.rig;
     const Rigid3 platform_from_ladar = rig.sensor(li).sensor_from_platform.inverse();
     rig.set_platform_from_world(platform_from_ladar * ladar_from_model_icp * start.world_from_model.inverse());
@@ -118,6 +150,69 @@ Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis
   return o;
 }
 #endif
+
+// --diag: per frame, the full search's start / final errors and terms, the terms at the
+// truth, and a search started at the truth: final total > truth total = the search is
+// trapped; final total < truth total = the objective prefers a wrong pose.
+int diagnose(int frames, std::uint64_t seed, int first) {
+  for (int i = first; i < first + frames; ++i) {
+    const SimOptions so = frame_options(i, seed);
+    const SimFrame f = simulate_frame(so);
+    const Model model = load_vehicle_models(so)[0];
+    const MatchInputs in = match_inputs_from_sim(f);
+    MatchOptions mo;
+    mo.init = MatchInit::perturb;
+    mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
+    const MatchResult r = match_frame(model, in, mo);
+    const FeaturePredictor pred(model);
+    const MatchError err(pred, r.start, in.data, mo.error);
+    const ErrorTerms at_truth = err.evaluate_rig(*in.truth);
+    {  // where the colour (FLIR) term is minimal around the truth, image px
+      const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+      MatchErrorOptions co;
+      co.weights = {0, 1, 0};
+      const MatchError ce(pred, th, in.data, co);
+      co.weights = {0, 0, 1};
+      const MatchError fe(pred, th, in.data, co);
+      const double z = th.platform_from_model0().translation.z();
+      double bc = 9, bf = 9, cu = 0, cv = 0, fu = 0, fv = 0;
+      for (int a = -8; a <= 8; ++a)
+        for (int b = -8; b <= 8; ++b) {
+          MatchParams q{};
+          q[kDx] = 0.25 * a * z / 978, q[kDy] = 0.25 * b * z / 947;
+          const double ec = ce.evaluate(q).total;
+          if (ec < bc) bc = ec, cu = 0.25 * a, cv = 0.25 * b;
+          MatchParams qf{};
+          qf[kFlirDx] = 0.25 * a * z / 580, qf[kFlirDy] = 0.25 * b * z / 630;
+          const double ef = fe.evaluate(qf).total;
+          if (ef < bf) bf = ef, fu = 0.25 * a, fv = 0.25 * b;
+        }
+      std::printf("  colour min at (%+.2f, %+.2f) px: %.3f (truth %.3f); FLIR min at (%+.2f, %+.2f) px: %.3f (truth %.3f)\n", cu, cv, bc,
+                  ce.evaluate(MatchParams{}).total, fu, fv, bf, fe.evaluate(MatchParams{}).total);
+    }
+    MatchOptions mt = mo;
+    mt.init = MatchInit::truth;
+    const MatchResult rt = match_frame(model, in, mt);
+    auto pe = [](const PoseErrors& e) {
+      char b[128];
+      std::snprintf(b, sizeof b, "%.2fm %.1fdeg f%.1f l%.2f", e.position_m, e.heading_deg, e.flir_px, e.ladar_px);
+      return std::string(b);
+    };
+    auto te = [](const ErrorTerms& t) {
+      char b[128];
+      std::snprintf(b, sizeof b, "%.4f (r%.3f c%.3f f%.3f)", t.total, t.range, t.color, t.flir);
+      return std::string(b);
+    };
+    const bool ok = success(*r.errors, true, true);
+    std::printf("frame %2d %-5s %3.0f m %02.0f h %s\n  start %s\n  final %s  %s  evals %d %.2fs\n  truth %s\n  from-truth %s  %s\n  -> %s\n", i,
+                so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, ok ? "ok" : "FAIL", pe(*r.start_errors).c_str(),
+                pe(*r.errors).c_str(), te(r.search.terms).c_str(), r.search.evaluations, r.seconds, te(at_truth).c_str(),
+                pe(*rt.errors).c_str(), te(rt.search.terms).c_str(),
+                ok ? "" : (r.search.terms.total > rt.search.terms.total ? "SEARCH (final above truth basin)" : "OBJECTIVE (final below truth basin)"));
+    std::fflush(stdout);
+  }
+  return 0;
+}
 
 int accuracy(int frames, std::uint64_t seed) {
   std::vector<Variant> variants = {{"full (color+FLIR+LADAR)", {}, true, true},
@@ -139,7 +234,7 @@ int accuracy(int frames, std::uint64_t seed) {
       if (variants[v].name.starts_with("ICP")) {
 #ifdef MV_HAVE_OPEN3D
         const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-        const Hypothesis start = truth.moved_to(sample_perturbation(truth, mo.perturbation, mo.seed));
+        const Hypothesis start = std::getenv("MV_ICP_FROM_TRUTH") ? truth : truth.moved_to(sample_perturbation(truth, mo.perturbation, mo.seed));
         o = icp_baseline(model, in, truth, start);
 #endif
       } else {
@@ -161,6 +256,10 @@ int accuracy(int frames, std::uint64_t seed) {
       variants[v].runs.push_back(o);
     }
     const Outcome& full = variants[0].runs.back();
+    if (variants.size() > 3) {
+      const Outcome& icp = variants[3].runs.back();
+      std::fprintf(stderr, "          ICP: pos %.3f m hdg %.2f deg rot %.2f deg %.3f s\n", icp.e.position_m, icp.e.heading_deg, icp.e.rotation_deg, icp.seconds);
+    }
     std::fprintf(stderr, "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg flir %.2f px ladar %.2f px %s %.2f s\n", i,
                  so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
                  full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds);
@@ -250,6 +349,13 @@ int main(int argc, char** argv) {
         if (std::strcmp(argv[j], "--frames") == 0) frames = std::atoi(argv[j + 1]);
         if (std::strcmp(argv[j], "--seed") == 0) seed = std::strtoull(argv[j + 1], nullptr, 10);
       }
+      for (int j = 1; j < argc; ++j)
+        if (std::strcmp(argv[j], "--diag") == 0) {
+          int first = 0;
+          for (int k = 1; k + 1 < argc; ++k)
+            if (std::strcmp(argv[k], "--first") == 0) first = std::atoi(argv[k + 1]);
+          return mv::diagnose(frames, seed, first);
+        }
       return mv::accuracy(frames, seed);
     }
   benchmark::Initialize(&argc, argv);

@@ -293,6 +293,45 @@ TEST(Search, IsDeterministicForASeed) {
   EXPECT_EQ(a.search.evaluations, b.search.evaluations);
 }
 
+TEST(Search, HeadingRestartsRecoverAStartFarOffInHeading) {
+  // A start 14 deg off in heading (and 0.4 m across): the coarse pass also runs from
+  // +-10 deg about it, and the best coarse result is refined.
+  const Frame& f = apc_frame();
+  const Hypothesis truth = truth_hypothesis(f);
+  MatchParams s{};
+  s[kDheading] = 14 * kDeg, s[kDx] = 0.4;
+  MatchInputs in = f.inputs;
+  in.rig = truth.rig_at(s);
+  MatchOptions o;
+  o.init = MatchInit::pose;
+  o.restarts = 0;
+  const MatchResult single = match_frame(f.model, in, o);
+  o.restarts = 1;
+  const MatchResult multi = match_frame(f.model, in, o);
+  const MatchResult again = match_frame(f.model, in, o);
+  ASSERT_TRUE(single.errors && multi.errors);
+  std::printf("single start: %.3f m %.2f deg total %.4f (%d evaluations); restarts: %.3f m %.2f deg total %.4f (%d)\n",
+              single.errors->position_m, single.errors->heading_deg, single.search.terms.total, single.search.evaluations,
+              multi.errors->position_m, multi.errors->heading_deg, multi.search.terms.total, multi.search.evaluations);
+  EXPECT_GT(multi.search.evaluations, single.search.evaluations);
+  EXPECT_LE(multi.search.terms.total, single.search.terms.total + 1e-9);
+  EXPECT_LT(multi.errors->position_m, 0.25);
+  EXPECT_LT(multi.errors->heading_deg, 2.0);
+  EXPECT_EQ(multi.search.params, again.search.params);  // deterministic
+}
+
+TEST(Search, OffsetScanNeverRaisesTheMatchError) {
+  const Frame& f = apc_frame();
+  MatchOptions o;
+  o.init = MatchInit::perturb;
+  o.seed = 5;
+  const MatchResult plain = match_frame(f.model, f.inputs, o);
+  o.offset_scan = true;
+  const MatchResult scanned = match_frame(f.model, f.inputs, o);
+  EXPECT_LE(scanned.search.terms.total, plain.search.terms.total + 1e-12);
+  EXPECT_GE(scanned.search.evaluations, plain.search.evaluations + 17 * 17);
+}
+
 TEST(MatchJob, CancellingStopsWithin100Milliseconds) {
   const Frame& f = apc_frame();
   Scene scene = default_scene();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
 
@@ -115,28 +116,140 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     co.optical.blur_px = o.coarse_blur_px;
     coarse.emplace(predictor, start, in.data, co);
   }
-  // One search from parameters s: the coarse pass, then the fine one.
-  auto search = [&](const MatchParams& s0, const TraceSink& trace) {
-    if (!coarse) return local_search(error, so, trace, cancel, s0);
+  // The coarse pass from parameters s0 (none without a coarse error).
+  auto coarse_pass = [&](const MatchParams& s0, const TraceSink& trace) {
     SearchOptions c = so;
     c.polish = false;
     for (double& f : c.floor_steps) f *= o.coarse_floor_factor;
-    const SearchResult rc = local_search(*coarse, c, trace, cancel, s0);
-    if (rc.cancelled) return rc;
+    return local_search(*coarse, c, trace, cancel, s0);
+  };
+  // The fine pass from a coarse result; counts and time of `before` are added.
+  auto fine_pass = [&](const SearchResult& before, const MatchParams& s0, const TraceSink& trace) {
     SearchOptions fine = so;
     for (int i = 0; i < kMatchParamCount; ++i)
       fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor);
-    SearchResult rf = local_search(error, fine, trace, cancel, rc.params);
-    rf.evaluations += rc.evaluations;
-    rf.accepted_steps += rc.accepted_steps;
-    rf.seconds += rc.seconds;
+    SearchResult rf = local_search(error, fine, trace, cancel, before.params);
+    rf.evaluations += before.evaluations;
+    rf.accepted_steps += before.accepted_steps;
+    rf.seconds += before.seconds;
     rf.start_terms = error.evaluate(s0);
     return rf;
+  };
+  // One search from parameters s: the coarse pass, then the fine one.
+  auto search = [&](const MatchParams& s0, const TraceSink& trace) {
+    if (!coarse) return local_search(error, so, trace, cancel, s0);
+    const SearchResult rc = coarse_pass(s0, trace);
+    if (rc.cancelled) return rc;
+    return fine_pass(rc, s0, trace);
+  };
+  // A search with restarts: the coarse pass from the start and from the start turned by
+  // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
+  // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
+  auto search_with_restarts = [&](const TraceSink& trace) {
+    if (!coarse || o.restarts <= 0 || !so.free[kDheading]) return search(MatchParams{}, trace);
+    std::vector<MatchParams> starts(1, MatchParams{});
+    for (int k = 1; k <= o.restarts; ++k)
+      for (double sgn : {1.0, -1.0}) {
+        MatchParams s{};
+        s[kDheading] = sgn * k * o.restart_heading_deg * std::numbers::pi / 180.0;
+        starts.push_back(s);
+      }
+    SearchResult best;
+    std::vector<TraceStep> best_trace;
+    int evaluations = 0;
+    double seconds = 0;
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      std::vector<TraceStep> steps;
+      TraceSink collect;
+      if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
+      const SearchResult rc = coarse_pass(starts[i], collect);
+      evaluations += rc.evaluations, seconds += rc.seconds;
+      if (i == 0 || rc.terms.total < best.terms.total) best = rc, best_trace = std::move(steps);
+      if (rc.cancelled) break;
+    }
+    for (const TraceStep& t : best_trace) trace(t);
+    best.evaluations = evaluations, best.seconds = seconds;
+    if (best.cancelled) {
+      best.start_terms = error.evaluate(MatchParams{});
+      return best;
+    }
+    return fine_pass(best, MatchParams{}, trace);
+  };
+  // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
+  // LADAR offset only the range term, so each is scanned over a grid on its own term
+  // (FLIR: the whole box at 1 px on the blurred gradients, then +-1 px at 0.25 px on the
+  // sharp ones; LADAR: +-1 px at 0.25 px), and the fine search continues from there.
+  // This catches an offset left in a wrong local minimum of a weak term (the FLIR's).
+  auto offset_scan = [&](SearchResult& rs, const TraceSink& trace) {
+    if (!o.offset_scan || rs.cancelled) return;
+    MatchParams p = rs.params;
+    int evals = 0;
+    auto scan = [&](const MatchError& e, int ix, int iy, double range_x, double range_y, double step_x, double step_y) {
+      const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
+      const MatchParams c = p;
+      std::vector<MatchParams> cand;
+      for (int a = -nx; a <= nx; ++a)
+        for (int b = -ny; b <= ny; ++b) {
+          MatchParams q = c;
+          q[ix] += a * step_x, q[iy] += b * step_y;
+          if (so.limits[ix] > 0 && std::abs(q[ix]) > so.limits[ix]) continue;
+          if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
+          cand.push_back(q);
+        }
+      std::vector<double> tot(cand.size(), 2.0);
+      auto one = [&](std::size_t j) {
+        if (cancel && cancel->load()) return;
+        tot[j] = e.evaluate(cand[j]).total;
+      };
+      if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
+      else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
+      evals += static_cast<int>(cand.size());
+      double best = e.evaluate(c).total;
+      ++evals;
+      for (std::size_t j = 0; j < cand.size(); ++j)
+        if (tot[j] < best - 1e-9) best = tot[j], p = cand[j];
+    };
+    const MatchParams fs = so.initial_steps;  // 2 px FLIR, 0.5 px LADAR (default_search_options)
+    if (so.free[kFlirDx] && so.free[kFlirDy] && error.uses_flir()) {
+      MatchErrorOptions fo = o.error;
+      fo.weights = {0, 0, 1};
+      fo.optical.blur_px = std::max(o.coarse_blur_px, o.error.optical.blur_px);
+      const MatchError flir_coarse(predictor, start, in.data, fo);
+      scan(flir_coarse, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2, fs[kFlirDy] / 2);
+      fo.optical.blur_px = o.error.optical.blur_px;
+      const MatchError flir_fine(predictor, start, in.data, fo);
+      scan(flir_fine, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
+    }
+    if (so.free[kLadarDx] && so.free[kLadarDy] && error.uses_range()) {
+      MatchErrorOptions ro = o.error;
+      ro.weights = {1, 0, 0};
+      const MatchError range_only(predictor, start, in.data, ro);
+      scan(range_only, kLadarDx, kLadarDy, 2 * fs[kLadarDx], 2 * fs[kLadarDy], fs[kLadarDx] / 2, fs[kLadarDy] / 2);
+    }
+    if (p == rs.params) {
+      rs.evaluations += evals;
+      return;
+    }
+    SearchOptions fine = so;
+    for (int i = 0; i < kMatchParamCount; ++i)
+      fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor * 0.5);
+    SearchResult rf = local_search(error, fine, trace, cancel, p);
+    // Kept only if the whole match error improves on the search's result.
+    if (rf.terms.total < rs.terms.total) {
+      rf.evaluations += rs.evaluations + evals;
+      rf.accepted_steps += rs.accepted_steps;
+      rf.seconds += rs.seconds;
+      rf.start_terms = rs.start_terms;
+      rs = rf;
+    } else {
+      rs.evaluations += evals + rf.evaluations;
+    }
   };
   MatchResult r;
   r.start = start;
   if (o.init != MatchInit::headings) {
-    r.search = search(MatchParams{}, sink);
+    r.search = search_with_restarts(sink);
+    offset_scan(r.search, sink);
   } else {
     // Recognition from a detection: every start heading searched, the best kept. Only
     // the winner's trace is passed on, so a replay shows one coherent search.

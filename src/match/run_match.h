@@ -67,6 +67,21 @@ struct MatchOptions {
   double coarse_floor_factor = 8.0;
   double fine_start_factor = 0.25;
   int max_evaluations = 20000;
+  // Restarts (every init but `headings`, which has its own): the coarse pass also runs
+  // from the start turned by +-k restart_heading_deg, k = 1..restarts, and the fine pass
+  // continues from the coarse result with the lowest (coarse) match error. A start
+  // more than ~8 deg off in heading often ends in a wrong basin (the vehicle's
+  // silhouette and range profile fit a turned, shifted pose nearly as well), which a
+  // start on the other side of the truth avoids. 0 = a single start.
+  int restarts = 1;
+  double restart_heading_deg = 10.0;
+  // After the search (every init but `headings`): the FLIR offset scanned over its whole
+  // box on the FLIR term alone and the LADAR offset over +-1 px on the range term alone,
+  // the pose held; then the fine search from the best offsets, kept if the match error
+  // drops (see run_match.cc). Off by default: on the 20-frame benchmark sample it changed
+  // no outcome (the FLIR term's own minimum over the box is where the search already
+  // is on the frames that fail on the FLIR offset: an objective problem) and costs ~15%.
+  bool offset_scan = false;
 };
 
 // One frame, in memory (what a scene and its data files give, or a simulated frame).

@@ -1,0 +1,174 @@
+// The viewer in a real window under a private Xvfb: scripted like a user, then its
+// screenshots checked against independently computed numbers.
+#include "apps/viewer/viewer_app.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "apps/viewer/test_frame.h"
+#include "geometry/error.h"
+#include "gl/renderer.h"
+
+namespace mv::viewer {
+namespace {
+
+using testing::simulated_scene;
+using testing::temp_path;
+
+// Runs `script` in a fresh viewer window on the simulated frame.
+struct ViewerRun {
+  ViewerModel model;
+  std::unique_ptr<ViewerApp> app;
+  int status = -1;
+  ViewerRun(const std::string& script, const std::string& layout = "", int width = 1800, int height = 1100) {
+    if (!model.open(simulated_scene())) throw std::runtime_error(model.error());
+    model.match_options.init = MatchInit::perturb;
+    ViewerAppOptions o;
+    o.width = width;
+    o.height = height;
+    o.script = parse_script(script);
+    o.max_frames = 20000;  // a safety net: the script quits long before
+    o.layout_file = layout;
+    o.vsync = false;
+    app = std::make_unique<ViewerApp>(model, o);
+    status = app->run();
+  }
+};
+
+const PanelInfo* panel(const std::vector<PanelInfo>& ps, const std::string& name) {
+  for (const auto& p : ps)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+bool reddish(const cv::Vec3b& p) { return p[0] > p[1] + 60 && p[0] > p[2] + 60; }
+
+// Fraction of the points that have a red pixel within `r` pixels.
+double red_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, int r = 2) {
+  int hits = 0, n = 0;
+  for (const auto& p : pts) {
+    const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
+    if (x0 < r || y0 < r || x0 >= img.cols - r || y0 >= img.rows - r) continue;
+    ++n;
+    bool found = false;
+    for (int dy = -r; dy <= r && !found; ++dy)
+      for (int dx = -r; dx <= r && !found; ++dx) found = reddish(img.at<cv::Vec3b>(y0 + dy, x0 + dx));
+    hits += found;
+  }
+  return n ? static_cast<double>(hits) / n : 0;
+}
+
+TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt) {
+  testing::Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
+  const std::string window_png = temp_path("window.png"), panel_png = temp_path("panel.png");
+  ViewerRun r("az 30; frames 2; run; wait; matched-edges off; frames 3; screenshot " + window_png +
+        "; screenshot-panel color-overlay " + panel_png + "; pick model 0.5 0.5; frames 1; quit");
+  ASSERT_EQ(r.status, 0) << (r.app->script_log().empty() ? "" : r.app->script_log().back());
+  EXPECT_NEAR(r.model.camera().azimuth, 30 * M_PI / 180, 1e-9);
+  ASSERT_EQ(r.model.match().state(), MatchState::done) << r.model.match().error();
+  EXPECT_GE(r.model.match().trace().size(), 2u);
+
+  // Every panel of Figure 7's layout is shown and has something in it.
+  const cv::Mat shot = cv::imread(window_png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty());
+  EXPECT_EQ(shot.cols, 1800);
+  EXPECT_EQ(shot.rows, 1100);
+  const auto panels = r.app->panels();
+  for (const std::string& name : default_visible_panels()) {
+    const PanelInfo* p = panel(panels, name);
+    ASSERT_TRUE(p && p->visible) << name;
+    EXPECT_TRUE(p->error.empty()) << name << ": " << p->error;
+    ASSERT_GT(p->width, 100) << name;
+    ASSERT_GT(p->height, 100) << name;
+    const cv::Rect rect(p->x, p->y, std::min(p->width, shot.cols - p->x), std::min(p->height, shot.rows - p->y));
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(shot(rect), mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 15.0) << name << " looks empty";
+    EXPECT_GE(p->renders, 1u) << name;
+  }
+
+  // The overlay after the search: silhouette (red) pixels where eq 8 projects the
+  // visible silhouette edges at the refined rig, u = su X/Z + tu, v = sv Y/Z + tv.
+  const cv::Mat rgb_bgr = cv::imread(panel_png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(rgb_bgr.empty());
+  cv::Mat img;
+  cv::cvtColor(rgb_bgr, img, cv::COLOR_BGR2RGB);
+  const Rig& rig = r.model.rig();
+  const auto ci = *rig.find_kind(SensorKind::color);
+  const Pinhole& k = rig.sensor(ci).intrinsics;
+  const Rigid3 color_from_world = rig.sensor_from_world(ci);
+  const Viewport vp = fit_viewport(k.width, k.height, Viewport{0, 0, img.cols, img.rows});
+  const double top = img.rows - vp.y - vp.height;
+  std::vector<Eigen::Vector2d> on, off;
+  for (const PredictedEdge& e : r.model.views().edges(SensorKind::color)->edges) {
+    if (e.kind != EdgeKind::silhouette) continue;
+    for (double t = 0.2; t <= 0.8; t += 0.2) {
+      const Eigen::Vector3d p = color_from_world * (e.a_in_world + t * (e.b_in_world - e.a_in_world));
+      const Eigen::Vector2d uv(k.su * p.x() / p.z() + k.tu, k.sv * p.y() / p.z() + k.tv);
+      const Eigen::Vector2d px(vp.x + (uv.x() + 0.5) * vp.width / k.width, top + (uv.y() + 0.5) * vp.height / k.height);
+      on.push_back(px);
+      off.push_back(px + Eigen::Vector2d(0, -25));  // well off the silhouette
+    }
+  }
+  ASSERT_GT(on.size(), 20u);
+  const double f_on = red_fraction(img, on), f_off = red_fraction(img, off);
+  EXPECT_GT(f_on, 0.85) << "silhouette samples with red nearby";
+  EXPECT_LT(f_off, 0.5 * f_on) << "red away from the silhouette";
+
+  // Clicking the centre of the model panel picks a model point near the POI's ray.
+  ASSERT_TRUE(r.model.point());
+  const Model& model = r.model.views().data().models.front();
+  const Rigid3 world_from_model = r.model.views().scene().models.front().world_from_model;
+  const Eigen::Vector3d pm = world_from_model.inverse() * r.model.point()->p_in_world;
+  EXPECT_TRUE((pm.array() >= model.bbox_min().array() - 0.05).all() && (pm.array() <= model.bbox_max().array() + 0.05).all())
+      << pm.transpose();
+}
+
+TEST(ViewerApp, BadSceneInTheWindowShowsTheErrorAndKeepsTheScene) {
+  testing::Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
+  ViewerRun r("open /nonexistent/scene.yaml; frames 2; palette /nonexistent.pal; frames 2; quit", "", 1280, 800);
+  EXPECT_EQ(r.status, 1);  // the script reports its failed commands
+  ASSERT_GE(r.app->script_log().size(), 2u);
+  EXPECT_NE(r.app->script_log()[0].find("/nonexistent/scene.yaml"), std::string::npos);
+  EXPECT_TRUE(r.model.has_scene());
+  EXPECT_EQ(r.model.path(), simulated_scene());
+  EXPECT_FALSE(r.model.error().empty());
+  const auto panels = r.app->panels();
+  EXPECT_TRUE(panel(panels, "color-overlay")->error.empty());
+}
+
+TEST(ViewerApp, LayoutPersistsBetweenRuns) {
+  testing::Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
+  const std::string layout = temp_path("layout.ini");
+  std::filesystem::remove(layout);
+  {
+    ViewerRun r("hide flir-overlay; show fusion; frames 2; quit", layout, 1280, 800);
+    ASSERT_EQ(r.status, 0);
+  }
+  ASSERT_TRUE(std::filesystem::exists(layout));
+  ViewerRun again("frames 2; quit", layout, 1280, 800);
+  const auto panels = again.app->panels();
+  EXPECT_FALSE(panel(panels, "flir-overlay")->visible);
+  EXPECT_TRUE(panel(panels, "fusion")->visible);
+  EXPECT_TRUE(panel(panels, "model")->visible);
+}
+
+TEST(ViewerApp, NoDisplayIsAnInputErrorNotACrash) {
+  const char* old = std::getenv("DISPLAY");
+  const std::string saved = old ? old : "";
+  ::setenv("DISPLAY", ":12345", 1);  // nothing listens there
+  ViewerModel m;
+  ASSERT_TRUE(m.open(simulated_scene()));
+  EXPECT_THROW(ViewerApp(m, ViewerAppOptions{}), InputError);
+  if (old) ::setenv("DISPLAY", saved.c_str(), 1);
+  else ::unsetenv("DISPLAY");
+}
+
+}  // namespace
+}  // namespace mv::viewer
