@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fusion/pixel_mapping.h"
 #include "geometry/fort_carson.h"
 #include "geometry/range_projection.h"
 
@@ -88,6 +89,36 @@ TEST(RangeTexture, OpticalDepthFromRangeCoversTheFootprints) {
   EXPECT_NEAR(z, 60.0, 0.1);
   // Far outside the LADAR's narrow field of view nothing is known.
   EXPECT_TRUE(std::isnan(depth[10 * c.width + 10]));
+}
+
+}  // namespace
+}  // namespace mv
+
+namespace mv {
+namespace {
+
+// The check of eq 19: with range data of a wall at depth D (every range pixel's
+// Z = D), the per-pixel-depth mapping equals the constant-depth mapping at D.
+TEST(RangeTexture, PerPixelMappingFromAWallAtDEqualsTheConstantDepthMapping) {
+  const Pinhole l = fort_carson::ladar(), c = fort_carson::color(), f = fort_carson::flir();
+  const double d = 87.0;
+  RangeImage wall = RangeImage::no_returns(l.width, l.height);
+  for (int v = 0; v < l.height; ++v)
+    for (int u = 0; u < l.width; ++u) {
+      const double alpha = (u - l.tu) / l.su, beta = (v - l.tv) / l.sv;
+      wall.range_m[v * l.width + u] = static_cast<float>(d * std::sqrt(alpha * alpha + beta * beta + 1));  // eq 15 inverted
+    }
+  const Rigid3 flir_from_color = Rigid3::from_translation({0.25, -0.1, 0});
+  const std::vector<float> depth = optical_depth_from_range(wall, l, kColorFromLadar, c);
+  std::size_t known = 0;
+  for (float z : depth)
+    if (std::isfinite(z)) {
+      ++known;
+      EXPECT_NEAR(z, d, 1e-3);
+    }
+  EXPECT_GT(known, 10000u);  // the LADAR's footprint covers part of the color image
+  EXPECT_EQ(per_pixel_depth_map(c, f, flir_from_color, depth, d).indices(),
+            constant_depth_map(c, f, flir_from_color, d).indices());
 }
 
 }  // namespace

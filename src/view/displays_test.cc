@@ -150,3 +150,44 @@ TEST(Displays, RangePictureMapsDepthThroughThePalette) {
 
 }  // namespace
 }  // namespace mv
+
+namespace mv {
+namespace {
+
+// A sliver face (three collinear vertices) cannot carry a texture (§6.1.2): skipped and
+// counted; a model behind the sensor draws no texels and counts its vertices.
+TEST(Displays, ImageOverModelSkipsDegenerateFacesAndPointsBehindTheSensor) {
+  Model m = cube();
+  // Make face 0 degenerate: its outer loop collapses onto a line.
+  const int f = 0;
+  m.faces[f].boundary_vertices = {m.faces[f].boundary_vertices[0], m.faces[f].boundary_vertices[0], m.faces[f].boundary_vertices[0]};
+  const Pinhole k = fort_carson::color();
+  const cv::Mat img(k.height, k.width, CV_8UC3, cv::Scalar(9, 9, 9));
+  DisplayStats st;
+  // Look at the cube so that face 0 is visible: try each of the six axis views.
+  std::size_t degenerate_seen = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {-1.0, 1.0}) {
+      Eigen::Vector3d eye = Eigen::Vector3d::Zero();
+      eye[axis] = 20 * sign;
+      const Eigen::Vector3d fwd = -eye.normalized();
+      const Eigen::Vector3d up = axis == 1 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
+      Eigen::Matrix3d r;
+      r.row(2) = fwd;
+      r.row(0) = fwd.cross(-up).normalized();  // sensor +X right
+      r.row(1) = r.row(2).cross(r.row(0));     // sensor +Y down
+      const Rigid3 sensor_from_world(r, -(r * eye));
+      image_over_model("iom", m, Rigid3(), k, sensor_from_world, img, OrbitCamera{}, 64, 64, &st);
+      degenerate_seen += st.degenerate_faces;
+    }
+  EXPECT_EQ(degenerate_seen, 1u);  // face 0 faces exactly one of the six views
+
+  const Rigid3 behind = Rigid3::from_translation({0, 0, -30});
+  const Display d = image_over_model("iom", m, Rigid3(), k, behind, img, OrbitCamera{}, 64, 64, &st);
+  EXPECT_EQ(st.behind_sensor, m.vertices.size());
+  EXPECT_EQ(st.drawn, 0u);
+  EXPECT_NO_THROW(validate(d));
+}
+
+}  // namespace
+}  // namespace mv
