@@ -11,6 +11,7 @@
 
 namespace mv {
 namespace {
+using testing_files::catch_input_error;
 
 using testing_files::ScratchDir;
 
@@ -20,17 +21,6 @@ cv::Mat rgb_card(int w, int h) {
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) m.at<cv::Vec3b>(v, u) = cv::Vec3b(4 * u, 3 * v, u + v);
   return m;
-}
-
-template <class F>
-InputError catch_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "");
 }
 
 TEST(Image, ColorRoundTripKeepsRgbAndWritesBgrOnDisk) {

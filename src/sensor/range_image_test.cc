@@ -14,23 +14,13 @@
 
 namespace mv {
 namespace {
+using testing_files::catch_input_error;
 
 using testing_files::ScratchDir;
 constexpr float kNoReturn = std::numeric_limits<float>::quiet_NaN();
 // Paper §3.2: 1074 ft at 0.3048 m per foot.
 constexpr double kMaxRangeM = 327.3552;
 constexpr double kMetresPerCount = kMaxRangeM / 4095.0;
-
-template <class F>
-InputError catch_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "");
-}
 
 void write_counts(const std::string& path, const cv::Mat& counts) { ASSERT_TRUE(cv::imwrite(path, counts)); }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sensor/test_files.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -11,6 +13,7 @@
 
 namespace mv {
 namespace {
+using testing_files::catch_input_error;
 
 constexpr int kRigs = 1000;
 constexpr double kTol = 1e-9;
@@ -246,17 +249,6 @@ TEST(Rig, KindAndModeNamesRoundTrip) {
   EXPECT_FALSE(sensor_kind_from_string("flir"));
   EXPECT_FALSE(sensor_kind_from_string("Color"));
   EXPECT_FALSE(rig_mode_from_string(""));
-}
-
-template <class F>
-InputError catch_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", "");
 }
 
 TEST(Rig, RejectsBadInput) {

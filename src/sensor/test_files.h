@@ -4,11 +4,26 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/error.h"
+
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace mv::testing_files {
+
+// The InputError that f() throws (a test failure when it throws none), to check its
+// file, key and message.
+template <class F>
+InputError catch_input_error(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return InputError("", "");
+}
 
 class ScratchDir {
  public:

@@ -71,12 +71,7 @@ cv::Vec3b to_rgb8(const Rgba& c) {
 
 Display model_over_image(const std::string& title, const cv::Mat& image, const PredictedEdges& edges, SensorKind kind,
                          float line_width) {
-  Display d;
-  d.title = title;
-  d.width = image.cols;
-  d.height = image.rows;
-  d.images.push_back(image);
-  d.overlay.background_image = 0;
+  Display d = image_display(title, image);
   d.overlay.lines.reserve(edges.edges.size());
   for (const PredictedEdge& e : edges.edges) {
     const Rgba color = kind != SensorKind::color ? kBlack : (e.kind == EdgeKind::silhouette ? kRed : kGreen);
