@@ -8,11 +8,12 @@ PinholeRays::PinholeRays(const Pinhole& k, const Rigid3& sensor_from_world)
     : k_(k),
       world_from_sensor_(sensor_from_world.inverse()),
       world_from_sensor_rotation_(world_from_sensor_.rotation_matrix()),
-      origin_(world_from_sensor_.translation) {
+      origin_(world_from_sensor_.translation),
+      undistorted_(k.distortion.is_zero()) {
   validate(k_);
 }
 
-Ray PinholeRays::ray(const Eigen::Vector2d& pixel) const {
+Ray PinholeRays::ray_distorted(const Eigen::Vector2d& pixel) const {
   Ray r;
   r.origin = origin_;
   r.direction = world_from_sensor_rotation_ * pixel_to_ray(k_, pixel);

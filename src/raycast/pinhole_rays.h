@@ -22,7 +22,15 @@ class PinholeRays {
   PinholeRays(const Pinhole& k, const Rigid3& sensor_from_world);
 
   // The ray through a (sub-)pixel position; t along it is metres from the sensor centre.
-  Ray ray(const Eigen::Vector2d& pixel) const;
+  // Inline for the common undistorted lens: the same arithmetic as pixel_to_ray.
+  Ray ray(const Eigen::Vector2d& pixel) const {
+    if (!undistorted_) return ray_distorted(pixel);
+    Ray r;
+    r.origin = origin_;
+    r.direction = world_from_sensor_rotation_ *
+                  Eigen::Vector3d((pixel.x() - k_.tu) / k_.su, (pixel.y() - k_.tv) / k_.sv, 1.0).normalized();
+    return r;
+  }
   Ray ray(double u, double v) const { return ray(Eigen::Vector2d(u, v)); }
   // The rays through every pixel centre, row-major (index v * width + u), so that
   // 16 consecutive rays are 16 neighbouring pixels of a row (coherent packets).
@@ -37,6 +45,9 @@ class PinholeRays {
   Rigid3 world_from_sensor_;
   Eigen::Matrix3d world_from_sensor_rotation_;  // the rotation as a matrix: cheaper per ray
   Eigen::Vector3d origin_;
+  bool undistorted_ = true;  // k_.distortion.is_zero()
+
+  Ray ray_distorted(const Eigen::Vector2d& pixel) const;
 };
 
 // The closest hit through every pixel centre, row-major; empty where the ray misses.

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -71,9 +72,8 @@ void validate_mesh(const TriangleMesh& m, std::size_t index) {
                              std::to_string(n_vert) + ")");
 }
 
-RTCRay to_rtc(const Ray& r) {
+RTCRay to_rtc(const Ray& r, const Eigen::Vector3d& d) {
   RTCRay out;
-  const Eigen::Vector3d d = r.direction.normalized();
   out.org_x = static_cast<float>(r.origin.x());
   out.org_y = static_cast<float>(r.origin.y());
   out.org_z = static_cast<float>(r.origin.z());
@@ -88,18 +88,18 @@ RTCRay to_rtc(const Ray& r) {
   out.flags = 0;
   return out;
 }
+RTCRay to_rtc(const Ray& r) { return to_rtc(r, r.direction.normalized()); }
 
-// Loads ray i of `rays` into lane j of a 16-packet.
-void load_lane(RTCRay16& p, int j, const Ray& r) {
-  const RTCRay one = to_rtc(r);
-  p.org_x[j] = one.org_x;
-  p.org_y[j] = one.org_y;
-  p.org_z[j] = one.org_z;
-  p.dir_x[j] = one.dir_x;
-  p.dir_y[j] = one.dir_y;
-  p.dir_z[j] = one.dir_z;
-  p.tnear[j] = one.tnear;
-  p.tfar[j] = one.tfar;
+// Loads ray r (unit direction d) into lane j of a 16-packet.
+void load_lane(RTCRay16& p, int j, const Ray& r, const Eigen::Vector3d& d) {
+  p.org_x[j] = static_cast<float>(r.origin.x());
+  p.org_y[j] = static_cast<float>(r.origin.y());
+  p.org_z[j] = static_cast<float>(r.origin.z());
+  p.dir_x[j] = static_cast<float>(d.x());
+  p.dir_y[j] = static_cast<float>(d.y());
+  p.dir_z[j] = static_cast<float>(d.z());
+  p.tnear[j] = static_cast<float>(r.t_near);
+  p.tfar[j] = std::isinf(r.t_far) ? std::numeric_limits<float>::infinity() : static_cast<float>(r.t_far);
   p.time[j] = 0;
   p.mask[j] = 0xFFFFFFFFu;
   p.id[j] = 0;
@@ -122,11 +122,11 @@ struct RayScene::Impl {
     if (scene) rtcReleaseScene(scene);
   }
 
-  Hit make_hit(const Ray& r, float tfar, unsigned geom, unsigned prim) const {
+  Hit make_hit(const Ray& r, const Eigen::Vector3d& unit_dir, float tfar, unsigned geom, unsigned prim) const {
     const MeshData& md = meshes[geom];
     Hit h;
     h.t = tfar;
-    h.point = r.origin + h.t * r.direction.normalized();
+    h.point = r.origin + h.t * unit_dir;
     h.normal = md.normals[prim].cast<double>();
     h.object_id = md.mesh.object_id;
     h.face_id = md.mesh.face_ids.empty() ? 0 : md.mesh.face_ids[prim];
@@ -140,13 +140,14 @@ struct RayScene::Impl {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
-    rh.ray = to_rtc(r);
+    const Eigen::Vector3d d = r.direction.normalized();
+    rh.ray = to_rtc(r, d);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    return make_hit(r, rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
+    return make_hit(r, d, rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
   }
 
   bool occluded1(const Ray& r) const {
@@ -158,27 +159,57 @@ struct RayScene::Impl {
     return ray.tfar < 0;
   }
 
-  void intersect16(const Ray* rays, std::size_t n, std::optional<Hit>* out) const {
+  void record(HitRecord& out, float tfar, unsigned geom, unsigned prim) const {
+    const MeshData& md = meshes[geom];
+    out.t = tfar;
+    out.mesh = static_cast<int>(geom);
+    out.triangle = static_cast<int>(prim);
+    out.object_id = md.mesh.object_id;
+    out.surface_id = md.mesh.surface_ids.empty() ? 0 : md.mesh.surface_ids[prim];
+    out.normal = md.normals[prim];
+  }
+
+  // Casts up to 16 rays as one packet; then emit(j, unit direction, tfar, geomID, primID)
+  // for every lane j < n (geomID RTC_INVALID_GEOMETRY_ID for a miss).
+  template <class Emit>
+  void cast16(const Ray* rays, std::size_t n, const Emit& emit) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit16 rh;
+    alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
+    std::array<Eigen::Vector3d, 16> dirs;
     for (int j = 0; j < 16; ++j) {
       const bool on = static_cast<std::size_t>(j) < n;
       valid[j] = on ? -1 : 0;
-      if (on) load_lane(rh.ray, j, rays[j]);
+      if (on) {
+        dirs[j] = rays[j].direction.normalized();
+        load_lane(rh.ray, j, rays[j], dirs[j]);
+      }
       rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect16(valid, scene, &ctx, &rh);
-    for (std::size_t j = 0; j < n; ++j) {
-      if (rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID)
+    for (std::size_t j = 0; j < n; ++j) emit(j, dirs[j], rh.ray.tfar[j], rh.hit.geomID[j], rh.hit.primID[j]);
+  }
+
+  void intersect16(const Ray* rays, std::size_t n, std::optional<Hit>* out) const {
+    cast16(rays, n, [&](std::size_t j, const Eigen::Vector3d& d, float tfar, unsigned geom, unsigned prim) {
+      if (geom == RTC_INVALID_GEOMETRY_ID)
         out[j].reset();
       else
-        out[j] = make_hit(rays[j], rh.ray.tfar[j], rh.hit.geomID[j], rh.hit.primID[j]);
-    }
+        out[j] = make_hit(rays[j], d, tfar, geom, prim);
+    });
+  }
+
+  void records16(const Ray* rays, std::size_t n, HitRecord* out) const {
+    cast16(rays, n, [&](std::size_t j, const Eigen::Vector3d&, float tfar, unsigned geom, unsigned prim) {
+      if (geom == RTC_INVALID_GEOMETRY_ID)
+        out[j].mesh = -1;
+      else
+        record(out[j], tfar, geom, prim);
+    });
   }
 
   void occluded16(const Ray* rays, std::size_t n, std::uint8_t* out) const {
@@ -190,7 +221,7 @@ struct RayScene::Impl {
     for (int j = 0; j < 16; ++j) {
       const bool on = static_cast<std::size_t>(j) < n;
       valid[j] = on ? -1 : 0;
-      if (on) load_lane(p, j, rays[j]);
+      if (on) load_lane(p, j, rays[j], rays[j].direction.normalized());
     }
     rtcOccluded16(valid, scene, &ctx, &p);
     for (std::size_t j = 0; j < n; ++j) out[j] = p.tfar[j] < 0 ? 1 : 0;
@@ -298,6 +329,23 @@ void RayScene::occluded_packet(std::span<const Ray> rays, std::span<std::uint8_t
   if (rays.size() > 16 || rays.size() != blocked.size())
     throw std::invalid_argument("RayScene::occluded_packet: at most 16 rays, one flag each");
   if (!rays.empty()) impl_->occluded16(rays.data(), rays.size(), blocked.data());
+}
+
+void RayScene::intersect_packet_records(std::span<const Ray> rays, std::span<HitRecord> hits) const {
+  if (rays.size() > 16 || rays.size() != hits.size())
+    throw std::invalid_argument("RayScene::intersect_packet_records: at most 16 rays, one record each");
+  if (!rays.empty()) impl_->records16(rays.data(), rays.size(), hits.data());
+}
+
+void RayScene::intersect_records(std::span<const Ray> rays, std::span<HitRecord> hits) const {
+  if (rays.size() != hits.size()) throw std::invalid_argument("RayScene::intersect_records: rays and hits differ in size");
+  const std::size_t packets = (rays.size() + 15) / 16;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, packets, kGrainPackets), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t p = r.begin(); p < r.end(); ++p) {
+      const std::size_t i = 16 * p, n = std::min<std::size_t>(16, rays.size() - i);
+      impl_->records16(rays.data() + i, n, hits.data() + i);
+    }
+  });
 }
 
 std::size_t RayScene::mesh_count() const { return impl_->meshes.size(); }

@@ -46,6 +46,20 @@ struct Hit {
   int triangle = 0;    // triangle index within that mesh
 };
 
+// A compact closest hit for hot loops (the simulator's per-pixel casting): what Hit
+// holds minus the derived point (origin + t unit direction, which the caller can form
+// from its own ray) and the face id. mesh < 0 = the ray missed (nothing else is set).
+// t and normal are exactly Hit::t and Hit::normal in single precision.
+struct HitRecord {
+  float t = 0;                                       // metres along the unit ray
+  int mesh = -1;                                     // Hit::mesh, or -1 for a miss
+  int triangle = 0;                                  // Hit::triangle
+  int object_id = 0;                                 // Hit::object_id
+  int surface_id = 0;                                // Hit::surface_id
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitY(); // Hit::normal (unit, geometric, scene frame)
+  bool hit() const { return mesh >= 0; }
+};
+
 // A triangle mesh in the scene frame with ids that hits report.
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;      // scene frame, metres
@@ -106,6 +120,11 @@ class RayScene {
   // std::invalid_argument for more than 16 rays or mismatched sizes.
   void intersect_packet(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
   void occluded_packet(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const;
+  // As intersect_packet, into compact records (no std::optional<Hit> per ray): the
+  // same hits, for callers that cast millions of rays a frame.
+  void intersect_packet_records(std::span<const Ray> rays, std::span<HitRecord> hits) const;
+  // As the batch intersect (16-ray packets over oneTBB), into compact records.
+  void intersect_records(std::span<const Ray> rays, std::span<HitRecord> hits) const;
 
   std::size_t mesh_count() const;
   const TriangleMesh& mesh(std::size_t i) const;

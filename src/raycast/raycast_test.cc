@@ -135,6 +135,45 @@ TEST(RayScene, PacketAndSingleRayCastingAgreeExactly) {
   EXPECT_LT(hits, 1000);
 }
 
+TEST(RayScene, HitRecordsAreThePacketHitsExactly) {
+  std::vector<TriangleMesh> meshes;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> pos(-20, 20), size(1.0f, 6.0f);
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3f lo(pos(rng), pos(rng), pos(rng));
+    meshes.push_back(box(lo, lo + Eigen::Vector3f(size(rng), size(rng), size(rng)), i + 1));
+  }
+  const RayScene scene(std::move(meshes));
+  std::uniform_real_distribution<double> dir(-1, 1);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 1000; ++i)  // not a multiple of 16: the last packet is partial
+    rays.push_back(ray({0, 0, -40}, Eigen::Vector3d(dir(rng) * 0.5, dir(rng) * 0.5, 1)));
+  const auto hits = scene.intersect(rays);
+  std::vector<HitRecord> records(rays.size());
+  scene.intersect_records(rays, records);
+  std::vector<HitRecord> one_packet(5);
+  scene.intersect_packet_records({rays.data(), 5}, one_packet);
+  int n_hit = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(records[i].hit(), hits[i].has_value()) << i;
+    if (i < 5) {
+      EXPECT_EQ(one_packet[i].mesh, records[i].mesh) << i;
+    }
+    if (!hits[i]) continue;
+    ++n_hit;
+    EXPECT_EQ(static_cast<double>(records[i].t), hits[i]->t) << i;  // bit for bit
+    EXPECT_EQ(records[i].mesh, hits[i]->mesh);
+    EXPECT_EQ(records[i].triangle, hits[i]->triangle);
+    EXPECT_EQ(records[i].object_id, hits[i]->object_id);
+    EXPECT_EQ(records[i].surface_id, hits[i]->surface_id);
+    EXPECT_EQ(records[i].normal.cast<double>(), hits[i]->normal);
+  }
+  EXPECT_GT(n_hit, 100);
+  std::vector<HitRecord> too_many(17);
+  EXPECT_THROW(scene.intersect_packet_records({rays.data(), 17}, too_many), std::invalid_argument);
+  EXPECT_THROW(scene.intersect_records(rays, one_packet), std::invalid_argument);
+}
+
 TEST(RayScene, RejectsBadMeshes) {
   TriangleMesh bad_index = box({0, 0, 0}, {1, 1, 1}, 1);
   bad_index.triangles[3][1] = 8;

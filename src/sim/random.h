@@ -69,7 +69,10 @@ class CounterRng {
 // for per-pixel image noise where Box-Muller's log/sqrt/cos would dominate.
 inline double fast_normal(std::uint64_t key) {
   const std::uint64_t h = mix64(key);
-  const double sum = static_cast<double>((h & 0xffff) + ((h >> 16) & 0xffff) + ((h >> 32) & 0xffff) + (h >> 48)) / 65536.0;
+  // The sum (< 2^18) goes through a signed integer: the same value, but a single
+  // instruction to convert where unsigned 64-bit to double needs a branchy sequence.
+  const auto bits = static_cast<std::int64_t>((h & 0xffff) + ((h >> 16) & 0xffff) + ((h >> 32) & 0xffff) + (h >> 48));
+  const double sum = static_cast<double>(bits) / 65536.0;
   return (sum - 2.0) * 1.7320508075688772;  // variance of the sum is 4/12
 }
 

@@ -67,22 +67,25 @@ Lighting lighting(const SimWorld& w) {
   return l;
 }
 
-// One traced sample: the closest hit, a shading normal facing the viewer, whether the
-// sun reaches it.
+// One traced sample: the closest hit (compact), a shading normal facing the viewer,
+// whether the sun reaches it, and for terrain hits the surface type and texture.
 struct Sample {
-  std::optional<Hit> hit;
+  HitRecord hit;                                      // hit.hit() false: the ray missed
   Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // world frame
   bool lit = false;
+  TerrainType terrain_type = TerrainType::grass;      // terrain hits only
+  double terrain_texture = 1;                         // terrain hits only
 };
 
 // Traces up to 16 rays as one packet in the calling thread: closest hits, shading
 // normals (terrain: the smooth field normal; everything else: the faceted geometric
 // normal), then one shadow packet toward the sun for the samples facing it. Adds the
-// rays cast to `count`. Working a packet at a time keeps every intermediate in cache.
+// rays cast to `count`. Working a packet at a time keeps every intermediate in cache;
+// terrain hits are looked up in the grid once (normal, type and texture together).
 void trace_packet(const SimWorld& w, const Rigid3& world_from_site, const Ray* rays, std::size_t n, Sample* out,
                   std::size_t& count) {
-  std::array<std::optional<Hit>, 16> hits;
-  w.scene->intersect_packet({rays, n}, {hits.data(), n});
+  std::array<HitRecord, 16> hits;
+  w.scene->intersect_packet_records({rays, n}, {hits.data(), n});
   count += n;
   std::array<Ray, 16> shadow;
   std::array<std::size_t, 16> which;
@@ -92,19 +95,23 @@ void trace_packet(const SimWorld& w, const Rigid3& world_from_site, const Ray* r
     Sample& s = out[i];
     s.hit = hits[i];
     s.lit = false;
-    if (!s.hit) continue;
+    if (!s.hit.hit()) continue;
     const Eigen::Vector3d& d = rays[i].direction;
-    Eigen::Vector3d geometric = s.hit->normal;
+    const Eigen::Vector3d point = rays[i].origin + static_cast<double>(s.hit.t) * d.normalized();
+    Eigen::Vector3d geometric = s.hit.normal.cast<double>();
     if (geometric.dot(d) > 0) geometric = -geometric;
     s.normal = geometric;
-    if (s.hit->mesh == kTerrainMesh) {
-      const Eigen::Vector3d p = w.site_from_world * s.hit->point;
-      const Eigen::Vector3d smooth = world_from_site.rotate(w.terrain->normal(p.x(), p.z()));
+    if (s.hit.mesh == kTerrainMesh) {
+      const Eigen::Vector3d p = w.site_from_world * point;
+      const Terrain::Point tp = w.terrain->shading_point(p.x(), p.z());
+      const Eigen::Vector3d smooth = world_from_site.rotate(tp.normal);
       if (smooth.dot(d) < 0) s.normal = smooth;
+      s.terrain_type = tp.type;
+      s.terrain_texture = tp.texture;
     }
     if (!sun_up || s.normal.dot(w.sun_in_world) <= 0) continue;
     Ray& r = shadow[m];
-    r.origin = s.hit->point + kShadowOffsetM * geometric;
+    r.origin = point + kShadowOffsetM * geometric;
     r.direction = w.sun_in_world;
     which[m++] = i;
   }
@@ -153,7 +160,7 @@ std::vector<V> render_pinhole(const SimWorld& w, std::size_t sensor, int extra, 
         for (std::size_t j = 0; j < m; ++j) {
           const std::size_t i = index[j];
           value[i] = shade(samples[j], rays[j]);
-          const int id = samples[j].hit ? samples[j].hit->object_id : -1;
+          const int id = samples[j].hit.hit() ? samples[j].hit.object_id : -1;
           key[i] = id;
           mask.data[i] = static_cast<std::uint8_t>(std::clamp(id, 0, 255));
         }
@@ -162,14 +169,18 @@ std::vector<V> render_pinhole(const SimWorld& w, std::size_t sensor, int extra, 
     total += local;
   });
   if (extra > 0) {
-    std::vector<std::size_t> edges;
-    for (int v = 0; v < k.height; ++v)
+    // Edge flags row by row in parallel, then gathered in row-major order.
+    std::vector<std::uint8_t> is_edge(n);
+    tbb::parallel_for(0, k.height, [&](int v) {
       for (int u = 0; u < k.width; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * k.width + u;
-        if ((u > 0 && key[i - 1] != key[i]) || (u + 1 < k.width && key[i + 1] != key[i]) ||
-            (v > 0 && key[i - k.width] != key[i]) || (v + 1 < k.height && key[i + k.width] != key[i]))
-          edges.push_back(i);
+        is_edge[i] = (u > 0 && key[i - 1] != key[i]) || (u + 1 < k.width && key[i + 1] != key[i]) ||
+                     (v > 0 && key[i - k.width] != key[i]) || (v + 1 < k.height && key[i + k.width] != key[i]);
       }
+    });
+    std::vector<std::size_t> edges;
+    for (std::size_t i = 0; i < n; ++i)
+      if (is_edge[i]) edges.push_back(i);
     // Sub-sample j belongs to edge pixel j / extra; consecutive sub-samples (the same
     // or neighbouring pixels) share a packet.
     const std::size_t subs = edges.size() * static_cast<std::size_t>(extra);
@@ -251,7 +262,7 @@ ColorRender render_color(const SimWorld& w, std::size_t sensor, const SimOptions
   const Eigen::Vector3d zenith = Eigen::Vector3d(0.16, 0.30, 0.64), horizon = Eigen::Vector3d(0.62, 0.70, 0.80);
   const Eigen::Vector3d ambient_colour(0.78, 0.86, 1.0);
   auto shade = [&](const Sample& s, const Ray& r) -> Eigen::Vector3f {
-    if (!s.hit) {
+    if (!s.hit.hit()) {
       // Sky: brighter toward the horizon and around the sun; exposure-independent
       // because the camera exposes for the ground.
       const Eigen::Vector3d d = w.site_from_world.rotate(r.direction);
@@ -262,12 +273,10 @@ ColorRender render_color(const SimWorld& w, std::size_t sensor, const SimOptions
       c += 0.25 * glow * Eigen::Vector3d::Ones();
       return (c * (0.01 + 0.99 * l.daylight)).cast<float>();
     }
-    const Hit& h = *s.hit;
+    const HitRecord& h = s.hit;
     Eigen::Vector3d albedo;
     if (h.mesh == kTerrainMesh) {
-      const Eigen::Vector3d p = w.site_from_world * h.point;
-      const Terrain::Point tp = w.terrain->at(p.x(), p.z());
-      albedo = terrain_albedo(tp.type) * tp.texture;
+      albedo = terrain_albedo(s.terrain_type) * s.terrain_texture;
     } else if (h.mesh == kClutterMesh) {
       albedo = clutter_albedo(h.surface_id, h.triangle);
     } else {
@@ -288,13 +297,25 @@ ColorRender render_color(const SimWorld& w, std::size_t sensor, const SimOptions
   out.rgb = cv::Mat(k.height, k.width, CV_8UC3);
   static const SrgbTable srgb;
   const std::uint64_t noise_base = sim::hash_key(o.seed, sim::Stream::color_noise, 0);
-  tbb::parallel_for(0, k.height, [&](int v) {
-    auto* row = out.rgb.ptr<std::uint8_t>(v);
-    for (int u = 0; u < k.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * k.width + u;
-      for (int c = 0; c < 3; ++c) {
-        const double noise = o.color_noise_dn * sim::fast_normal(noise_base ^ (3 * i + c) * 0x9E3779B97F4A7C15ULL);
-        row[3 * u + c] = static_cast<std::uint8_t>(std::clamp(srgb(linear[i][c]) + noise + 0.5, 0.0, 255.0));
+  // Locals, not captured references: the 8-bit stores below may alias anything, so
+  // the compiler would reload every captured value per channel.
+  const double noise_dn = o.color_noise_dn;
+  const int width = k.width;
+  const Eigen::Vector3f* const lin = linear.data();
+  const SrgbTable* const table = &srgb;
+  std::uint8_t* const rgb = out.rgb.data;
+  const std::size_t step = out.rgb.step[0];
+  tbb::parallel_for(tbb::blocked_range<int>(0, k.height, 8), [=](const tbb::blocked_range<int>& rows) {
+    for (int v = rows.begin(); v < rows.end(); ++v) {
+      std::uint8_t* const row = rgb + static_cast<std::size_t>(v) * step;
+      const std::size_t i0 = static_cast<std::size_t>(v) * width;
+      for (int u = 0; u < width; ++u) {
+        const std::size_t i = i0 + u;
+        const Eigen::Vector3f px = lin[i];
+        for (int c = 0; c < 3; ++c) {
+          const double noise = noise_dn * sim::fast_normal(noise_base ^ (3 * i + c) * 0x9E3779B97F4A7C15ULL);
+          row[3 * u + c] = static_cast<std::uint8_t>(std::clamp((*table)(px[c]) + noise + 0.5, 0.0, 255.0));
+        }
       }
     }
   });
@@ -307,23 +328,21 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
   const double night_cooling = w.sun.is_up() ? 0.0 : 2.5;  // clear-sky radiative cooling of the ground
   const double t_reflected = t_air - 25;  // the cold sky that low-emissivity surfaces reflect
   auto shade = [&](const Sample& s, const Ray& r) -> float {
-    if (!s.hit) {
+    if (!s.hit.hit()) {
       const Eigen::Vector3d d = w.site_from_world.rotate(r.direction);
       return static_cast<float>(t_air - 12 - 35 * std::pow(std::max(d.y(), 0.0), 0.4));
     }
-    const Hit& h = *s.hit;
+    const HitRecord& h = s.hit;
     const double q = (s.lit ? std::max(0.0, s.normal.dot(w.sun_in_world)) : 0.0) * l.sun / kSunFull;
     double t = t_air, emissivity = 0.95;
     if (h.mesh == kTerrainMesh) {
-      const Eigen::Vector3d p = w.site_from_world * h.point;
-      const Terrain::Point tp = w.terrain->at(p.x(), p.z());
-      switch (tp.type) {
+      switch (s.terrain_type) {
         case TerrainType::grass: t = t_air - 1.0 + 9 * q - night_cooling, emissivity = 0.97; break;
         case TerrainType::dirt: t = t_air + 15 * q - night_cooling, emissivity = 0.94; break;
         case TerrainType::gravel: t = t_air + 12 * q - night_cooling, emissivity = 0.92; break;
       }
       // Moisture and cover vary on the metre scale: about +-1.5 K of mottling.
-      t += 6.0 * (tp.texture - 1.0);
+      t += 6.0 * (s.terrain_texture - 1.0);
     } else if (h.mesh == kClutterMesh) {
       switch (static_cast<ClutterSurface>(h.surface_id)) {
         case ClutterSurface::foliage: t = t_air - 0.5 + 2 * q, emissivity = 0.98; break;  // transpiration keeps leaves cool
@@ -355,11 +374,14 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
     cv::GaussianBlur(out.kelvin, seen, cv::Size(0, 0), o.thermal_blur_px, o.thermal_blur_px, cv::BORDER_REPLICATE);
   else
     seen = out.kelvin.clone();
-  auto* px = seen.ptr<float>();
+  float* const px = seen.ptr<float>();
   const std::size_t n = kelvin.size();
   const std::uint64_t noise_base = sim::hash_key(o.seed, sim::Stream::thermal_noise, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    px[i] += static_cast<float>(o.thermal_netd_k * sim::fast_normal(noise_base ^ i * 0x9E3779B97F4A7C15ULL));
+  const double netd = o.thermal_netd_k;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [=](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i)
+      px[i] += static_cast<float>(netd * sim::fast_normal(noise_base ^ i * 0x9E3779B97F4A7C15ULL));
+  });
   // Automatic gain: stretch the 1st..99.5th percentile over the full scale, so the
   // hottest parts (a few hundred pixels of engine and exhaust) saturate as in a real
   // FLIR's auto gain and the rest of the scene keeps its contrast.
@@ -374,13 +396,17 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
   out.gain_high_k = hi;
   const double full = o.thermal_bits == 16 ? 65535.0 : 255.0;
   out.image = cv::Mat(k.height, k.width, o.thermal_bits == 16 ? CV_16UC1 : CV_8UC1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double g = std::clamp((px[i] - lo) / (hi - lo), 0.0, 1.0) * full;
-    if (o.thermal_bits == 16)
-      out.image.ptr<std::uint16_t>()[i] = static_cast<std::uint16_t>(std::lround(g));
-    else
-      out.image.data[i] = static_cast<std::uint8_t>(std::lround(g));
-  }
+  const bool bits16 = o.thermal_bits == 16;
+  std::uint8_t* const image = out.image.data;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [=](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const double g = std::clamp((px[i] - lo) / (hi - lo), 0.0, 1.0) * full;
+      if (bits16)
+        reinterpret_cast<std::uint16_t*>(image)[i] = static_cast<std::uint16_t>(std::lround(g));
+      else
+        image[i] = static_cast<std::uint8_t>(std::lround(g));
+    }
+  });
   return out;
 }
 
@@ -402,7 +428,8 @@ RangeRender render_range(const SimWorld& w, std::size_t sensor, const SimOptions
         rays[i * per_pixel + a * g + b] = r;
       }
   });
-  const auto hits = w.scene->intersect(rays);
+  std::vector<HitRecord> hits(rays.size());
+  w.scene->intersect_records(rays, hits);
   RangeRender out;
   out.rays = rays.size();
   out.raw = cv::Mat(k.height, k.width, CV_16UC1, cv::Scalar(0));
@@ -411,17 +438,18 @@ RangeRender render_range(const SimWorld& w, std::size_t sensor, const SimOptions
   out.measured = RangeImage::no_returns(k.width, k.height);
   for (std::size_t i = 0; i < n; ++i) {
     // The first return: the nearest sample of the footprint that hit anything.
-    const Hit* first = nullptr;
+    const HitRecord* first = nullptr;
     for (int j = 0; j < per_pixel; ++j) {
-      const auto& h = hits[i * per_pixel + j];
-      if (h && (!first || h->t < first->t)) first = &*h;
+      const HitRecord& h = hits[i * per_pixel + j];
+      if (h.hit() && (!first || h.t < first->t)) first = &h;
     }
-    if (!first || first->t > max_range) continue;
-    const Hit& h = *first;
-    out.truth.range_m[i] = static_cast<float>(h.t);
+    if (!first || static_cast<double>(first->t) > max_range) continue;
+    const HitRecord& h = *first;
+    const double t = h.t;
+    out.truth.range_m[i] = static_cast<float>(t);
     out.mask.data[i] = static_cast<std::uint8_t>(std::clamp(h.object_id, 0, 255));
     if (sim::uniform01(sim::hash_key(o.seed, sim::Stream::range_dropout, i)) < o.ladar_dropout) continue;
-    const double noisy = h.t + o.ladar_sigma_m * sim::standard_normal(sim::hash_key(o.seed, sim::Stream::range_noise, i));
+    const double noisy = t + o.ladar_sigma_m * sim::standard_normal(sim::hash_key(o.seed, sim::Stream::range_noise, i));
     const std::uint16_t raw = range_to_raw(std::max(noisy, 0.0), units);
     if (raw == 0) continue;  // noise pushed it past the maximum range
     out.raw.ptr<std::uint16_t>()[i] = raw;

@@ -1,5 +1,7 @@
 #include "sim/simulate.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include "geometry/error.h"
 
 namespace mv {
@@ -25,9 +27,12 @@ SimFrame render_frame(const SimWorld& world, const SimOptions& options, const st
   f.color_sensor = *color;
   f.thermal_sensor = *thermal;
   f.range_sensor = *range;
-  f.color = render_color(world, *color, options);
-  f.thermal = render_thermal(world, *thermal, options);
-  f.range = render_range(world, *range, options);
+  // The three sensors at once: each is parallel inside, and running them side by side
+  // lets the serial steps of one (edge gathering, FLIR gain) overlap the others' rays.
+  // Every random number is keyed by pixel, so the result does not depend on this.
+  tbb::parallel_invoke([&] { f.color = render_color(world, *color, options); },
+                       [&] { f.thermal = render_thermal(world, *thermal, options); },
+                       [&] { f.range = render_range(world, *range, options); });
   return f;
 }
 

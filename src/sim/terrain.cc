@@ -81,7 +81,7 @@ bool Terrain::contains(double x, double z) const {
   return std::abs(x) <= options_.half_size_m && std::abs(z) <= options_.half_size_m;
 }
 
-void Terrain::locate(double x, double z, int& i, int& j, double& fx, double& fz) const {
+[[gnu::always_inline]] inline void Terrain::locate(double x, double z, int& i, int& j, double& fx, double& fz) const {
   const double gx = std::clamp((x + options_.half_size_m) / options_.spacing_m, 0.0, n_ - 1.0);
   const double gz = std::clamp((z + options_.half_size_m) / options_.spacing_m, 0.0, n_ - 1.0);
   i = std::min(static_cast<int>(gx), n_ - 2);
@@ -133,6 +133,26 @@ Terrain::Point Terrain::at(double x, double z) const {
   };
   Point p;
   p.normal = (w00 * normals_[a] + w10 * normals_[b] + w01 * normals_[c] + w11 * normals_[d]).cast<double>().normalized();
+  p.type = type_of(blend(type_field_));
+  p.texture = 1.0 + 0.17 * sim::value_noise_keyed(texture_key_fine_, x / 0.6, z / 0.6) + blend(coarse_texture_);
+  return p;
+}
+
+Terrain::Point Terrain::shading_point(double x, double z) const {
+  int i, j;
+  double fx, fz;
+  locate(x, z, i, j, fx, fz);
+  const std::size_t a = static_cast<std::size_t>(j) * n_ + i, b = a + 1, c = a + n_, d = c + 1;
+  Point p;
+  // Exactly normal()'s arithmetic.
+  const Eigen::Vector3d v = (1 - fz) * ((1 - fx) * normals_[a].cast<double>() + fx * normals_[b].cast<double>()) +
+                            fz * ((1 - fx) * normals_[c].cast<double>() + fx * normals_[d].cast<double>());
+  p.normal = v.normalized();
+  // Exactly at()'s type and texture.
+  const double w00 = (1 - fx) * (1 - fz), w10 = fx * (1 - fz), w01 = (1 - fx) * fz, w11 = fx * fz;
+  auto blend = [&](const std::vector<float>& f) {
+    return w00 * f[a] + w10 * f[b] + w01 * f[c] + w11 * f[d];
+  };
   p.type = type_of(blend(type_field_));
   p.texture = 1.0 + 0.17 * sim::value_noise_keyed(texture_key_fine_, x / 0.6, z / 0.6) + blend(coarse_texture_);
   return p;

@@ -56,6 +56,9 @@ class Terrain {
     double texture;
   };
   Point at(double x, double z) const;
+  // What the simulator's shaders need, with one grid look-up: normal() (not at()'s
+  // normal: the two interpolate differently), at()'s type and texture.
+  Point shading_point(double x, double z) const;
 
   // The ground as a mesh in the frame F given by f_from_site (e.g. the world frame W):
   // object id 0, surface id 0, face id = cell index.
