@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -184,7 +185,21 @@ void orbit_step(ViewerModel& m) {
   m.set_camera(c);
 }
 
-void report(benchmark::State& state, Session& s) {
+// CPU seconds of the whole process (every thread: llvmpipe's rasterizer threads too).
+double process_cpu_s() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Per frame: process CPU milliseconds since cpu0 (the machine is shared: wall time alone
+// depends on the load), and the offscreen panel renders.
+void report(benchmark::State& state, Session& s, double cpu0, std::uint64_t renders0) {
+  const double n = std::max<double>(1, static_cast<double>(state.iterations()));
+  state.counters["proc_cpu_ms"] = 1e3 * (process_cpu_s() - cpu0) / n;
+  std::uint64_t renders = 0;
+  for (const auto& p : s.app->panels()) renders += p.renders;
+  state.counters["renders"] = static_cast<double>(renders - renders0) / n;
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   int open = 0;
   for (const auto& p : s.app->panels()) open += p.visible && p.error.empty();
@@ -195,44 +210,56 @@ void report(benchmark::State& state, Session& s) {
 void BM_FortCarsonAllPanelsAtRest(benchmark::State& state) {
   Session s(state, false, true, 60000);
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) s.app->frame();
-  report(state, s);
+  report(state, s, cpu0, renders0);
 }
 
 // Fort Carson, every panel, the 3-D views orbit every frame (moving: no MSAA).
 void BM_FortCarsonAllPanelsOrbiting(benchmark::State& state) {
   Session s(state, false, true, 60000);
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   s.app->set_moving(true);
   for (auto _ : state) {
     orbit_step(s.model);
     s.app->frame();
   }
-  report(state, s);
+  report(state, s, cpu0, renders0);
 }
 
 // The same at full quality (4x MSAA on every re-render).
 void BM_FortCarsonAllPanelsOrbitingFullQuality(benchmark::State& state) {
   Session s(state, false, true, 60000);
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   s.app->set_moving(false);
   for (auto _ : state) {
     orbit_step(s.model);
     s.app->frame();
   }
-  report(state, s);
+  report(state, s, cpu0, renders0);
 }
 
 // 250,000 range rectangles in the range-3d panel, orbiting; state.range(0) = LOD limit.
 void BM_Range250kOrbiting(benchmark::State& state) {
   Session s(state, true, false, static_cast<std::size_t>(state.range(0)), {"range-3d"});
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   s.app->set_moving(true);
   for (auto _ : state) {
     orbit_step(s.model);
     s.app->frame();
   }
-  report(state, s);
+  report(state, s, cpu0, renders0);
   state.counters["lod_max_quads"] = static_cast<double>(state.range(0));
 }
 
@@ -240,20 +267,26 @@ void BM_Range250kOrbiting(benchmark::State& state) {
 void BM_Range250kAtRest(benchmark::State& state) {
   Session s(state, true, false, 60000, {"range-3d"});
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) s.app->frame();
-  report(state, s);
+  report(state, s, cpu0, renders0);
 }
 
 // Every panel open on the 250,000-rectangle scene, orbiting with LOD.
 void BM_Range250kAllPanelsOrbiting(benchmark::State& state) {
   Session s(state, true, true, 60000);
   if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
   s.app->set_moving(true);
   for (auto _ : state) {
     orbit_step(s.model);
     s.app->frame();
   }
-  report(state, s);
+  report(state, s, cpu0, renders0);
 }
 
 // The plain renderer: the full 250,000-rectangle display, one buffer, headless, 1600 x 1000.

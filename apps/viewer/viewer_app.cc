@@ -61,8 +61,10 @@ struct Target {
     glGenTextures(1, &tex);
     glBindTexture(GL_TEXTURE_2D, tex);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    // Shown 1:1 (the texture is the panel's image size in framebuffer pixels): nearest
+    // sampling is exact there and llvmpipe's cheapest texture path.
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glBindTexture(GL_TEXTURE_2D, 0);
@@ -116,7 +118,38 @@ struct Panel {
   bool drawn_moving = false, dirty = true;
   std::uint64_t renders = 0;
   ImVec2 image_min{0, 0}, image_size{0, 0};  // screen coordinates of the image
+  int want_width = 0, want_height = 0;       // image size the panel last asked for, framebuffer pixels
+  ImGuiWindow* window = nullptr;             // its ImGui window this frame (nullptr: not begun)
+  bool opaque = false;    // this frame its window is opaque all over (title bar + unblended image)
+  bool occluded = false;  // last frame its window was hidden under an opaque panel: not drawn, not re-rendered
 };
+
+// ImGui draw callback: copies a panel's texture 1:1 into the window framebuffer at the
+// panel's image rectangle, clipped to the command's clip rectangle. A framebuffer blit
+// instead of a textured quad: no shading, no blending (llvmpipe's cheapest way to put
+// pixels on the screen).
+void blit_panel(const ImDrawList*, const ImDrawCmd* cmd) {
+  const Panel& p = *static_cast<const Panel*>(cmd->UserCallbackData);
+  const ImDrawData* dd = ImGui::GetDrawData();
+  if (!dd || !p.target.fbo) return;
+  const float sx = dd->FramebufferScale.x, sy = dd->FramebufferScale.y;
+  const int fb_h = static_cast<int>(std::lround(dd->DisplaySize.y * sy));
+  const int w = p.target.width, h = p.target.height;
+  const int x0 = static_cast<int>(std::lround((p.image_min.x - dd->DisplayPos.x) * sx));
+  const int y0 = static_cast<int>(std::lround((p.image_min.y - dd->DisplayPos.y) * sy));  // from the top
+  const int ix0 = std::max(x0, static_cast<int>(std::lround((cmd->ClipRect.x - dd->DisplayPos.x) * sx)));
+  const int iy0 = std::max(y0, static_cast<int>(std::lround((cmd->ClipRect.y - dd->DisplayPos.y) * sy)));
+  const int ix1 = std::min(x0 + w, static_cast<int>(std::lround((cmd->ClipRect.z - dd->DisplayPos.x) * sx)));
+  const int iy1 = std::min(y0 + h, static_cast<int>(std::lround((cmd->ClipRect.w - dd->DisplayPos.y) * sy)));
+  if (ix1 <= ix0 || iy1 <= iy0) return;
+  glDisable(GL_SCISSOR_TEST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, p.target.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  // Texture row r (GL, from the bottom) shows at window row y0 + h - 1 - r (from the top).
+  glBlitFramebuffer(ix0 - x0, y0 + h - iy1, ix1 - x0, y0 + h - iy0, ix0, fb_h - iy1, ix1, fb_h - iy0, GL_COLOR_BUFFER_BIT,
+                    GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
 
 // The picking layer for an image panel: the model (optical images) or the range
 // rectangles (range image), drawn in 3-D and cached per rig.
@@ -405,6 +438,7 @@ struct ViewerApp::Impl {
     Panel* p = find(name);
     if (!p) throw InputError("<viewer>", name, "no such panel");
     if (!p->visible || !p->target.fbo) throw InputError("<viewer>", name, "the panel is not shown");
+    if (p->want_width > 0) render_panel(*p, p->want_width, p->want_height);  // an occluded panel may be behind
     return p->target.read();
   }
 
@@ -779,9 +813,17 @@ struct ViewerApp::Impl {
       if (!p.visible) continue;
       ImGui::SetNextWindowPos(ImVec2(left + (my_slot % 3) * cw, vp->WorkPos.y + ((my_slot / 3) % 2) * ch), ImGuiCond_FirstUseEver);
       ImGui::SetNextWindowSize(ImVec2(cw, ch), ImGuiCond_FirstUseEver);
-      ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(2, 2));
-      const bool open = ImGui::Begin(p.name.c_str(), &p.visible, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+      // A panel showing its image: the image fills the window below the title bar
+      // (x padding 1 = the border; no y padding) and is drawn opaque, so the window needs
+      // no background (llvmpipe fills every window pixel once instead of twice).
+      const bool image = p.display && p.target.tex;
+      ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, image ? ImVec2(1, 0) : ImVec2(4, 4));
+      const bool open = ImGui::Begin(p.name.c_str(), &p.visible,
+                                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
+                                         (image ? ImGuiWindowFlags_NoBackground : 0));
       ImGui::PopStyleVar();
+      p.window = ImGui::GetCurrentWindow();
+      p.opaque = false;
       if (!open) {
         ImGui::End();
         continue;
@@ -789,18 +831,65 @@ struct ViewerApp::Impl {
       const ImVec2 avail = ImGui::GetContentRegionAvail();
       const int w = static_cast<int>(avail.x * io.DisplayFramebufferScale.x);
       const int h = static_cast<int>(avail.y * io.DisplayFramebufferScale.y);
-      render_panel(p, w, h);
+      p.want_width = w, p.want_height = h;
+      // Hidden under another panel last frame: its texture can wait (it is brought up to
+      // date the frame it shows again, or when read).
+      if (!p.occluded || !p.target.tex || !p.display) render_panel(p, w, h);
       if (!p.error.empty() && !p.display) {
         ImGui::TextWrapped("%s", p.error.c_str());
       } else if (p.target.tex) {
         p.image_min = ImGui::GetCursorScreenPos();
         p.image_size = avail;
-        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(p.target.tex)), avail, ImVec2(0, 1), ImVec2(1, 0));
+        ImGui::Dummy(avail);  // the image's item (hover, clicks); its pixels come from blit_panel
+        ImDrawList* dl = ImGui::GetWindowDrawList();
+        dl->AddCallback(blit_panel, &p);
+        dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+        p.opaque = image && !p.window->Collapsed;
         interact(p);
         if (!p.error.empty()) ImGui::TextWrapped("%s", p.error.c_str());
       }
       ImGui::End();
     }
+  }
+
+  // After ImGui::Render: drops from the draw data the panel windows that lie entirely
+  // under an opaque panel window above them (they would be overdrawn pixel for pixel),
+  // and remembers which they were (their textures then wait, see panel_windows).
+  void cull_occluded_panels() {
+    ImGuiContext& g = *ImGui::GetCurrentContext();
+    auto z = [&](ImGuiWindow* w) {
+      ImGuiWindow** it = g.Windows.find(w);
+      return it == g.Windows.end() ? -1 : g.Windows.index_from_ptr(it);
+    };
+    auto rect = [](const ImGuiWindow* w) { return ImRect(w->Pos, ImVec2(w->Pos.x + w->Size.x, w->Pos.y + w->Size.y)); };
+    std::vector<const ImDrawList*> hidden;
+    for (auto& pp : panels) {
+      Panel& p = *pp;
+      p.occluded = false;
+      if (!p.visible || !p.window || !p.window->Active) continue;
+      const int zp = z(p.window);
+      for (auto& qq : panels) {
+        const Panel& q = *qq;
+        if (&q == &p || !q.visible || !q.opaque || !q.window || !q.window->Active || z(q.window) <= zp) continue;
+        if (rect(q.window).Contains(rect(p.window))) {
+          p.occluded = true;
+          hidden.push_back(p.window->DrawList);
+          break;
+        }
+      }
+    }
+    ImDrawData* dd = ImGui::GetDrawData();
+    if (hidden.empty() || !dd) return;
+    int n = 0;
+    dd->TotalVtxCount = dd->TotalIdxCount = 0;
+    for (int i = 0; i < dd->CmdListsCount; ++i) {
+      ImDrawList* l = dd->CmdLists[i];
+      if (std::find(hidden.begin(), hidden.end(), l) != hidden.end()) continue;
+      dd->CmdLists[n++] = l;
+      dd->TotalVtxCount += l->VtxBuffer.Size;
+      dd->TotalIdxCount += l->IdxBuffer.Size;
+    }
+    dd->CmdListsCount = n;
   }
 
   void interact(Panel& p) {
@@ -854,6 +943,7 @@ struct ViewerApp::Impl {
     ImGui::NewFrame();
     try {
       keyboard();
+      for (auto& p : panels) p->window = nullptr;
       control_panel();
       panel_windows();
       help_panel();
@@ -861,11 +951,12 @@ struct ViewerApp::Impl {
       model.set_error(e.what());  // the frame still ends cleanly below
     }
     ImGui::Render();
+    cull_occluded_panels();
     const Eigen::Vector2i fb = window.framebuffer_size();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb.x(), fb.y());
     glClearColor(0.08f, 0.08f, 0.09f, 1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(GL_COLOR_BUFFER_BIT);  // ImGui draws without depth
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (!pending_window_shots.empty() || want_window_shot) {
       last_window = read_window();
