@@ -151,6 +151,17 @@ Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis
 }
 #endif
 
+// Experiment switches (environment): MV_MATCH_OFFSET_SCAN=0/1, MV_MATCH_FLIR_POLARITY=x,
+// MV_MATCH_RESTARTS=n, MV_MATCH_COARSE_FLIR_BLUR=x, MV_MATCH_RANGE_STAGE=0/1.
+void apply_env(MatchOptions& o) {
+  if (const char* v = std::getenv("MV_MATCH_OFFSET_SCAN")) o.offset_scan = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_FLIR_POLARITY")) o.error.optical.flir_polarity = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_RESTARTS")) o.restarts = std::atoi(v);
+  if (const char* v = std::getenv("MV_MATCH_COARSE_FLIR_BLUR")) o.coarse_flir_blur_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_RANGE_STAGE")) o.range_stage = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_RESTART_FLOOR")) o.restart_floor_factor = std::atof(v);
+}
+
 // --diag: per frame, the full search's start / final errors and terms, the terms at the
 // truth, and a search started at the truth: final total > truth total = the search is
 // trapped; final total < truth total = the objective prefers a wrong pose.
@@ -163,6 +174,7 @@ int diagnose(int frames, std::uint64_t seed, int first) {
     MatchOptions mo;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
+    apply_env(mo);
     const MatchResult r = match_frame(model, in, mo);
     const FeaturePredictor pred(model);
     const MatchError err(pred, r.start, in.data, mo.error);
@@ -214,6 +226,49 @@ int diagnose(int frames, std::uint64_t seed, int first) {
   return 0;
 }
 
+// --flir-profile: per frame, the FLIR term alone around the truth (the pose held) over
+// the FLIR offset: the 2-D argmin over +-8 px at 0.5 px and the profile along flir_dx,
+// for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
+int flir_profile(int frames, std::uint64_t seed, int first) {
+  for (int i = first; i < first + frames; ++i) {
+    const SimOptions so = frame_options(i, seed);
+    const SimFrame f = simulate_frame(so);
+    const Model model = load_vehicle_models(so)[0];
+    const MatchInputs in = match_inputs_from_sim(f);
+    const FeaturePredictor pred(model);
+    const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const double z = th.platform_from_model0().translation.z();
+    const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
+    std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours);
+    for (double pol : {1.0})
+      for (double blur : {0.7, 1.5, 3.0}) {
+        MatchErrorOptions eo;
+        eo.weights = {0, 0, 1};
+        eo.optical.flir_polarity = pol;
+        eo.optical.blur_px = blur;
+        const MatchError fe(pred, th, in.data, eo);
+        double best = 9, bu = 0, bv = 0;
+        for (int a = -16; a <= 16; ++a)
+          for (int b = -16; b <= 16; ++b) {
+            MatchParams q{};
+            q[kFlirDx] = 0.5 * a * z / k.su, q[kFlirDy] = 0.5 * b * z / k.sv;
+            const double e = fe.evaluate(q).total;
+            if (e < best) best = e, bu = 0.5 * a, bv = 0.5 * b;
+          }
+        std::printf("  pol %.0f blur %.1f: min (%+.1f, %+.1f) px %.3f, truth %.3f | dx:", pol, blur, bu, bv, best,
+                    fe.evaluate(MatchParams{}).total);
+        for (int a = -8; a <= 8; a += 2) {
+          MatchParams q{};
+          q[kFlirDx] = a * z / k.su;
+          std::printf(" %.2f", fe.evaluate(q).total);
+        }
+        std::printf("\n");
+      }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int accuracy(int frames, std::uint64_t seed) {
   std::vector<Variant> variants = {{"full (color+FLIR+LADAR)", {}, true, true},
                                    {"range only", {}, false, false},
@@ -229,6 +284,7 @@ int accuracy(int frames, std::uint64_t seed) {
     MatchOptions mo;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
+    apply_env(mo);
     for (std::size_t v = 0; v < variants.size(); ++v) {
       Outcome o;
       if (variants[v].name.starts_with("ICP")) {
@@ -349,6 +405,13 @@ int main(int argc, char** argv) {
         if (std::strcmp(argv[j], "--frames") == 0) frames = std::atoi(argv[j + 1]);
         if (std::strcmp(argv[j], "--seed") == 0) seed = std::strtoull(argv[j + 1], nullptr, 10);
       }
+      for (int j = 1; j < argc; ++j)
+        if (std::strcmp(argv[j], "--flir-profile") == 0) {
+          int first = 0;
+          for (int k = 1; k + 1 < argc; ++k)
+            if (std::strcmp(argv[k], "--first") == 0) first = std::atoi(argv[k + 1]);
+          return mv::flir_profile(frames, seed, first);
+        }
       for (int j = 1; j < argc; ++j)
         if (std::strcmp(argv[j], "--diag") == 0) {
           int first = 0;

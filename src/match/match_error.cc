@@ -101,7 +101,9 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
   }
   if (start_.thermal && !data.thermal.empty() && w.flir > 0) {
     check_size(data.thermal, start_.rig.sensor(*start_.thermal).intrinsics, "thermal");
-    flir_grad_ = make_gradient_image(data.thermal, options_.optical);
+    OpticalTermOptions fo = options_.optical;
+    if (fo.flir_blur_px >= 0) fo.blur_px = fo.flir_blur_px;
+    flir_grad_ = make_gradient_image(data.thermal, fo);
     use_flir_ = true;
   }
   if (start_.range && data.range && w.range > 0) {
@@ -158,7 +160,9 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
           const double r = d - m;
           c = r * r / (r * r + tau2);
           if (r < 0 && c >= o.occluded_cost) {
-            c = o.occluded_cost, kind = RangeMatchKind::occluded;
+            const double behind = std::max(0.0, -r / o.tau_m - 1.0);  // taus beyond the cap's onset
+            c = std::min(std::max(o.occluded_cost, o.occluded_max), o.occluded_cost + o.occluded_slope * behind);
+            kind = RangeMatchKind::occluded;
           } else {
             kind = (r > o.tau_m) ? RangeMatchKind::omission : RangeMatchKind::fit;
           }
@@ -177,7 +181,8 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
 }
 
 double MatchError::optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
-                                int& samples, int& edge_count, std::vector<MatchedEdge>* details) const {
+                                int& samples, int& edge_count, std::vector<MatchedEdge>* details,
+                                double polarity) const {
   const OpticalTermOptions& o = options_.optical;
   const RigSensor& rs = rig.sensor(sensor);
   const PredictedEdges pe =
@@ -203,7 +208,12 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
       // Samples within a pixel of the border have no full gradient stencil.
       if (!(p.x() >= 1 && p.y() >= 1 && p.x() <= image.width - 2 && p.y() <= image.height - 2)) continue;
       const Eigen::Vector2d g = sample_gradient(image, p);
-      const double across = std::abs(g.dot(nrm)), along = std::abs(g.x() * nrm.y() - g.y() * nrm.x());
+      const double gn = g.dot(nrm);
+      // Internal edges have no defined polarity: unsigned there.
+      const double across = (polarity == 0 || e.kind == EdgeKind::internal)
+                                ? std::abs(gn)
+                                : std::max(0.0, -polarity * gn) + o.flir_reverse_weight * std::max(0.0, polarity * gn);
+      const double along = std::abs(g.x() * nrm.y() - g.y() * nrm.x());
       const double s = std::tanh(std::max(0.0, across - o.tangential_weight * along) * inv_sat);
       edge_score += s;
       ++edge_samples;
@@ -243,7 +253,7 @@ ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const
   }
   if (use_flir_) {
     t.flir = optical_term(flir_grad_, *start_.thermal, rig, options_.optical.flir_internal_edges, t.flir_samples, t.flir_edges,
-                          details ? &details->flir : nullptr);
+                          details ? &details->flir : nullptr, options_.optical.flir_polarity);
     sum += w.flir * t.flir, wsum += w.flir;
   }
   t.total = wsum > 0 ? sum / wsum : 1.0;

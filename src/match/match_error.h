@@ -60,6 +60,12 @@ struct MatchWeights {
 struct RangeTermOptions {
   double tau_m = 1.0;            // scale of the robust residual, metres (about 3 sigma of a 1 ft LADAR)
   double occluded_cost = 0.5;    // cap of the cost where the data is in front of the model
+  // Beyond the cap, the cost of data in front rises by occluded_slope per tau the model
+  // lies behind the data, up to occluded_max: without it a model pushed metres behind
+  // the terrain scores a flat 0.5 everywhere (no unexplained returns, no omissions), a
+  // plateau the search cannot leave (the traps metres off in depth on the benchmark).
+  double occluded_slope = 0.05;
+  double occluded_max = 0.75;
   double unexplained_cost = 1.0; // a return at model range that no model sample explains
   int window_px = 3;             // how far around the model's pixels unexplained returns count
   int footprint_samples = 3;     // n: n x n rays per LADAR pixel (1 = pixel centres only)
@@ -67,6 +73,7 @@ struct RangeTermOptions {
 
 struct OpticalTermOptions {
   double blur_px = 0.7;               // Gaussian sigma before the gradient, pixels (sharp: less bias from clipped, saturated edges)
+  double flir_blur_px = -1;           // the FLIR image's sigma; < 0 = blur_px
   double sample_spacing_px = 2.0;     // along each edge, pixels
   double saturation_quantile = 0.95;  // of |g| over the image: the tanh scale g_sat
   double match_search_px = 4.0;       // (trace only) how far along the normal to look for the matched image edge
@@ -80,6 +87,19 @@ struct OpticalTermOptions {
   double tangential_weight = 1.0;
   bool color_internal_edges = true;
   bool flir_internal_edges = false;
+  // FLIR contrast polarity at the silhouette: +1 = the object is hotter (brighter)
+  // than its surroundings, so across a silhouette edge the grey level rises INTO the
+  // object and only -g.n_out (n_out the outward normal) earns; 0 = unsigned |g.n| as
+  // for colour. A running vehicle's hull is warmer than soil and vegetation and the
+  // simulated FLIR's auto gain saturates it into a bright blob, so the signed score
+  // removes the false basins where the silhouette sits on the far side of a bright band
+  // or on a dark-to-bright edge of clutter (half of all edges). Default 0 here: the
+  // match's coarse stages use +1 (MatchOptions::coarse_flir_polarity), the fine pass
+  // unsigned, since where the hull is cooler than sun-heated ground (noon) the signed
+  // score drops the lower silhouette and biases the offset by ~0.1 px.
+  double flir_polarity = 0.0;
+  // With a polarity, the weight of a reversed-polarity gradient (0 = none earns).
+  double flir_reverse_weight = 0.0;
 };
 
 struct MatchErrorOptions {
@@ -170,8 +190,9 @@ class MatchError {
 
   // The individual terms (for tests and the benchmark), at a full rig.
   double range_term(const Rig& rig, ErrorTerms& counts, std::vector<MatchedRangePixel>* details) const;
+  // polarity: 0 = |g.n|; +1 (-1) = only -g.n_out (+g.n_out) earns, the object brighter (darker).
   double optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
-                      int& samples, int& edges, std::vector<MatchedEdge>* details) const;
+                      int& samples, int& edges, std::vector<MatchedEdge>* details, double polarity = 0) const;
 
  private:
   const FeaturePredictor* predictor_;  // not owned

@@ -178,6 +178,78 @@ TEST(MatchError, EachTermIsLowestNearTheTruth) {
   EXPECT_LT(at.range + 0.2, err.evaluate(deeper).range);
 }
 
+// The FLIR's silhouette score is signed: the vehicle is hotter than its surroundings,
+// so only a grey level rising INTO the silhouette earns. Inverting the image (a colder
+// object) must then cost a lot at the truth, exactly as much as polarity -1 on the
+// original, while the unsigned score cannot tell the two apart.
+TEST(MatchError, FlirPolarityRewardsOnlyAHotterObject) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  MatchInputs inverted = f.inputs;
+  cv::Mat inv;
+  cv::subtract(cv::Scalar::all(255), f.inputs.data.thermal, inv);
+  inverted.data.thermal = inv;
+  MatchErrorOptions o;
+  o.weights = {0, 0, 1};
+  o.optical.flir_polarity = 1;  // hotter than the background (the coarse pass's default)
+  const MatchError hot(pred, truth_hypothesis(f), f.inputs.data, o);
+  const MatchError cold(pred, truth_hypothesis(f), inverted.data, o);
+  const double e_hot = hot.evaluate(MatchParams{}).flir, e_cold = cold.evaluate(MatchParams{}).flir;
+  EXPECT_LT(e_hot + 0.1, e_cold);
+  o.optical.flir_polarity = -1;
+  const MatchError cold_expected(pred, truth_hypothesis(f), inverted.data, o);
+  EXPECT_NEAR(cold_expected.evaluate(MatchParams{}).flir, e_hot, 0.02);
+  o.optical.flir_polarity = 0;
+  const MatchError a(pred, truth_hypothesis(f), f.inputs.data, o), b(pred, truth_hypothesis(f), inverted.data, o);
+  EXPECT_NEAR(a.evaluate(MatchParams{}).flir, b.evaluate(MatchParams{}).flir, 0.02);
+  EXPECT_LE(a.evaluate(MatchParams{}).flir, e_hot + 1e-9);  // signed earns no more than unsigned
+}
+
+// The FLIR's minimum over its offset box lies at the truth (within a pixel) with the
+// signed score, the pose held, on the sharp and the coarse pass's gradients.
+TEST(MatchError, FlirTermAloneIsMinimalAtTheTrueOffset) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const Hypothesis th = truth_hypothesis(f);
+  const double z = th.platform_from_model0().translation.z();
+  const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
+  for (double blur : {0.7, 1.5}) {
+    MatchErrorOptions o;
+    o.weights = {0, 0, 1};
+    o.optical.blur_px = blur;
+    o.optical.flir_polarity = 1;
+    const MatchError fe(pred, th, f.inputs.data, o);
+    double best = 9, bu = 0, bv = 0;
+    for (int a = -8; a <= 8; ++a)
+      for (int b = -8; b <= 8; ++b) {
+        MatchParams q{};
+        q[kFlirDx] = a * z / k.su, q[kFlirDy] = b * z / k.sv;
+        const double e = fe.evaluate(q).total;
+        if (e < best) best = e, bu = a, bv = b;
+      }
+    EXPECT_LE(std::hypot(bu, bv), 1.5) << "blur " << blur << ": minimum at (" << bu << ", " << bv << ") px";
+  }
+}
+
+// A model pushed behind the terrain is "occluded" everywhere; the cost keeps rising
+// with the depth behind the data, so that is a slope the search descends, not a
+// plateau at occluded_cost.
+TEST(MatchError, RangeTermKeepsRisingBehindTheData) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const MatchError err(pred, truth_hypothesis(f), f.inputs.data);
+  auto range_at = [&](double dz) {
+    MatchParams q{};
+    q[kDz] = dz;
+    return err.evaluate(q).range;
+  };
+  const double at = range_at(0), r3 = range_at(3), r5 = range_at(5), r6 = range_at(6);
+  EXPECT_LT(at + 0.2, r3);
+  EXPECT_LT(r3 + 0.02, r5);
+  EXPECT_LT(r5, r6);
+  EXPECT_LE(r6, 1.0);
+}
+
 TEST(MatchError, RangeTermClassifiesOmissionAndUnexplainedPixels) {
   const Frame& f = apc_frame();
   const FeaturePredictor pred(f.model);
@@ -325,11 +397,34 @@ TEST(Search, OffsetScanNeverRaisesTheMatchError) {
   MatchOptions o;
   o.init = MatchInit::perturb;
   o.seed = 5;
+  o.offset_scan = false;
   const MatchResult plain = match_frame(f.model, f.inputs, o);
   o.offset_scan = true;
   const MatchResult scanned = match_frame(f.model, f.inputs, o);
   EXPECT_LE(scanned.search.terms.total, plain.search.terms.total + 1e-12);
   EXPECT_GE(scanned.search.evaluations, plain.search.evaluations + 17 * 17);
+}
+
+// The range stage: a start 3 m too deep and 1 m off across (and 12 deg in heading)
+// is brought back by the range term alone before the restarts; the whole match
+// ends within the benchmark's tolerance, and the stage is counted in the evaluations.
+TEST(Search, RangeStageRecoversAStartMetresOffInDepth) {
+  const Frame& f = apc_frame();
+  const Hypothesis th = truth_hypothesis(f);
+  MatchParams off{};
+  off[kDx] = 1.0, off[kDz] = 3.0, off[kDheading] = 12 * kDeg;
+  MatchInputs in = f.inputs;
+  in.rig = th.rig_at(off);
+  MatchOptions o;
+  o.init = MatchInit::pose;
+  ASSERT_TRUE(o.range_stage);
+  const MatchResult r = match_frame(f.model, in, o);
+  ASSERT_TRUE(r.errors);
+  EXPECT_LT(r.errors->position_m, 0.25);
+  EXPECT_LT(r.errors->heading_deg, 2.0);
+  o.range_stage = false;
+  const MatchResult without = match_frame(f.model, in, o);
+  EXPECT_NE(r.search.evaluations, without.search.evaluations);
 }
 
 TEST(MatchJob, CancellingStopsWithin100Milliseconds) {

@@ -114,13 +114,22 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {
     MatchErrorOptions co = o.error;
     co.optical.blur_px = o.coarse_blur_px;
+    co.optical.flir_blur_px = o.coarse_flir_blur_px;
+    co.optical.flir_polarity = o.coarse_flir_polarity;
     coarse.emplace(predictor, start, in.data, co);
   }
   // The coarse pass from parameters s0 (none without a coarse error).
-  auto coarse_pass = [&](const MatchParams& s0, const TraceSink& trace) {
+  // extra_floor > 1: stop at extra_floor x the coarse floors (the restarts' capped passes);
+  // start_factor > 0 caps the initial steps at start_factor x the coarse floors (a capped pass's winner continues at 2x its floor).
+  auto coarse_pass = [&](const MatchParams& s0, const TraceSink& trace, double extra_floor = 1.0,
+                         double start_factor = 0.0) {
     SearchOptions c = so;
     c.polish = false;
     for (double& f : c.floor_steps) f *= o.coarse_floor_factor;
+    if (start_factor > 0)
+      for (int i = 0; i < kMatchParamCount; ++i)
+        c.initial_steps[i] = std::max(c.floor_steps[i], std::min(c.initial_steps[i], start_factor * c.floor_steps[i]));
+    for (double& f : c.floor_steps) f *= std::max(1.0, extra_floor);
     return local_search(*coarse, c, trace, cancel, s0);
   };
   // The fine pass from a coarse result; counts and time of `before` are added.
@@ -146,28 +155,59 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
   // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
   auto search_with_restarts = [&](const TraceSink& trace) {
-    if (!coarse || o.restarts <= 0 || !so.free[kDheading]) return search(MatchParams{}, trace);
-    std::vector<MatchParams> starts(1, MatchParams{});
+    // The range stage: the object's position, depth and heading on the range term alone.
+    MatchParams base{};
+    int evaluations = 0;
+    double seconds = 0;
+    if (o.range_stage && error.uses_range() && (error.uses_color() || error.uses_flir())) {
+      MatchErrorOptions ro = o.error;
+      ro.weights = {1, 0, 0};
+      const MatchError range_only(predictor, start, in.data, ro);
+      SearchOptions rs = so;
+      rs.polish = false;
+      rs.free = MatchParamMask{};
+      for (int i : {kDx, kDy, kDz, kDheading}) rs.free[i] = so.free[i];
+      for (double& f : rs.floor_steps) f *= o.coarse_floor_factor;
+      const SearchResult rr = local_search(range_only, rs, {}, cancel, MatchParams{});
+      evaluations += rr.evaluations, seconds += rr.seconds;
+      if (rr.cancelled) {
+        SearchResult c = rr;
+        c.start_terms = c.terms = error.evaluate(MatchParams{});
+        return c;
+      }
+      base = rr.params;
+    }
+    if (!coarse || o.restarts <= 0 || !so.free[kDheading]) {
+      SearchResult r = search(base, trace);
+      r.evaluations += evaluations, r.seconds += seconds;
+      r.start_terms = error.evaluate(MatchParams{});
+      return r;
+    }
+    std::vector<MatchParams> starts(1, base);
     for (int k = 1; k <= o.restarts; ++k)
       for (double sgn : {1.0, -1.0}) {
-        MatchParams s{};
-        s[kDheading] = sgn * k * o.restart_heading_deg * std::numbers::pi / 180.0;
+        MatchParams s = base;
+        s[kDheading] += sgn * k * o.restart_heading_deg * std::numbers::pi / 180.0;
         starts.push_back(s);
       }
     SearchResult best;
     std::vector<TraceStep> best_trace;
-    int evaluations = 0;
-    double seconds = 0;
     for (std::size_t i = 0; i < starts.size(); ++i) {
       std::vector<TraceStep> steps;
       TraceSink collect;
       if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
-      const SearchResult rc = coarse_pass(starts[i], collect);
+      const SearchResult rc = coarse_pass(starts[i], collect, o.restart_floor_factor);
       evaluations += rc.evaluations, seconds += rc.seconds;
       if (i == 0 || rc.terms.total < best.terms.total) best = rc, best_trace = std::move(steps);
       if (rc.cancelled) break;
     }
     for (const TraceStep& t : best_trace) trace(t);
+    if (o.restart_floor_factor > 1 && !best.cancelled) {
+      // The winner continues down to the coarse floors (from twice the capped floors).
+      const SearchResult rc = coarse_pass(best.params, trace, 1.0, 2.0 * o.restart_floor_factor);
+      evaluations += rc.evaluations, seconds += rc.seconds;
+      best = rc;
+    }
     best.evaluations = evaluations, best.seconds = seconds;
     if (best.cancelled) {
       best.start_terms = error.evaluate(MatchParams{});
@@ -214,9 +254,13 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       MatchErrorOptions fo = o.error;
       fo.weights = {0, 0, 1};
       fo.optical.blur_px = std::max(o.coarse_blur_px, o.error.optical.blur_px);
+      if (o.coarse_flir_blur_px >= 0) fo.optical.flir_blur_px = std::max(o.coarse_flir_blur_px, o.error.optical.blur_px);
+      fo.optical.flir_polarity = o.coarse_flir_polarity;
       const MatchError flir_coarse(predictor, start, in.data, fo);
       scan(flir_coarse, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2, fs[kFlirDy] / 2);
       fo.optical.blur_px = o.error.optical.blur_px;
+      fo.optical.flir_blur_px = o.error.optical.flir_blur_px;
+      fo.optical.flir_polarity = o.error.optical.flir_polarity;
       const MatchError flir_fine(predictor, start, in.data, fo);
       scan(flir_fine, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
     }
@@ -233,9 +277,16 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     SearchOptions fine = so;
     for (int i = 0; i < kMatchParamCount; ++i)
       fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor * 0.5);
-    SearchResult rf = local_search(error, fine, trace, cancel, p);
+    // The re-run's steps reach the trace only if it is kept, and without its own
+    // "start" line (the trace has one start per pass it shows).
+    std::vector<TraceStep> steps;
+    TraceSink collect;
+    if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
+    SearchResult rf = local_search(error, fine, collect, cancel, p);
     // Kept only if the whole match error improves on the search's result.
     if (rf.terms.total < rs.terms.total) {
+      for (const TraceStep& t : steps)
+        if (t.phase != "start") trace(t);
       rf.evaluations += rs.evaluations + evals;
       rf.accepted_steps += rs.accepted_steps;
       rf.seconds += rs.seconds;

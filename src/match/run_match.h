@@ -64,6 +64,15 @@ struct MatchOptions {
   // floor steps, then the fine search (error.optical.blur_px) from there with the
   // steps at fine_start_factor x the initial ones. 0 = no coarse pass.
   double coarse_blur_px = 3.0;
+  // The coarse pass's FLIR blur: the FLIR has ~1.7x fewer pixels across the object than
+  // the colour camera, and at sigma 3 its silhouette's minimum over the offset box is
+  // often metres off (a flat, wide term); sigma 1.5 keeps it near the truth. < 0 =
+  // coarse_blur_px.
+  double coarse_flir_blur_px = 1.5;
+  // The FLIR polarity of the coarse pass and the offset scan's box-wide grid
+  // (OpticalTermOptions::flir_polarity): +1, the vehicle hotter than its surroundings,
+  // which removes the false basins 5-8 px off; the fine pass keeps error.optical's.
+  double coarse_flir_polarity = 1.0;
   double coarse_floor_factor = 8.0;
   double fine_start_factor = 0.25;
   int max_evaluations = 20000;
@@ -75,13 +84,25 @@ struct MatchOptions {
   // start on the other side of the truth avoids. 0 = a single start.
   int restarts = 1;
   double restart_heading_deg = 10.0;
+  // Range stage (every init but `headings`; needs range data): before the restarts, a
+  // search on the range term alone moves the object's position, depth and heading (the
+  // LADAR offset, pitch and roll held) down to coarse_floor_factor x the floors, and
+  // the restarts start from its result. A start metres off in depth otherwise ends,
+  // a few times in 20, in a basin where the colour and FLIR silhouettes fit a wrong,
+  // nearer or farther object (range term ~0.5 against ~0.15 at the truth).
+  bool range_stage = true;
+  // The restarts' coarse passes stop at restart_floor_factor x the coarse floors; only
+  // the winner continues down to the coarse floors (1 = every start searched in full).
+  // Off (1) by default: at 4 the 20-frame benchmark sample lost 4 of 14 successes (the
+  // capped passes' errors do not yet rank the starts right); it saves ~25% evaluations.
+  double restart_floor_factor = 1.0;
   // After the search (every init but `headings`): the FLIR offset scanned over its whole
   // box on the FLIR term alone and the LADAR offset over +-1 px on the range term alone,
   // the pose held; then the fine search from the best offsets, kept if the match error
-  // drops (see run_match.cc). Off by default: on the 20-frame benchmark sample it changed
-  // no outcome (the FLIR term's own minimum over the box is where the search already
-  // is on the frames that fail on the FLIR offset: an objective problem) and costs ~15%.
-  bool offset_scan = false;
+  // drops (see run_match.cc). On by default since the box-wide FLIR grid uses the signed
+  // (coarse_flir_polarity) term, whose minimum is at the true offset: on the 20-frame
+  // sample it fixed the FLIR offset of 1 more frame; it costs ~15% of the evaluations.
+  bool offset_scan = true;
 };
 
 // One frame, in memory (what a scene and its data files give, or a simulated frame).
