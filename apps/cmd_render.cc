@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "apps/render_common.h"
@@ -27,18 +26,9 @@ struct RenderArgs {
   int step = -1;
 };
 
-std::pair<int, int> parse_size(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream in(s);
-  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || w > 8192 || h > 8192)
-    throw InputError("<command line>", "--size", "expected WxH with 1..8192 pixels each, got '" + s + "'");
-  return {w, h};
-}
-
 ViewOptions view_options(const RenderArgs& a) {
   ViewOptions o;
-  std::tie(o.width, o.height) = parse_size(a.size);
+  std::tie(o.width, o.height) = parse_size_argument(a.size, "--size");
   constexpr double kDeg = M_PI / 180.0;
   if (a.az_deg) o.azimuth = *a.az_deg * kDeg;
   if (a.el_deg) o.elevation = *a.el_deg * kDeg;

@@ -4,10 +4,8 @@
 // opened (no display) it writes the headless Figure 1 mosaic instead.
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "apps/render_common.h"
@@ -15,6 +13,7 @@
 #include "apps/viewer/viewer_app.h"
 #include "apps/viewer/viewer_model.h"
 #include "geometry/error.h"
+#include "geometry/file_io.h"
 #include "gl/renderer.h"
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
@@ -37,14 +36,6 @@ std::string default_layout_path() {
   return "";
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot read the script");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The built-in default scene as a simulated frame on disk (so it has data to match).
 std::string write_default_frame(const std::string& dir) {
   std::cout << "simulating the built-in default frame (Fort Carson rig, APC at 100 m) into " << dir << "\n";
@@ -55,16 +46,9 @@ std::string write_default_frame(const std::string& dir) {
 
 int run_view(const ViewArgs& a) {
   viewer::ViewerAppOptions opt;
-  {
-    int w = 0, h = 0;
-    char x = 0;
-    std::istringstream in(a.size);
-    if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < 320 || h < 240 || w > 8192 || h > 8192)
-      throw InputError("<command line>", "--size", "expected WxH, at least 320x240, got '" + a.size + "'");
-    opt.width = w, opt.height = h;
-  }
+  std::tie(opt.width, opt.height) = parse_size_argument(a.size, "--size", 320, 240);
   std::string script = a.commands;
-  if (!a.script_file.empty()) script = read_text(a.script_file) + ";" + script;
+  if (!a.script_file.empty()) script = read_file(a.script_file) + ";" + script;
   if (a.demo)
     script += "; frames 3; run; wait; frames 2; screenshot " + (fs::path(a.out_dir) / "viewer.png").string() + "; quit";
   opt.script = viewer::parse_script(script, a.script_file.empty() ? "--commands" : a.script_file);

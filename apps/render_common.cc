@@ -3,12 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "geometry/error.h"
 #include "gl/png_export.h"
 
 namespace mv::app {
 namespace fs = std::filesystem;
+
+std::pair<int, int> parse_size_argument(const std::string& text, const std::string& flag, int min_width,
+                                        int min_height) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < min_width || h < min_height || w > 8192 || h > 8192)
+    throw InputError("<command line>", flag,
+                     "expected WxH with " + std::to_string(min_width) + "x" + std::to_string(min_height) +
+                         " to 8192x8192 pixels, got '" + text + "'");
+  return {w, h};
+}
 
 Palette load_palette_argument(const std::string& name_or_path) {
   const auto names = builtin_palette_names();

@@ -11,6 +11,11 @@
 
 namespace mv::app {
 
+// "WxH" from the command line (`flag` names the option for the message): each side
+// within [min, 8192] pixels. Throws InputError("<command line>", flag, ...).
+std::pair<int, int> parse_size_argument(const std::string& text, const std::string& flag, int min_width = 1,
+                                        int min_height = 1);
+
 // A built-in palette name or a palette file path.
 Palette load_palette_argument(const std::string& name_or_path);
 
