@@ -1,8 +1,10 @@
 // Benchmarks of the ModelView displays (not tests). Run: build/bench/bench_render
 //   BM_RenderDisplay/<name>   build + offscreen render of each display of a simulated
 //                             Fort Carson frame at 1280x720 on Mesa llvmpipe (fps = items/s)
-//   BM_HsvFusion              ModelView's HSV fusion of one 720x480 frame (eq 19 constant-
-//                             depth mapping + eq 20), one core
+//   BM_HsvFusion/<mode>       ModelView's HSV fusion of one 720x480 frame (eq 19 constant-
+//                             depth mapping + eq 20 value / eq 21 saturation), one core;
+//                             value_flir16: the same with the FLIR as 16-bit
+//   BM_HsvFusionPerPixelMap/<mode> fuse_hsv alone with the per-pixel (range-depth) map
 //   BM_HsvFusionOpenCvBaseline the obvious way: the eq 19 map as cv::remap tables, FLIR
 //                             warped, cvtColor RGB -> HSV, blend V, cvtColor back
 #include <benchmark/benchmark.h>
@@ -13,6 +15,7 @@
 
 #include "fusion/hsv_fusion.h"
 #include "fusion/pixel_mapping.h"
+#include "fusion/range_texture.h"
 #include "gl/renderer.h"
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
@@ -82,13 +85,33 @@ const FusionInputs& fusion_inputs() {
   return in;
 }
 
-void BM_HsvFusion(benchmark::State& state) {
+// The eq 19 constant-depth map is built per frame (it is cheap and depends on D).
+void BM_HsvFusion(benchmark::State& state, HsvMode mode, bool flir16) {
   const FusionInputs& in = fusion_inputs();
+  cv::Mat flir = in.flir;
+  if (flir16) in.flir.convertTo(flir, CV_16U, 257);  // the same scene as a 16-bit FLIR
   for (auto _ : state) {
     const PixelMap map = constant_depth_map(in.c, in.f, in.flir_from_color, in.depth);
-    benchmark::DoNotOptimize(fuse_hsv(in.color, in.flir, map, HsvMode::value, 0.4));
+    benchmark::DoNotOptimize(fuse_hsv(in.color, flir, map, mode, 0.4));
   }
   state.SetItemsProcessed(state.iterations());
+}
+
+// The per-pixel map from the range image (eq 19 at each pixel's own depth), built once
+// outside the loop as a range frame's map would be: this times fuse_hsv alone.
+void BM_HsvFusionPerPixelMap(benchmark::State& state, HsvMode mode) {
+  const FusionInputs& in = fusion_inputs();
+  const Fixture& fx = fixture();
+  const Rig& rig = fx.frame.rig;
+  const std::size_t range = fx.frame.range_sensor;
+  const PixelMap map = per_pixel_depth_map(
+      in.c, in.f, in.flir_from_color,
+      optical_depth_from_range(fx.frame.range.measured, rig.sensor(range).intrinsics,
+                               rig.sensor_from_sensor(fx.frame.color_sensor, range), in.c),
+      in.depth);
+  for (auto _ : state) benchmark::DoNotOptimize(fuse_hsv(in.color, in.flir, map, mode, 0.4));
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("map prebuilt, " + std::to_string(map.outside_count()) + " px outside the FLIR");
 }
 
 void BM_HsvFusionOpenCvBaseline(benchmark::State& state) {
@@ -116,7 +139,11 @@ void BM_HsvFusionOpenCvBaseline(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-BENCHMARK(BM_HsvFusion)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HsvFusion, value, HsvMode::value, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HsvFusion, saturation, HsvMode::saturation, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HsvFusion, value_flir16, HsvMode::value, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HsvFusionPerPixelMap, value, HsvMode::value)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HsvFusionPerPixelMap, saturation, HsvMode::saturation)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HsvFusionOpenCvBaseline)->Unit(benchmark::kMicrosecond);
 
 const bool registered = [] {

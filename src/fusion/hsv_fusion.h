@@ -12,7 +12,8 @@
 // Both are applied without a round trip through H: changing V with H and S fixed
 // scales R, G, B by O_v / I_v; changing S with H and V fixed moves each channel c
 // to V - (V - c) O_s / I_s. This is the exact HSV result, with no 8-bit hue
-// quantisation.
+// quantisation. (It is computed with a float factor per pixel and 16.16 fixed-point
+// channel scaling: each channel is within 0.5 + 0.002 of the exact value.)
 // Choices where the paper is silent: a pixel with I_v = 0 (black) has no hue or
 // saturation and becomes the gray (O_v, O_v, O_v) in value mode; a gray pixel
 // (I_s = 0) has no hue to saturate and stays gray in saturation mode; a color pixel
@@ -33,5 +34,10 @@ const char* to_string(HsvMode m);
 // Returns CV_8UC3 RGB. Throws InputError("<fusion>", ...) on size or type mismatch.
 cv::Mat fuse_hsv(const cv::Mat& color_rgb, const cv::Mat& flir, const PixelMap& map, HsvMode mode,
                  double gamma = 0.4);
+
+// For tests: false makes fuse_hsv use its portable scalar kernels even where the CPU
+// has AVX2 (the results are bit-identical either way); true (the default) restores
+// the run-time choice. Not for use while another thread is fusing.
+void hsv_fusion_use_simd(bool enabled);
 
 }  // namespace mv
