@@ -11,6 +11,10 @@ PinholeRays::PinholeRays(const Pinhole& k, const Rigid3& sensor_from_world)
       origin_(world_from_sensor_.translation),
       undistorted_(k.distortion.is_zero()) {
   validate(k_);
+  const Eigen::Matrix3d& r = world_from_sensor_rotation_;
+  axis_ = r * Eigen::Vector3d(-k_.tu / k_.su, -k_.tv / k_.sv, 1.0);
+  per_u_ = r.col(0) / k_.su;
+  per_v_ = r.col(1) / k_.sv;
 }
 
 Ray PinholeRays::ray_distorted(const Eigen::Vector2d& pixel) const {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -32,6 +33,14 @@ class PinholeRays {
     return r;
   }
   Ray ray(double u, double v) const { return ray(Eigen::Vector2d(u, v)); }
+  // ray(u, v).direction (unit, world frame) for per-pixel loops: for the undistorted
+  // lens the direction is affine in (u, v) before normalising, so no divisions by the
+  // scale factors; equal to ray()'s up to rounding (~1e-16).
+  Eigen::Vector3d unit_direction(double u, double v) const {
+    if (!undistorted_) return ray_distorted(Eigen::Vector2d(u, v)).direction;
+    const Eigen::Vector3d d = axis_ + u * per_u_ + v * per_v_;
+    return d * (1.0 / std::sqrt(d.squaredNorm()));
+  }
   // The rays through every pixel centre, row-major (index v * width + u), so that
   // 16 consecutive rays are 16 neighbouring pixels of a row (coherent packets).
   std::vector<Ray> centre_rays() const;
@@ -45,6 +54,8 @@ class PinholeRays {
   Rigid3 world_from_sensor_;
   Eigen::Matrix3d world_from_sensor_rotation_;  // the rotation as a matrix: cheaper per ray
   Eigen::Vector3d origin_;
+  // World direction (unnormalised) through pixel (u, v) = axis_ + u per_u_ + v per_v_.
+  Eigen::Vector3d axis_, per_u_, per_v_;
   bool undistorted_ = true;  // k_.distortion.is_zero()
 
   Ray ray_distorted(const Eigen::Vector2d& pixel) const;

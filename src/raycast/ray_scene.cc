@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -212,6 +213,57 @@ struct RayScene::Impl {
     });
   }
 
+  // Loads the first n lanes of a float packet (the rest invalid).
+  static void load(const RayPacket16& in, std::size_t n, RTCRay16& p, int* valid) {
+    std::memcpy(p.org_x, in.org_x, sizeof p.org_x);
+    std::memcpy(p.org_y, in.org_y, sizeof p.org_y);
+    std::memcpy(p.org_z, in.org_z, sizeof p.org_z);
+    std::memcpy(p.dir_x, in.dir_x, sizeof p.dir_x);
+    std::memcpy(p.dir_y, in.dir_y, sizeof p.dir_y);
+    std::memcpy(p.dir_z, in.dir_z, sizeof p.dir_z);
+    std::memcpy(p.tnear, in.t_near, sizeof p.tnear);
+    std::memcpy(p.tfar, in.t_far, sizeof p.tfar);
+    for (std::size_t j = 0; j < 16; ++j) {
+      valid[j] = j < n ? -1 : 0;
+      p.time[j] = 0;
+      p.mask[j] = 0xFFFFFFFFu;
+      p.id[j] = 0;
+      p.flags[j] = 0;
+    }
+  }
+
+  void records16(const RayPacket16& rays, std::size_t n, HitRecord* out, bool coherent) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    load(rays, n, rh.ray, valid);
+    for (int j = 0; j < 16; ++j) {
+      rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene, &ctx, &rh);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID)
+        out[j].mesh = -1;
+      else
+        record(out[j], rh.ray.tfar[j], rh.hit.geomID[j], rh.hit.primID[j]);
+    }
+  }
+
+  void occluded16(const RayPacket16& rays, std::size_t n, std::uint8_t* out, bool coherent) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    alignas(64) RTCRay16 p;
+    alignas(64) int valid[16];
+    load(rays, n, p, valid);
+    rtcOccluded16(valid, scene, &ctx, &p);
+    for (std::size_t j = 0; j < n; ++j) out[j] = p.tfar[j] < 0 ? 1 : 0;
+  }
+
   void occluded16(const Ray* rays, std::size_t n, std::uint8_t* out) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -335,6 +387,19 @@ void RayScene::intersect_packet_records(std::span<const Ray> rays, std::span<Hit
   if (rays.size() > 16 || rays.size() != hits.size())
     throw std::invalid_argument("RayScene::intersect_packet_records: at most 16 rays, one record each");
   if (!rays.empty()) impl_->records16(rays.data(), rays.size(), hits.data());
+}
+
+void RayScene::intersect_packet_records(const RayPacket16& rays, std::size_t n, std::span<HitRecord> hits,
+                                        bool coherent) const {
+  if (n > 16 || hits.size() < n)
+    throw std::invalid_argument("RayScene::intersect_packet_records: at most 16 rays, one record each");
+  if (n > 0) impl_->records16(rays, n, hits.data(), coherent);
+}
+
+void RayScene::occluded_packet(const RayPacket16& rays, std::size_t n, std::span<std::uint8_t> blocked,
+                               bool coherent) const {
+  if (n > 16 || blocked.size() < n) throw std::invalid_argument("RayScene::occluded_packet: at most 16 rays, one flag each");
+  if (n > 0) impl_->occluded16(rays, n, blocked.data(), coherent);
 }
 
 void RayScene::intersect_records(std::span<const Ray> rays, std::span<HitRecord> hits) const {

@@ -60,6 +60,22 @@ struct HitRecord {
   bool hit() const { return mesh >= 0; }
 };
 
+// 16 rays in single precision, structure of arrays (what Embree's packet queries
+// take), for callers that generate rays in bulk and want no per-ray conversion:
+// lane j is x(t) = org[j] + t dir[j], scene frame, metres. Directions must be unit
+// (they are not normalised here), so t is metres.
+struct alignas(64) RayPacket16 {
+  float org_x[16], org_y[16], org_z[16];  // scene frame, metres
+  float dir_x[16], dir_y[16], dir_z[16];  // scene frame, unit
+  float t_near[16], t_far[16];            // metres; t_far may be +infinity
+  void set(int j, const Eigen::Vector3f& origin, const Eigen::Vector3f& unit_direction, float near = 0,
+           float far = std::numeric_limits<float>::infinity()) {
+    org_x[j] = origin.x(), org_y[j] = origin.y(), org_z[j] = origin.z();
+    dir_x[j] = unit_direction.x(), dir_y[j] = unit_direction.y(), dir_z[j] = unit_direction.z();
+    t_near[j] = near, t_far[j] = far;
+  }
+};
+
 // A triangle mesh in the scene frame with ids that hits report.
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;      // scene frame, metres
@@ -123,6 +139,15 @@ class RayScene {
   // As intersect_packet, into compact records (no std::optional<Hit> per ray): the
   // same hits, for callers that cast millions of rays a frame.
   void intersect_packet_records(std::span<const Ray> rays, std::span<HitRecord> hits) const;
+  // The first n <= 16 lanes of `rays` as ONE packet in the calling thread, into
+  // hits[0..n) / blocked[0..n). `coherent`: the rays are close in origin and direction
+  // (pixel rays of a small image tile, shadow rays toward the sun from them), an
+  // Embree traversal hint only. Throws std::invalid_argument for n > 16 or outputs
+  // shorter than n.
+  void intersect_packet_records(const RayPacket16& rays, std::size_t n, std::span<HitRecord> hits,
+                                bool coherent = true) const;
+  void occluded_packet(const RayPacket16& rays, std::size_t n, std::span<std::uint8_t> blocked,
+                       bool coherent = true) const;
   // As the batch intersect (16-ray packets over oneTBB), into compact records.
   void intersect_records(std::span<const Ray> rays, std::span<HitRecord> hits) const;
 

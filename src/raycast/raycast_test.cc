@@ -174,6 +174,50 @@ TEST(RayScene, HitRecordsAreThePacketHitsExactly) {
   EXPECT_THROW(scene.intersect_records(rays, one_packet), std::invalid_argument);
 }
 
+TEST(RayScene, FloatPacketsGiveTheRayHitsAndOcclusion) {
+  std::vector<TriangleMesh> meshes;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> pos(-20, 20), size(1.0f, 6.0f);
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3f lo(pos(rng), pos(rng), pos(rng));
+    meshes.push_back(box(lo, lo + Eigen::Vector3f(size(rng), size(rng), size(rng)), i + 1));
+  }
+  const RayScene scene(std::move(meshes));
+  std::uniform_real_distribution<double> dir(-1, 1);
+  int n_hit = 0, n_blocked = 0;
+  for (int p = 0; p < 60; ++p) {
+    const std::size_t n = 1 + p % 16;  // partial packets too
+    std::vector<Ray> rays;
+    RayPacket16 packet;
+    for (std::size_t j = 0; j < n; ++j) {
+      Ray r = ray({0, 0, -40}, Eigen::Vector3d(dir(rng) * 0.5, dir(rng) * 0.5, 1).normalized());
+      r.t_far = 30 + 30 * (j % 2);  // some rays end before what they would hit
+      rays.push_back(r);
+      packet.set(static_cast<int>(j), r.origin.cast<float>(), r.direction.cast<float>(), 0, static_cast<float>(r.t_far));
+    }
+    std::vector<HitRecord> records(n);
+    scene.intersect_packet_records(packet, n, records, p % 2 == 0);
+    std::vector<std::uint8_t> blocked(n);
+    scene.occluded_packet(packet, n, blocked, p % 3 == 0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto h = scene.intersect(rays[j]);
+      ASSERT_EQ(records[j].hit(), h.has_value()) << p << " " << j;
+      EXPECT_EQ(blocked[j] != 0, scene.occluded(rays[j])) << p << " " << j;
+      n_blocked += blocked[j];
+      if (!h) continue;
+      ++n_hit;
+      EXPECT_EQ(static_cast<double>(records[j].t), h->t);
+      EXPECT_EQ(records[j].mesh, h->mesh);
+      EXPECT_EQ(records[j].triangle, h->triangle);
+    }
+  }
+  EXPECT_GT(n_hit, 50);
+  EXPECT_EQ(n_blocked, n_hit);
+  std::vector<HitRecord> short_out(3);
+  EXPECT_THROW(scene.intersect_packet_records(RayPacket16{}, 17, short_out), std::invalid_argument);
+  EXPECT_THROW(scene.intersect_packet_records(RayPacket16{}, 4, short_out), std::invalid_argument);
+}
+
 TEST(RayScene, RejectsBadMeshes) {
   TriangleMesh bad_index = box({0, 0, 0}, {1, 1, 1}, 1);
   bad_index.triangles[3][1] = 8;

@@ -8,6 +8,10 @@ target_include_directories(mv_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_sim PUBLIC mv_scene mv_raycast mv_sensor mv_model mv_geometry mv_opencv TBB::tbb
                       PRIVATE nlohmann_json::nlohmann_json)
 
+# No errno from sqrt and log (a check and a fallback call at every use) and no FP-trap
+# semantics: bit-for-bit the same results from shorter hot loops.
+target_compile_options(mv_sim PRIVATE -fno-math-errno -fno-trapping-math)
+
 modelview_test(sim_test sim_test.cc frame_directory_test.cc LIBS mv_sim)
 
 # A developer tool: renders one frame per built-in vehicle as viewable PNGs.

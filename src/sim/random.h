@@ -93,6 +93,30 @@ inline double value_noise_keyed(std::uint64_t base, double x, double y) {
   return (a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty;
 }
 
+// value_noise_keyed(base, x, y) with the lattice values of the last cell looked up
+// kept in `cell` (one per caller and field): the same arithmetic, so the same value,
+// but the four hashes are skipped while successive points stay in one lattice cell.
+struct NoiseCell {
+  std::int64_t ix = 0, iy = 0;
+  bool valid = false;
+  double a = 0, b = 0, c = 0, d = 0;  // lattice values at (ix, iy), (ix+1, iy), (ix, iy+1), (ix+1, iy+1)
+};
+inline double value_noise_keyed(std::uint64_t base, double x, double y, NoiseCell& cell) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+  if (!cell.valid || cell.ix != ix || cell.iy != iy) {
+    auto lattice = [&](std::int64_t i, std::int64_t j) {
+      const std::uint64_t h = mix64(base ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL) ^
+                                    (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL));
+      return 2.0 * uniform01(h) - 1.0;
+    };
+    cell = {ix, iy, true, lattice(ix, iy), lattice(ix + 1, iy), lattice(ix, iy + 1), lattice(ix + 1, iy + 1)};
+  }
+  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+  const double tx = fade(x - fx), ty = fade(y - fy);
+  return (cell.a + (cell.b - cell.a) * tx) * (1 - ty) + (cell.c + (cell.d - cell.c) * tx) * ty;
+}
+
 inline double value_noise(std::uint64_t seed, Stream stream, double x, double y) {
   return value_noise_keyed(hash_key(seed, stream, 0), x, y);
 }

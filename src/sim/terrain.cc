@@ -139,22 +139,31 @@ Terrain::Point Terrain::at(double x, double z) const {
 }
 
 Terrain::Point Terrain::shading_point(double x, double z) const {
-  int i, j;
-  double fx, fz;
-  locate(x, z, i, j, fx, fz);
+  ShadingCache cache;
+  return shading_point(x, z, cache);
+}
+
+Terrain::Point Terrain::shading_point(double x, double z, ShadingCache& cache) const {
+  // normal()'s, type()'s and texture()'s arithmetic with the divisions turned into
+  // multiplications (equal up to rounding): this runs once per terrain ray hit.
+  const double inv_spacing = 1.0 / options_.spacing_m;
+  const double gx = std::clamp((x + options_.half_size_m) * inv_spacing, 0.0, n_ - 1.0);
+  const double gz = std::clamp((z + options_.half_size_m) * inv_spacing, 0.0, n_ - 1.0);
+  const int i = std::min(static_cast<int>(gx), n_ - 2), j = std::min(static_cast<int>(gz), n_ - 2);
+  const double fx = gx - i, fz = gz - j;
   const std::size_t a = static_cast<std::size_t>(j) * n_ + i, b = a + 1, c = a + n_, d = c + 1;
   Point p;
-  // Exactly normal()'s arithmetic.
   const Eigen::Vector3d v = (1 - fz) * ((1 - fx) * normals_[a].cast<double>() + fx * normals_[b].cast<double>()) +
                             fz * ((1 - fx) * normals_[c].cast<double>() + fx * normals_[d].cast<double>());
-  p.normal = v.normalized();
-  // Exactly at()'s type and texture.
+  p.normal = v * (1.0 / std::sqrt(v.squaredNorm()));
   const double w00 = (1 - fx) * (1 - fz), w10 = fx * (1 - fz), w01 = (1 - fx) * fz, w11 = fx * fz;
   auto blend = [&](const std::vector<float>& f) {
     return w00 * f[a] + w10 * f[b] + w01 * f[c] + w11 * f[d];
   };
   p.type = type_of(blend(type_field_));
-  p.texture = 1.0 + 0.17 * sim::value_noise_keyed(texture_key_fine_, x / 0.6, z / 0.6) + blend(coarse_texture_);
+  constexpr double kInvFine = 1 / 0.6;
+  p.texture = 1.0 + 0.17 * sim::value_noise_keyed(texture_key_fine_, x * kInvFine, z * kInvFine, cache.fine) +
+              blend(coarse_texture_);
   return p;
 }
 

@@ -15,6 +15,7 @@
 
 #include "geometry/rigid3.h"
 #include "raycast/ray_scene.h"
+#include "sim/random.h"
 
 namespace mv {
 
@@ -59,6 +60,12 @@ class Terrain {
   // What the simulator's shaders need, with one grid look-up: normal() (not at()'s
   // normal: the two interpolate differently), at()'s type and texture.
   Point shading_point(double x, double z) const;
+  // The same with a per-caller memo (one per thread) of the last texture lattice cell:
+  // cheaper for runs of nearby points, such as the hits of one pixel packet.
+  struct ShadingCache {
+    sim::NoiseCell fine;
+  };
+  Point shading_point(double x, double z, ShadingCache& cache) const;
 
   // The ground as a mesh in the frame F given by f_from_site (e.g. the world frame W):
   // object id 0, surface id 0, face id = cell index.
