@@ -22,6 +22,9 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "geometry/range_projection.h"
 #include "match/sim_inputs.h"
 #include "model/builtin.h"
@@ -160,6 +163,14 @@ void apply_env(MatchOptions& o) {
   if (const char* v = std::getenv("MV_MATCH_COARSE_FLIR_BLUR")) o.coarse_flir_blur_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_RANGE_STAGE")) o.range_stage = std::atoi(v) != 0;
   if (const char* v = std::getenv("MV_MATCH_RESTART_FLOOR")) o.restart_floor_factor = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_COARSE_BLUR")) o.coarse_blur_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_W_RANGE")) o.error.weights.range = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_FLIR_BLUR")) o.error.optical.flir_blur_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN")) o.colour_scan_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_BLUR")) o.colour_scan_blur_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_STEP")) o.colour_scan_step_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_FINE_FROM_RANGE")) o.fine_from_range_stage = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_GROUND_PLANE")) o.error.range.ground_plane = std::atoi(v) != 0;
 }
 
 // --diag: per frame, the full search's start / final errors and terms, the terms at the
@@ -175,7 +186,11 @@ int diagnose(int frames, std::uint64_t seed, int first) {
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
     apply_env(mo);
-    const MatchResult r = match_frame(model, in, mo);
+    MatchOptions mt = mo;
+    mt.init = MatchInit::truth;
+    const MatchResult rt = match_frame(model, in, mt);
+    // MV_DIAG_TRUTH_ONLY=1: only the search from the truth (the objective's bias), twice as fast.
+    const MatchResult r = std::getenv("MV_DIAG_TRUTH_ONLY") ? rt : match_frame(model, in, mo);
     const FeaturePredictor pred(model);
     const MatchError err(pred, r.start, in.data, mo.error);
     const ErrorTerms at_truth = err.evaluate_rig(*in.truth);
@@ -202,9 +217,6 @@ int diagnose(int frames, std::uint64_t seed, int first) {
       std::printf("  colour min at (%+.2f, %+.2f) px: %.3f (truth %.3f); FLIR min at (%+.2f, %+.2f) px: %.3f (truth %.3f)\n", cu, cv, bc,
                   ce.evaluate(MatchParams{}).total, fu, fv, bf, fe.evaluate(MatchParams{}).total);
     }
-    MatchOptions mt = mo;
-    mt.init = MatchInit::truth;
-    const MatchResult rt = match_frame(model, in, mt);
     auto pe = [](const PoseErrors& e) {
       char b[128];
       std::snprintf(b, sizeof b, "%.2fm %.1fdeg f%.1f l%.2f", e.position_m, e.heading_deg, e.flir_px, e.ladar_px);
@@ -215,6 +227,16 @@ int diagnose(int frames, std::uint64_t seed, int first) {
       std::snprintf(b, sizeof b, "%.4f (r%.3f c%.3f f%.3f)", t.total, t.range, t.color, t.flir);
       return std::string(b);
     };
+    {  // the search from the truth: where the objective's basin lies, relative to the truth
+      const MatchParams& q = rt.search.params;
+      const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+      const double z = th.platform_from_model0().translation.z();
+      const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
+      const Pinhole& kl = th.rig.sensor(*th.range).intrinsics;
+      std::printf("  from-truth params: dx %+.3f dy %+.3f dz %+.3f m, hdg %+.2f pitch %+.2f roll %+.2f deg, flir %+.2f %+.2f px, ladar %+.2f %+.2f px\n",
+                  q[kDx], q[kDy], q[kDz], q[kDheading] / kDeg, q[kDpitch] / kDeg, q[kDroll] / kDeg, q[kFlirDx] * kf.su / z,
+                  q[kFlirDy] * kf.sv / z, q[kLadarDx] * kl.su / z, q[kLadarDy] * kl.sv / z);
+    }
     const bool ok = success(*r.errors, true, true);
     std::printf("frame %2d %-5s %3.0f m %02.0f h %s\n  start %s\n  final %s  %s  evals %d %.2fs\n  truth %s\n  from-truth %s  %s\n  -> %s\n", i,
                 so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, ok ? "ok" : "FAIL", pe(*r.start_errors).c_str(),
@@ -223,6 +245,141 @@ int diagnose(int frames, std::uint64_t seed, int first) {
                 ok ? "" : (r.search.terms.total > rt.search.terms.total ? "SEARCH (final above truth basin)" : "OBJECTIVE (final below truth basin)"));
     std::fflush(stdout);
   }
+  return 0;
+}
+
+// --range-grid I: frame I's range term per LADAR pixel at the truth and where the
+// search from the truth ends (f fit, F fit with cost >= 0.3, o omission, c occluded,
+// u unexplained, . not counted, # data return not counted), for looking at the bias.
+int range_grid(int i, std::uint64_t seed) {
+  const SimOptions so = frame_options(i, seed);
+  const SimFrame f = simulate_frame(so);
+  const Model model = load_vehicle_models(so)[0];
+  const MatchInputs in = match_inputs_from_sim(f);
+  MatchOptions mt;
+  mt.init = MatchInit::truth;
+  apply_env(mt);
+  const MatchResult rt = match_frame(model, in, mt);
+  const FeaturePredictor pred(model);
+  const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  const MatchError err(pred, th, in.data, mt.error);
+  {  // the coarse pass's objective (run_match.cc) at both
+    MatchErrorOptions co = mt.error;
+    co.optical.blur_px = mt.coarse_blur_px;
+    co.optical.flir_blur_px = mt.coarse_flir_blur_px;
+    co.optical.flir_polarity = mt.coarse_flir_polarity;
+    const MatchError ce(pred, th, in.data, co);
+    for (int which = 0; which < 2; ++which) {
+      const ErrorTerms t = ce.evaluate(which == 0 ? MatchParams{} : rt.search.params);
+      std::printf("coarse objective at %s: %.4f (r%.3f c%.3f f%.3f)\n", which == 0 ? "truth" : "from-truth end", t.total, t.range,
+                  t.color, t.flir);
+    }
+  }
+  for (int which = 0; which < 2; ++which) {
+    MatchDetails d;
+    const ErrorTerms t = err.evaluate(which == 0 ? MatchParams{} : rt.search.params, &d);
+    const RangeImage& r = *in.data.range;
+    std::vector<char> g(static_cast<std::size_t>(r.width * r.height), ' ');
+    for (int k = 0; k < r.width * r.height; ++k) g[k] = std::isfinite(r.range_m[k]) ? '#' : ' ';
+    int u0 = r.width, u1 = 0;
+    for (const MatchedRangePixel& p : d.range) {
+      char c = '?';
+      switch (p.kind) {
+        case RangeMatchKind::fit: c = p.cost >= 0.3 ? 'F' : 'f'; break;
+        case RangeMatchKind::omission: c = 'o'; break;
+        case RangeMatchKind::occluded: c = 'c'; break;
+        case RangeMatchKind::unexplained: c = 'u'; break;
+      }
+      g[static_cast<std::size_t>(p.v * r.width + p.u)] = c;
+      u0 = std::min(u0, p.u), u1 = std::max(u1, p.u);
+    }
+    if (const char* dir = std::getenv("MV_GRID_PNG")) {  // colour and FLIR crops, 4x, predicted edges drawn
+      for (int s = 0; s < 2; ++s) {
+        const cv::Mat& img = s == 0 ? in.data.color : in.data.thermal;
+        const auto& edges = s == 0 ? d.color : d.flir;
+        if (img.empty() || edges.empty()) continue;
+        double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+        for (const MatchedEdge& e : edges)
+          for (const Eigen::Vector2d& q : {e.model_a, e.model_b})
+            x0 = std::min(x0, q.x()), y0 = std::min(y0, q.y()), x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
+        const int pad = 12;
+        const cv::Rect roi = cv::Rect(static_cast<int>(x0) - pad, static_cast<int>(y0) - pad, static_cast<int>(x1 - x0) + 2 * pad,
+                                      static_cast<int>(y1 - y0) + 2 * pad) & cv::Rect(0, 0, img.cols, img.rows);
+        cv::Mat crop, big;
+        if (img.channels() == 1) {
+          cv::Mat g8;
+          img(roi).convertTo(g8, CV_8U, img.depth() == CV_16U ? 1.0 / 256 : 1.0);
+          cv::cvtColor(g8, crop, cv::COLOR_GRAY2BGR);
+        } else {
+          cv::cvtColor(img(roi), crop, cv::COLOR_RGB2BGR);
+        }
+        cv::resize(crop, big, {}, 4, 4, cv::INTER_NEAREST);
+        for (const MatchedEdge& e : edges) {
+          auto at = [&](const Eigen::Vector2d& q) { return cv::Point2d((q.x() - roi.x + 0.5) * 4, (q.y() - roi.y + 0.5) * 4); };
+          cv::line(big, at(e.model_a), at(e.model_b), e.kind == EdgeKind::silhouette ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
+        }
+        cv::imwrite(std::string(dir) + "/grid" + std::to_string(i) + (s == 0 ? "_color_" : "_flir_") + (which == 0 ? "truth" : "end") + ".png", big);
+      }
+    }
+    std::printf("%s: range %.3f (%d model px, %d unexplained) colour %.3f FLIR %.3f\n", which == 0 ? "truth" : "from-truth end",
+                t.range, t.range_pixels, t.range_unexplained, t.color, t.flir);
+    for (int v = 0; v < r.height; ++v) {
+      std::printf("  %2d |", v);
+      for (int u = std::max(0, u0 - 4); u <= std::min(r.width - 1, u1 + 4); ++u) std::putchar(g[static_cast<std::size_t>(v * r.width + u)]);
+      std::printf("|\n");
+    }
+  }
+  return 0;
+}
+
+// --sensitivity: per frame, each term's rise (fine objective, at the truth) for a
+// one-pixel move in its own sensor's image: the object 1 colour px across (colour), the
+// FLIR offset 1 FLIR px (FLIR), the LADAR offset 1 LADAR px (range), averaged over
+// +-x and +-y; and the heading's effect (2 deg) on each term. For choosing the weights.
+int sensitivity(int frames, std::uint64_t seed) {
+  double sum[3] = {0, 0, 0}, sum_h[3] = {0, 0, 0};
+  for (int i = 0; i < frames; ++i) {
+    const SimOptions so = frame_options(i, seed);
+    const SimFrame f = simulate_frame(so);
+    const Model model = load_vehicle_models(so)[0];
+    const MatchInputs in = match_inputs_from_sim(f);
+    const FeaturePredictor pred(model);
+    const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const MatchError err(pred, th, in.data);
+    const double z = th.platform_from_model0().translation.z();
+    const Pinhole& kc = th.rig.sensor(*th.color).intrinsics;
+    const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
+    const Pinhole& kl = th.rig.sensor(*th.range).intrinsics;
+    const ErrorTerms t0 = err.evaluate(MatchParams{});
+    double d[3] = {0, 0, 0}, dh[3] = {0, 0, 0};
+    for (int axis = 0; axis < 2; ++axis)
+      for (double sgn : {1.0, -1.0}) {
+        MatchParams q{};  // colour: the object moves in the colour image only
+        const double ec = sgn * z / (axis == 0 ? kc.su : kc.sv);
+        q[axis == 0 ? kDx : kDy] = ec;
+        q[axis == 0 ? kFlirDx : kFlirDy] = -ec;
+        q[axis == 0 ? kLadarDx : kLadarDy] = -ec;
+        d[1] += (err.evaluate(q).color - t0.color) / 4;
+        MatchParams qf{};
+        qf[axis == 0 ? kFlirDx : kFlirDy] = sgn * z / (axis == 0 ? kf.su : kf.sv);
+        d[2] += (err.evaluate(qf).flir - t0.flir) / 4;
+        MatchParams ql{};
+        ql[axis == 0 ? kLadarDx : kLadarDy] = sgn * z / (axis == 0 ? kl.su : kl.sv);
+        d[0] += (err.evaluate(ql).range - t0.range) / 4;
+      }
+    for (double sgn : {1.0, -1.0}) {
+      MatchParams q{};
+      q[kDheading] = sgn * 2 * kDeg;
+      const ErrorTerms t = err.evaluate(q);
+      dh[0] += (t.range - t0.range) / 2, dh[1] += (t.color - t0.color) / 2, dh[2] += (t.flir - t0.flir) / 2;
+    }
+    for (int k = 0; k < 3; ++k) sum[k] += d[k], sum_h[k] += dh[k];
+    std::printf("frame %2d %-5s %3.0f m %02.0f h  per px: range %.4f colour %.4f FLIR %.4f | heading 2 deg: range %.4f colour %.4f FLIR %.4f\n",
+                i, so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, d[0], d[1], d[2], dh[0], dh[1], dh[2]);
+    std::fflush(stdout);
+  }
+  std::printf("mean per px: range %.4f colour %.4f FLIR %.4f | heading 2 deg: range %.4f colour %.4f FLIR %.4f\n", sum[0] / frames,
+              sum[1] / frames, sum[2] / frames, sum_h[0] / frames, sum_h[1] / frames, sum_h[2] / frames);
   return 0;
 }
 
@@ -276,7 +433,18 @@ int accuracy(int frames, std::uint64_t seed) {
 #ifdef MV_HAVE_OPEN3D
   variants.push_back({"ICP point-to-plane (Open3D)", {}, false, false});
 #endif
+  // MV_ACC_FULL_ONLY=1: the full match only (experiments).
+  if (std::getenv("MV_ACC_FULL_ONLY")) variants.resize(1);
+  // MV_ACC_FRAMES=0,6,11: only those frames (experiments).
+  std::vector<int> only;
+  if (const char* v = std::getenv("MV_ACC_FRAMES"))
+    for (const char* c = v; *c;) {
+      only.push_back(std::atoi(c));
+      while (*c && *c != ',') ++c;
+      if (*c == ',') ++c;
+    }
   for (int i = 0; i < frames; ++i) {
+    if (!only.empty() && std::find(only.begin(), only.end(), i) == only.end()) continue;
     const SimOptions so = frame_options(i, seed);
     const SimFrame f = simulate_frame(so);
     const Model model = load_vehicle_models(so)[0];
@@ -412,6 +580,10 @@ int main(int argc, char** argv) {
             if (std::strcmp(argv[k], "--first") == 0) first = std::atoi(argv[k + 1]);
           return mv::flir_profile(frames, seed, first);
         }
+      for (int j = 1; j < argc; ++j)
+        if (std::strcmp(argv[j], "--sensitivity") == 0) return mv::sensitivity(frames, seed);
+      for (int j = 1; j + 1 < argc; ++j)
+        if (std::strcmp(argv[j], "--range-grid") == 0) return mv::range_grid(std::atoi(argv[j + 1]), seed);
       for (int j = 1; j < argc; ++j)
         if (std::strcmp(argv[j], "--diag") == 0) {
           int first = 0;

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/error.h"
+#include "geometry/pinhole.h"
 
 namespace mv {
 
@@ -139,6 +140,39 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   counts.range_pixels = 0;
   counts.range_unexplained = 0;
   if (umax < 0) return 1.0;
+  if (o.ground_plane) {
+    // The ground the object rests on: the plane y = bbox_min.y of the model frame (its
+    // lowest point; the frame moves with the hypothesis, so pitch and roll tilt it). A
+    // footprint ray under the object's lower edge returns from the ground in front of
+    // it, nearer than the object: the first pulse there is ground, not object. Without
+    // it the object's bottom LADAR row scored "data in front" (cost >= occluded_cost)
+    // at the truth, and the search rolled and slid the object by ~1.5 LADAR px to shed
+    // that row.
+    const Model& mdl = predictor_->model();
+    const Rigid3 sensor_from_model = rig.sensor_from_world(*start_.range) * start_.world_from_model;
+    const Eigen::Vector3d normal = sensor_from_model.rotate(Eigen::Vector3d::UnitY());
+    const Eigen::Vector3d centre = sensor_from_model * Eigen::Vector3d(0, mdl.bbox_min().y(), 0);
+    const double plane = normal.dot(centre);  // n . x = plane on the ground, sensor frame
+    // Only ground near the object (its footprint radius x 3) stands in for the terrain.
+    const Eigen::Vector3d sz = mdl.size();
+    const double near2 = std::pow(1.5 * std::hypot(sz.x(), sz.z()), 2);
+    const Pinhole fine = footprint_pinhole(k, n);
+    for (int v = vmin; v <= vmax; ++v)
+      for (int u = umin; u <= umax; ++u) {
+        float& m = model[static_cast<std::size_t>(v) * w + u];
+        if (!std::isfinite(m)) continue;
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b) {
+            const Eigen::Vector3d d = pixel_to_ray(fine, Eigen::Vector2d(u * n + b, v * n + a));
+            const double nd = normal.dot(d);
+            if (std::abs(nd) < 1e-12) continue;
+            const double t = plane / nd;
+            if (!(t > 0) || t >= m) continue;
+            if ((t * d - centre).squaredNorm() > near2) continue;
+            m = static_cast<float>(t);
+          }
+      }
+  }
   const double tau2 = o.tau_m * o.tau_m;
   const std::vector<float>& data = range_->range_m;
   double cost = 0;

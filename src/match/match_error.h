@@ -51,10 +51,17 @@
 namespace mv {
 
 struct MatchWeights {
-  // Equal weights on the normalised terms: each sensor's term is already in [0, 1]
-  // with 0 at a perfect explanation, so equal weights let no sensor dominate.
+  // Each term is in [0, 1] with 0 at a perfect explanation. The weights balance the
+  // sensors on the parameters they share — the object's heading, depth, pitch and
+  // roll (lateral position in each image is free through the sensor offsets, so each
+  // optical term keeps its own image to itself). Near the truth on the benchmark's
+  // frames (bench_match --accuracy --sensitivity), a 2 deg heading change raises the
+  // range term by 0.019 on average but the colour term by only 0.004 and the FLIR
+  // term not at all (-0.002: clutter and shadow edges), while the terms' noise floors
+  // are alike; at weight 1 each, the optical terms' biases decided the heading (77% of
+  // 60 frames matched), at range weight 4 the range term does (90%; 3: 87%, 5: 87%).
   // 0 locks a sensor out of the match.
-  double range = 1, color = 1, flir = 1;
+  double range = 4, color = 1, flir = 1;
 };
 
 struct RangeTermOptions {
@@ -69,6 +76,10 @@ struct RangeTermOptions {
   double unexplained_cost = 1.0; // a return at model range that no model sample explains
   int window_px = 3;             // how far around the model's pixels unexplained returns count
   int footprint_samples = 3;     // n: n x n rays per LADAR pixel (1 = pixel centres only)
+  // Footprint rays of the object's pixels also hit the ground plane it rests on (the
+  // model frame's y = bbox_min.y, near the object), the nearest hit kept: at the
+  // object's lower edge the first return is the ground in front of it.
+  bool ground_plane = true;
 };
 
 struct OpticalTermOptions {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -274,6 +275,44 @@ TEST(MatchError, RangeTermClassifiesOmissionAndUnexplainedPixels) {
   EXPECT_NEAR(e.range, cost / static_cast<double>(d.range.size()), 1e-9);
 }
 
+// The matcher's first-return prediction (model + the ground plane it rests on) against
+// the simulator's true LADAR range (model + the real terrain, no noise): at the truth
+// the object's lower-edge pixels return from the ground in front of it. Without the
+// plane those pixels read "data in front of the model".
+TEST(MatchError, RangePredictionIncludesTheGroundInFrontOfTheLowerEdge) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  MatchErrorOptions without;
+  without.range.ground_plane = false;
+  const RangeImage& true_range = f.sim.range.truth;
+  struct Count {
+    int model_pixels = 0, agree = 0, occluded = 0;
+  };
+  auto count = [&](const MatchErrorOptions& o) {
+    const MatchError err(pred, truth_hypothesis(f), f.inputs.data, o);
+    MatchDetails d;
+    err.evaluate(MatchParams{}, &d);
+    Count c;
+    for (const MatchedRangePixel& r : d.range) {
+      if (!std::isfinite(r.model_range_m)) continue;  // unexplained data pixels
+      ++c.model_pixels;
+      c.occluded += r.kind == RangeMatchKind::occluded;
+      const double t = true_range.at(r.u, r.v);
+      c.agree += std::isfinite(t) && std::abs(t - r.model_range_m) < 0.05;
+    }
+    return c;
+  };
+  const Count with_plane = count(MatchErrorOptions{}), no_plane = count(without);
+  ASSERT_GT(with_plane.model_pixels, 100);
+  EXPECT_EQ(with_plane.model_pixels, no_plane.model_pixels);  // the plane adds no pixels, it only shortens ranges
+  // Flat patch under the vehicle, so the plane is the terrain there: nearly every
+  // predicted first return is the true one.
+  EXPECT_GE(with_plane.agree, 0.97 * with_plane.model_pixels) << with_plane.agree << " of " << with_plane.model_pixels;
+  EXPECT_LT(no_plane.agree, with_plane.agree - 5);
+  EXPECT_GE(no_plane.occluded, 5);
+  EXPECT_LE(with_plane.occluded, no_plane.occluded / 3);
+}
+
 // ---------------------------------------------------------------- search
 
 TEST(Search, StartingAtTheTruthStaysWithinNoise) {
@@ -455,6 +494,7 @@ TEST(MatchJob, CancellingStopsWithin100Milliseconds) {
 TEST(Trace, EveryAcceptedStepIsALineThatRoundTripsAndReplays) {
   const Frame& f = apc_frame();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "mv_match_trace_test";
+  std::filesystem::remove_all(dir);  // a failed earlier run may have left a trace
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "trace.jsonl").string();
   MatchOptions o;
@@ -468,8 +508,13 @@ TEST(Trace, EveryAcceptedStepIsALineThatRoundTripsAndReplays) {
     w.close();
   }
   const std::vector<TraceStep> steps = load_trace(path);
-  // The start, one line per accepted move of each pass, and nothing else.
-  ASSERT_EQ(static_cast<int>(steps.size()), 2 + r.search.accepted_steps);
+  // One "start" line per pass shown (the coarse and the fine pass, or the fine pass
+  // alone when the candidate from the range stage wins), one line per accepted move,
+  // and nothing else.
+  const auto starts = std::count_if(steps.begin(), steps.end(), [](const TraceStep& t) { return t.phase == "start"; });
+  EXPECT_GE(starts, 1);
+  EXPECT_LE(starts, 2);
+  ASSERT_EQ(static_cast<int>(steps.size()), static_cast<int>(starts) + r.search.accepted_steps);
   EXPECT_EQ(steps.front().phase, "start");
   EXPECT_FALSE(steps.back().matched.color.empty());
   EXPECT_FALSE(steps.back().matched.range.empty());

@@ -154,6 +154,52 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   // A search with restarts: the coarse pass from the start and from the start turned by
   // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
   // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
+  // Grid scan of parameters ix, iy of p on error e: +-range at step around p (inside the
+  // search box), p moved to the best; returns the evaluations made.
+  auto grid_scan = [&](const MatchError& e, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x,
+                       double step_y) {
+    const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
+    const MatchParams c = p;
+    std::vector<MatchParams> cand;
+    for (int a = -nx; a <= nx; ++a)
+      for (int b = -ny; b <= ny; ++b) {
+        MatchParams q = c;
+        q[ix] += a * step_x, q[iy] += b * step_y;
+        if (so.limits[ix] > 0 && std::abs(q[ix]) > so.limits[ix]) continue;
+        if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
+        cand.push_back(q);
+      }
+    std::vector<double> tot(cand.size(), 2.0);
+    auto one = [&](std::size_t j) {
+      if (cancel && cancel->load()) return;
+      tot[j] = e.evaluate(cand[j]).total;
+    };
+    if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
+    else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
+    double best = e.evaluate(c).total;
+    for (std::size_t j = 0; j < cand.size(); ++j)
+      if (tot[j] < best - 1e-9) best = tot[j], p = cand[j];
+    return static_cast<int>(cand.size()) + 1;
+  };
+  // The FLIR offset of p, the pose held: the whole box at 1 px on the FLIR term alone
+  // (coarse blur and polarity), then +-1 px at 0.25 px on the fine FLIR term.
+  auto flir_offset_scan = [&](MatchParams& p) {
+    if (!so.free[kFlirDx] || !so.free[kFlirDy] || !error.uses_flir()) return 0;
+    const MatchParams fs = so.initial_steps;  // 2 px FLIR (default_search_options)
+    MatchErrorOptions fo = o.error;
+    fo.weights = {0, 0, 1};
+    fo.optical.blur_px = std::max(o.coarse_blur_px, o.error.optical.blur_px);
+    if (o.coarse_flir_blur_px >= 0) fo.optical.flir_blur_px = std::max(o.coarse_flir_blur_px, o.error.optical.blur_px);
+    fo.optical.flir_polarity = o.coarse_flir_polarity;
+    const MatchError flir_coarse(predictor, start, in.data, fo);
+    int n = grid_scan(flir_coarse, p, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2, fs[kFlirDy] / 2);
+    fo.optical.blur_px = o.error.optical.blur_px;
+    fo.optical.flir_blur_px = o.error.optical.flir_blur_px;
+    fo.optical.flir_polarity = o.error.optical.flir_polarity;
+    const MatchError flir_fine(predictor, start, in.data, fo);
+    n += grid_scan(flir_fine, p, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
+    return n;
+  };
   auto search_with_restarts = [&](const TraceSink& trace) {
     // The range stage: the object's position, depth and heading on the range term alone.
     MatchParams base{};
@@ -176,6 +222,51 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
         return c;
       }
       base = rr.params;
+    }
+    // The colour scan: the range stage placed the object in the LADAR's image, but the
+    // LADAR offset is still the start's (up to ~1 px, several colour pixels), so the
+    // object is off by as much in the colour image. Scan the colour-only lateral shift
+    // (the FLIR and LADAR offsets compensating, so those images do not change) on the
+    // colour term alone, over a grid: a local search cannot cross the few pixels where
+    // the blurred colour term's basin is shallower than background edges' (a tree
+    // line, a shadow).
+    if (o.colour_scan_px > 0 && error.uses_color() && so.free[kDx] && so.free[kDy] &&
+        (so.free[kFlirDx] || so.free[kLadarDx])) {
+      MatchErrorOptions co = o.error;
+      co.weights = {0, 1, 0};
+      co.optical.blur_px = o.colour_scan_blur_px;
+      const MatchError colour_only(predictor, start, in.data, co);
+      const Pinhole& kc = start.rig.sensor(*start.color).intrinsics;
+      const double z = std::max(1.0, start.platform_from_model0().translation.z() + base[kDz]);
+      const int n = static_cast<int>(std::lround(o.colour_scan_px / o.colour_scan_step_px));
+      std::vector<MatchParams> cand;
+      for (int a = -n; a <= n; ++a)
+        for (int b = -n; b <= n; ++b) {
+          MatchParams q = base;
+          const double ex = a * o.colour_scan_step_px * z / kc.su, ey = b * o.colour_scan_step_px * z / kc.sv;
+          q[kDx] += ex, q[kDy] += ey;
+          if (so.free[kFlirDx]) q[kFlirDx] -= ex;
+          if (so.free[kFlirDy]) q[kFlirDy] -= ey;
+          if (so.free[kLadarDx]) q[kLadarDx] -= ex;
+          if (so.free[kLadarDy]) q[kLadarDy] -= ey;
+          bool inside = true;
+          for (int k = 0; k < kMatchParamCount; ++k)
+            if (so.limits[k] > 0 && std::abs(q[k]) > so.limits[k]) inside = false;
+          if (inside) cand.push_back(q);
+        }
+      std::vector<double> tot(cand.size(), 2.0);
+      auto one = [&](std::size_t j) {
+        if (cancel && cancel->load()) return;
+        tot[j] = colour_only.evaluate(cand[j]).total;
+      };
+      if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
+      else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
+      evaluations += static_cast<int>(cand.size());
+      double best = colour_only.evaluate(base).total;
+      for (std::size_t j = 0; j < cand.size(); ++j)
+        if (tot[j] < best - 1e-9) best = tot[j], base = cand[j];
+      // The FLIR offset likewise (the colour scan kept the FLIR image fixed).
+      evaluations += flir_offset_scan(base);
     }
     if (!coarse || o.restarts <= 0 || !so.free[kDheading]) {
       SearchResult r = search(base, trace);
@@ -201,19 +292,55 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       if (i == 0 || rc.terms.total < best.terms.total) best = rc, best_trace = std::move(steps);
       if (rc.cancelled) break;
     }
-    for (const TraceStep& t : best_trace) trace(t);
+    // With two fine candidates (fine_from_range_stage) the coarse steps reach the trace
+    // only if the candidate that continues from them wins.
+    const bool two_candidates = o.fine_from_range_stage && base != MatchParams{};
+    TraceSink coarse_sink = trace;
+    if (two_candidates && trace) coarse_sink = [&best_trace](const TraceStep& t) { best_trace.push_back(t); };
+    else for (const TraceStep& t : best_trace) trace(t);
     if (o.restart_floor_factor > 1 && !best.cancelled) {
       // The winner continues down to the coarse floors (from twice the capped floors).
-      const SearchResult rc = coarse_pass(best.params, trace, 1.0, 2.0 * o.restart_floor_factor);
+      const SearchResult rc = coarse_pass(best.params, coarse_sink, 1.0, 2.0 * o.restart_floor_factor);
       evaluations += rc.evaluations, seconds += rc.seconds;
       best = rc;
     }
     best.evaluations = evaluations, best.seconds = seconds;
     if (best.cancelled) {
+      if (two_candidates)
+        for (const TraceStep& t : best_trace) trace(t);
       best.start_terms = error.evaluate(MatchParams{});
       return best;
     }
-    return fine_pass(best, MatchParams{}, trace);
+    if (!two_candidates) return fine_pass(best, MatchParams{}, trace);
+    // Second candidate: the fine pass straight from the range stage's (and scans')
+    // result, which the blurred coarse objective cannot drag onto background edges; the
+    // lower (fine) match error wins. Only the winner's steps reach the trace.
+    std::vector<TraceStep> steps_a, steps_b;
+    TraceSink collect_a, collect_b;
+    if (trace) {
+      collect_a = [&steps_a](const TraceStep& t) { steps_a.push_back(t); };
+      collect_b = [&steps_b](const TraceStep& t) { steps_b.push_back(t); };
+    }
+    SearchResult a = fine_pass(best, MatchParams{}, collect_a);
+    SearchResult b;
+    bool take_b = false;
+    if (!a.cancelled) {
+      SearchResult from_range;
+      from_range.params = base;
+      b = fine_pass(from_range, MatchParams{}, collect_b);
+      take_b = !b.cancelled && b.terms.total < a.terms.total;
+    }
+    if (take_b) {
+      for (const TraceStep& t : steps_b) trace(t);
+    } else {
+      for (const TraceStep& t : best_trace) trace(t);
+      for (const TraceStep& t : steps_a) trace(t);
+    }
+    SearchResult& w = take_b ? b : a;
+    w.evaluations = a.evaluations + b.evaluations;
+    w.seconds = a.seconds + b.seconds;
+    w.cancelled = a.cancelled || b.cancelled;
+    return w;
   };
   // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
   // LADAR offset only the range term, so each is scanned over a grid on its own term
@@ -225,45 +352,10 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     MatchParams p = rs.params;
     int evals = 0;
     auto scan = [&](const MatchError& e, int ix, int iy, double range_x, double range_y, double step_x, double step_y) {
-      const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
-      const MatchParams c = p;
-      std::vector<MatchParams> cand;
-      for (int a = -nx; a <= nx; ++a)
-        for (int b = -ny; b <= ny; ++b) {
-          MatchParams q = c;
-          q[ix] += a * step_x, q[iy] += b * step_y;
-          if (so.limits[ix] > 0 && std::abs(q[ix]) > so.limits[ix]) continue;
-          if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
-          cand.push_back(q);
-        }
-      std::vector<double> tot(cand.size(), 2.0);
-      auto one = [&](std::size_t j) {
-        if (cancel && cancel->load()) return;
-        tot[j] = e.evaluate(cand[j]).total;
-      };
-      if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
-      else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
-      evals += static_cast<int>(cand.size());
-      double best = e.evaluate(c).total;
-      ++evals;
-      for (std::size_t j = 0; j < cand.size(); ++j)
-        if (tot[j] < best - 1e-9) best = tot[j], p = cand[j];
+      evals += grid_scan(e, p, ix, iy, range_x, range_y, step_x, step_y);
     };
     const MatchParams fs = so.initial_steps;  // 2 px FLIR, 0.5 px LADAR (default_search_options)
-    if (so.free[kFlirDx] && so.free[kFlirDy] && error.uses_flir()) {
-      MatchErrorOptions fo = o.error;
-      fo.weights = {0, 0, 1};
-      fo.optical.blur_px = std::max(o.coarse_blur_px, o.error.optical.blur_px);
-      if (o.coarse_flir_blur_px >= 0) fo.optical.flir_blur_px = std::max(o.coarse_flir_blur_px, o.error.optical.blur_px);
-      fo.optical.flir_polarity = o.coarse_flir_polarity;
-      const MatchError flir_coarse(predictor, start, in.data, fo);
-      scan(flir_coarse, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2, fs[kFlirDy] / 2);
-      fo.optical.blur_px = o.error.optical.blur_px;
-      fo.optical.flir_blur_px = o.error.optical.flir_blur_px;
-      fo.optical.flir_polarity = o.error.optical.flir_polarity;
-      const MatchError flir_fine(predictor, start, in.data, fo);
-      scan(flir_fine, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
-    }
+    evals += flir_offset_scan(p);
     if (so.free[kLadarDx] && so.free[kLadarDy] && error.uses_range()) {
       MatchErrorOptions ro = o.error;
       ro.weights = {1, 0, 0};

@@ -103,6 +103,24 @@ struct MatchOptions {
   // (coarse_flir_polarity) term, whose minimum is at the true offset: on the 20-frame
   // sample it fixed the FLIR offset of 1 more frame; it costs ~15% of the evaluations.
   bool offset_scan = true;
+  // With a range stage and restarts: also run the fine pass straight from the range
+  // stage's result and keep whichever of the two fine results has the lower match
+  // error. The coarse objective (blurred gradients) sometimes prefers a pose a few
+  // pixels off, on background edges (a tree line, a shadow), from which the fine pass
+  // cannot return; the range stage's result is unbiased but farther from the optical
+  // minimum. Costs one more fine pass.
+  bool fine_from_range_stage = true;
+  // After the range stage: the colour-only lateral shift (object across the colour
+  // image, FLIR and LADAR offsets compensating) scanned over +-colour_scan_px at
+  // colour_scan_step_px on the colour term alone (gradients blurred by
+  // colour_scan_blur_px, sharp: at 1.5 px the blurred term preferred background edges
+  // more often, 43 vs 46 of 60 frames), then the FLIR offset over its box as in
+  // offset_scan; the restarts start from there. The range stage leaves the object
+  // where the LADAR sees it, i.e. off in colour by the start's LADAR offset error (up
+  // to ~1 LADAR px = ~2.3 colour px, more with the position error). 0 = off.
+  double colour_scan_px = 6.0;
+  double colour_scan_step_px = 0.5;
+  double colour_scan_blur_px = 0.7;
 };
 
 // One frame, in memory (what a scene and its data files give, or a simulated frame).

@@ -40,7 +40,9 @@ double smoothstep(double e0, double e1, double x) {
 // A running vehicle's hull sits above the air temperature from engine heat conducted
 // through it: this is what makes operating vehicles stand out in real FLIR even on
 // their shaded sides.
-constexpr double kOperatingHullWarmthK = 4.0;
+// 7 K: with 4 K a vehicle in a morning frame was barely brighter than the ground under
+// the auto gain (about 20 grey levels), unlike a running vehicle in real FLIR.
+constexpr double kOperatingHullWarmthK = 7.0;
 // Temperature rise of a surface facing the full sun, per unit solar absorptivity.
 constexpr double kVehicleSolarGainK = 20.0;
 // Offset of shadow-ray origins along the surface normal: well above float rounding
@@ -435,7 +437,9 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
   auto shade = [&](const Sample& s, const Eigen::Vector3d& dir) -> float {
     if (!s.hit.hit()) {
       const Eigen::Vector3d d = w.site_from_world.rotate(dir);
-      return static_cast<float>(t_air - 12 - 35 * std::pow(std::max(d.y(), 0.0), 0.4));
+      // Clear sky in the LWIR: near the air temperature at the horizon (a long path
+      // through warm air), about 40 K colder at the zenith.
+      return static_cast<float>(t_air - 3 - 40 * std::sqrt(std::max(d.y(), 0.0)));
     }
     const HitRecord& h = s.hit;
     const double q = (s.lit ? std::max(0.0, s.normal.dot(w.sun_in_world)) : 0.0) * l.sun / kSunFull;
