@@ -166,6 +166,7 @@ void apply_env(MatchOptions& o) {
   if (const char* v = std::getenv("MV_MATCH_COARSE_BLUR")) o.coarse_blur_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_W_RANGE")) o.error.weights.range = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_FLIR_BLUR")) o.error.optical.flir_blur_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_BLUR")) o.error.optical.blur_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN")) o.colour_scan_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_BLUR")) o.colour_scan_blur_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_STEP")) o.colour_scan_step_px = std::atof(v);
