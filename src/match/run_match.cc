@@ -151,24 +151,9 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     if (rc.cancelled) return rc;
     return fine_pass(rc, s0, trace);
   };
-  // A search with restarts: the coarse pass from the start and from the start turned by
-  // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
-  // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
-  // Grid scan of parameters ix, iy of p on error e: +-range at step around p (inside the
-  // search box), p moved to the best; returns the evaluations made.
-  auto grid_scan = [&](const MatchError& e, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x,
-                       double step_y) {
-    const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
-    const MatchParams c = p;
-    std::vector<MatchParams> cand;
-    for (int a = -nx; a <= nx; ++a)
-      for (int b = -ny; b <= ny; ++b) {
-        MatchParams q = c;
-        q[ix] += a * step_x, q[iy] += b * step_y;
-        if (so.limits[ix] > 0 && std::abs(q[ix]) > so.limits[ix]) continue;
-        if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
-        cand.push_back(q);
-      }
+  // Moves p to the candidate with the lowest total of e if it beats p's own (candidates
+  // evaluated in parallel; a fixed rule, so deterministic); returns the evaluations made.
+  auto take_best = [&](const MatchError& e, const std::vector<MatchParams>& cand, MatchParams& p) {
     std::vector<double> tot(cand.size(), 2.0);
     auto one = [&](std::size_t j) {
       if (cancel && cancel->load()) return;
@@ -176,10 +161,28 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     };
     if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
     else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
-    double best = e.evaluate(c).total;
+    double best = e.evaluate(p).total;
+    MatchParams chosen = p;
     for (std::size_t j = 0; j < cand.size(); ++j)
-      if (tot[j] < best - 1e-9) best = tot[j], p = cand[j];
+      if (tot[j] < best - 1e-9) best = tot[j], chosen = cand[j];
+    p = chosen;
     return static_cast<int>(cand.size()) + 1;
+  };
+  // Grid scan of parameters ix, iy of p on error e: +-range at step around p (inside the
+  // search box), p moved to the best; returns the evaluations made.
+  auto grid_scan = [&](const MatchError& e, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x,
+                       double step_y) {
+    const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
+    std::vector<MatchParams> cand;
+    for (int a = -nx; a <= nx; ++a)
+      for (int b = -ny; b <= ny; ++b) {
+        MatchParams q = p;
+        q[ix] += a * step_x, q[iy] += b * step_y;
+        if (so.limits[ix] > 0 && std::abs(q[ix]) > so.limits[ix]) continue;
+        if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
+        cand.push_back(q);
+      }
+    return take_best(e, cand, p);
   };
   // The FLIR offset of p, the pose held: the whole box at 1 px on the FLIR term alone
   // (coarse blur and polarity), then +-1 px at 0.25 px on the fine FLIR term.
@@ -200,6 +203,9 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     n += grid_scan(flir_fine, p, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
     return n;
   };
+  // A search with restarts: the coarse pass from the start and from the start turned by
+  // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
+  // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
   auto search_with_restarts = [&](const TraceSink& trace) {
     // The range stage: the object's position, depth and heading on the range term alone.
     MatchParams base{};
@@ -254,17 +260,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
             if (so.limits[k] > 0 && std::abs(q[k]) > so.limits[k]) inside = false;
           if (inside) cand.push_back(q);
         }
-      std::vector<double> tot(cand.size(), 2.0);
-      auto one = [&](std::size_t j) {
-        if (cancel && cancel->load()) return;
-        tot[j] = colour_only.evaluate(cand[j]).total;
-      };
-      if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
-      else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
-      evaluations += static_cast<int>(cand.size());
-      double best = colour_only.evaluate(base).total;
-      for (std::size_t j = 0; j < cand.size(); ++j)
-        if (tot[j] < best - 1e-9) best = tot[j], base = cand[j];
+      evaluations += take_best(colour_only, cand, base);
       // The FLIR offset likewise (the colour scan kept the FLIR image fixed).
       evaluations += flir_offset_scan(base);
     }
