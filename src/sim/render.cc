@@ -339,7 +339,9 @@ void encode_srgb_scalar(const float* linear, std::size_t first, std::size_t coun
     alignas(16) int at[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(at), i);
     auto pair = [&](int lane_index) {
-      return _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(table + at[lane_index])));
+      // _mm_loadl_epi64 reads 8 bytes with no alignment requirement (the pair starts at
+      // any float).
+      return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(table + at[lane_index])));
     };
     const __m128 p01 = _mm_unpacklo_ps(pair(0), pair(1)), p23 = _mm_unpacklo_ps(pair(2), pair(3));
     const __m256d t0 = _mm256_cvtps_pd(_mm_movelh_ps(p01, p23));
