@@ -51,6 +51,23 @@ SimOptions frame_options(int i, std::uint64_t seed) {
   return o;
 }
 
+// Benchmark frame i: its options, the simulated frame, the vehicle's model and the
+// frame as matcher inputs.
+struct BenchFrame {
+  SimOptions options;
+  SimFrame sim;
+  Model model;
+  MatchInputs inputs;
+};
+BenchFrame load_bench_frame(int i, std::uint64_t seed) {
+  BenchFrame b;
+  b.options = frame_options(i, seed);
+  b.sim = simulate_frame(b.options);
+  b.model = load_vehicle_models(b.options)[0];
+  b.inputs = match_inputs_from_sim(b.sim);
+  return b;
+}
+
 struct Outcome {
   PoseErrors e;
   double seconds = 0;
@@ -179,10 +196,10 @@ void apply_env(MatchOptions& o) {
 // trapped; final total < truth total = the objective prefers a wrong pose.
 int diagnose(int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const SimOptions so = frame_options(i, seed);
-    const SimFrame f = simulate_frame(so);
-    const Model model = load_vehicle_models(so)[0];
-    const MatchInputs in = match_inputs_from_sim(f);
+    const BenchFrame bf = load_bench_frame(i, seed);
+    const SimOptions& so = bf.options;
+    const Model& model = bf.model;
+    const MatchInputs& in = bf.inputs;
     MatchOptions mo;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
@@ -253,10 +270,9 @@ int diagnose(int frames, std::uint64_t seed, int first) {
 // search from the truth ends (f fit, F fit with cost >= 0.3, o omission, c occluded,
 // u unexplained, . not counted, # data return not counted), for looking at the bias.
 int range_grid(int i, std::uint64_t seed) {
-  const SimOptions so = frame_options(i, seed);
-  const SimFrame f = simulate_frame(so);
-  const Model model = load_vehicle_models(so)[0];
-  const MatchInputs in = match_inputs_from_sim(f);
+  const BenchFrame bf = load_bench_frame(i, seed);
+  const Model& model = bf.model;
+  const MatchInputs& in = bf.inputs;
   MatchOptions mt;
   mt.init = MatchInit::truth;
   apply_env(mt);
@@ -340,10 +356,10 @@ int range_grid(int i, std::uint64_t seed) {
 int sensitivity(int frames, std::uint64_t seed) {
   double sum[3] = {0, 0, 0}, sum_h[3] = {0, 0, 0};
   for (int i = 0; i < frames; ++i) {
-    const SimOptions so = frame_options(i, seed);
-    const SimFrame f = simulate_frame(so);
-    const Model model = load_vehicle_models(so)[0];
-    const MatchInputs in = match_inputs_from_sim(f);
+    const BenchFrame bf = load_bench_frame(i, seed);
+    const SimOptions& so = bf.options;
+    const Model& model = bf.model;
+    const MatchInputs& in = bf.inputs;
     const FeaturePredictor pred(model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const MatchError err(pred, th, in.data);
@@ -389,10 +405,10 @@ int sensitivity(int frames, std::uint64_t seed) {
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
 int flir_profile(int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const SimOptions so = frame_options(i, seed);
-    const SimFrame f = simulate_frame(so);
-    const Model model = load_vehicle_models(so)[0];
-    const MatchInputs in = match_inputs_from_sim(f);
+    const BenchFrame bf = load_bench_frame(i, seed);
+    const SimOptions& so = bf.options;
+    const Model& model = bf.model;
+    const MatchInputs& in = bf.inputs;
     const FeaturePredictor pred(model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const double z = th.platform_from_model0().translation.z();
@@ -446,10 +462,10 @@ int accuracy(int frames, std::uint64_t seed) {
     }
   for (int i = 0; i < frames; ++i) {
     if (!only.empty() && std::find(only.begin(), only.end(), i) == only.end()) continue;
-    const SimOptions so = frame_options(i, seed);
-    const SimFrame f = simulate_frame(so);
-    const Model model = load_vehicle_models(so)[0];
-    const MatchInputs in = match_inputs_from_sim(f);
+    const BenchFrame bf = load_bench_frame(i, seed);
+    const SimOptions& so = bf.options;
+    const Model& model = bf.model;
+    const MatchInputs& in = bf.inputs;
     MatchOptions mo;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);

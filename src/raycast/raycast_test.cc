@@ -135,15 +135,21 @@ TEST(RayScene, PacketAndSingleRayCastingAgreeExactly) {
   EXPECT_LT(hits, 1000);
 }
 
-TEST(RayScene, HitRecordsAreThePacketHitsExactly) {
+// 40 boxes of 1-6 m sides scattered over a 40 m cube, object ids 1..40; rng goes on
+// to draw the test's rays.
+RayScene random_boxes(std::mt19937& rng) {
   std::vector<TriangleMesh> meshes;
-  std::mt19937 rng(7);
   std::uniform_real_distribution<float> pos(-20, 20), size(1.0f, 6.0f);
   for (int i = 0; i < 40; ++i) {
     const Eigen::Vector3f lo(pos(rng), pos(rng), pos(rng));
     meshes.push_back(box(lo, lo + Eigen::Vector3f(size(rng), size(rng), size(rng)), i + 1));
   }
-  const RayScene scene(std::move(meshes));
+  return RayScene(std::move(meshes));
+}
+
+TEST(RayScene, HitRecordsAreThePacketHitsExactly) {
+  std::mt19937 rng(7);
+  const RayScene scene = random_boxes(rng);
   std::uniform_real_distribution<double> dir(-1, 1);
   std::vector<Ray> rays;
   for (int i = 0; i < 1000; ++i)  // not a multiple of 16: the last packet is partial
@@ -175,14 +181,8 @@ TEST(RayScene, HitRecordsAreThePacketHitsExactly) {
 }
 
 TEST(RayScene, FloatPacketsGiveTheRayHitsAndOcclusion) {
-  std::vector<TriangleMesh> meshes;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<float> pos(-20, 20), size(1.0f, 6.0f);
-  for (int i = 0; i < 40; ++i) {
-    const Eigen::Vector3f lo(pos(rng), pos(rng), pos(rng));
-    meshes.push_back(box(lo, lo + Eigen::Vector3f(size(rng), size(rng), size(rng)), i + 1));
-  }
-  const RayScene scene(std::move(meshes));
+  const RayScene scene = random_boxes(rng);
   std::uniform_real_distribution<double> dir(-1, 1);
   int n_hit = 0, n_blocked = 0;
   for (int p = 0; p < 60; ++p) {
