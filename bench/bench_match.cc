@@ -26,6 +26,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/range_projection.h"
+#include "match/silhouette_region.h"
 #include "match/sim_inputs.h"
 #include "model/builtin.h"
 
@@ -189,6 +190,15 @@ void apply_env(MatchOptions& o) {
   if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_STEP")) o.colour_scan_step_px = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_FINE_FROM_RANGE")) o.fine_from_range_stage = std::atoi(v) != 0;
   if (const char* v = std::getenv("MV_MATCH_GROUND_PLANE")) o.error.range.ground_plane = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_POLISH")) o.polish = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_FLIR_REGION_SCALE")) o.flir_region_scale = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_FLIR_SIGNED")) o.error.optical.flir_signed_share = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_FLIR_REGION")) o.flir_region_scan = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_UPSAMPLE")) o.error.optical.gradient_upsample = std::atoi(v);
+  if (const char* v = std::getenv("MV_MATCH_FLIR_INTERNAL")) o.error.optical.flir_internal_edges = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_SPACING")) o.error.optical.sample_spacing_px = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_TANGENTIAL")) o.error.optical.tangential_weight = std::atof(v);
+  if (const char* v = std::getenv("MV_MATCH_SAT_Q")) o.error.optical.saturation_quantile = std::atof(v);
 }
 
 // --diag: per frame, the full search's start / final errors and terms, the terms at the
@@ -400,6 +410,51 @@ int sensitivity(int frames, std::uint64_t seed) {
   return 0;
 }
 
+// --flir-dump [--pose truth|search]: per frame, with the pose held at the truth, every
+// FLIR offset over +-8 px at 0.5 px relative to the truth's: the fine FLIR edge term
+// unsigned and signed (polarity +1), and the region contrast (match/silhouette_region.h).
+// One line "frame du dv unsigned signed contrast" per offset, for offline analysis.
+int flir_dump(int frames, std::uint64_t seed) {
+  for (int i = 0; i < frames; ++i) {
+    const BenchFrame bf = load_bench_frame(i, seed);
+    const MatchInputs& in = bf.inputs;
+    const FeaturePredictor pred(bf.model);
+    const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const std::size_t ti = *th.thermal;
+    const double z = th.platform_from_model0().translation.z();
+    const Pinhole& k = th.rig.sensor(ti).intrinsics;
+    MatchOptions mo;
+    apply_env(mo);
+    MatchErrorOptions eo = mo.error;
+    eo.weights = {0, 0, 1};
+    eo.optical.flir_polarity = 0;
+    const MatchError unsigned_term(pred, th, in.data, eo);
+    eo.optical.flir_polarity = 1;
+    const MatchError signed_term(pred, th, in.data, eo);
+    const SilhouetteRegions reg = silhouette_regions(pred, k, th.rig.sensor_from_world(ti), th.world_from_model);
+    const cv::Mat grey = grey_levels(in.data.thermal);
+    // The silhouette moves by -su dT / Z per offset change dT? Measured, not assumed:
+    // the model centre's projection at +1 px worth of offset.
+    MatchParams one{};
+    one[kFlirDx] = z / k.su;
+    const Eigen::Vector3d c = bf.model.bbox_min() + 0.5 * bf.model.size();
+    auto centre = [&](const MatchParams& q) {
+      const Rig r = th.rig_at(q);
+      return *project(r.sensor(ti).intrinsics, r.sensor_from_world(ti) * (th.world_from_model * c));
+    };
+    const double sign = (centre(one) - centre(MatchParams{})).x() > 0 ? 1.0 : -1.0;
+    for (int a = -16; a <= 16; ++a)
+      for (int b = -16; b <= 16; ++b) {
+        MatchParams q{};
+        q[kFlirDx] = 0.5 * a * z / k.su, q[kFlirDy] = 0.5 * b * z / k.sv;
+        std::printf("%d %.1f %.1f %.5f %.5f %.4f\n", i, 0.5 * a, 0.5 * b, unsigned_term.evaluate(q).total,
+                    signed_term.evaluate(q).total, region_contrast(grey, reg, sign * Eigen::Vector2d(0.5 * a, 0.5 * b)));
+      }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 // --flir-profile: per frame, the FLIR term alone around the truth (the pose held) over
 // the FLIR offset: the 2-D argmin over +-8 px at 0.5 px and the profile along flir_dx,
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
@@ -414,10 +469,11 @@ int flir_profile(int frames, std::uint64_t seed, int first) {
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
     std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours);
-    for (double pol : {1.0})
+    for (double pol : {0.0, 1.0})
       for (double blur : {0.7, 1.5, 3.0}) {
         MatchErrorOptions eo;
         eo.weights = {0, 0, 1};
+        if (const char* v = std::getenv("MV_MATCH_UPSAMPLE")) eo.optical.gradient_upsample = std::atoi(v);
         eo.optical.flir_polarity = pol;
         eo.optical.blur_px = blur;
         const MatchError fe(pred, th, in.data, eo);
@@ -566,6 +622,20 @@ void BM_MatchErrorEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_MatchErrorEvaluation)->Unit(benchmark::kMicrosecond);
 
+// Making the gradient images of one frame (colour 720x480 and FLIR 256x256) at the
+// fine pass's blur, on one core: x1 (the image's grid) and x4 (the default upsampling).
+void BM_GradientImages(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const SpeedFixture& f = fixture();
+  OpticalTermOptions o;
+  o.gradient_upsample = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(make_gradient_image(f.inputs.data.color, o).saturation);
+    benchmark::DoNotOptimize(make_gradient_image(f.inputs.data.thermal, o).saturation);
+  }
+}
+BENCHMARK(BM_GradientImages)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
 void BM_WholeSearchFromPerturbation(benchmark::State& state) {
   const SpeedFixture& f = fixture();
   std::uint64_t seed = 1;
@@ -599,6 +669,8 @@ int main(int argc, char** argv) {
         }
       for (int j = 1; j < argc; ++j)
         if (std::strcmp(argv[j], "--sensitivity") == 0) return mv::sensitivity(frames, seed);
+      for (int j = 1; j < argc; ++j)
+        if (std::strcmp(argv[j], "--flir-dump") == 0) return mv::flir_dump(frames, seed);
       for (int j = 1; j + 1 < argc; ++j)
         if (std::strcmp(argv[j], "--range-grid") == 0) return mv::range_grid(std::atoi(argv[j + 1]), seed);
       for (int j = 1; j < argc; ++j)

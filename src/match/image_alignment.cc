@@ -36,6 +36,9 @@ ImageAlignment align_images(const cv::Mat& reference, const cv::Mat& moving, con
                                     std::to_string(reference.rows) + " and " + std::to_string(moving.cols) + "x" +
                                     std::to_string(moving.rows) + ")");
   OpticalTermOptions fine;
+  // The image's own grid: the reference features are located to sub-pixel precision
+  // below (parabola fit), and the shift is scored on both images alike.
+  fine.gradient_upsample = 1;
   fine.blur_px = o.fine_blur_px;
   fine.saturation_quantile = o.saturation_quantile;
   OpticalTermOptions coarse = fine;

@@ -19,9 +19,7 @@ const char* to_string(RangeMatchKind k) {
   return "?";
 }
 
-GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions& options) {
-  GradientImage out;
-  if (image.empty()) return out;
+cv::Mat grey_levels(const cv::Mat& image) {
   cv::Mat grey;
   if (image.channels() == 3) {
     cv::cvtColor(image, grey, cv::COLOR_RGB2GRAY);
@@ -34,36 +32,83 @@ GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions
   // 16-bit thermal images are brought to the 8-bit grey scale so that one set of
   // defaults serves both; the saturation is relative to the image anyway.
   grey.convertTo(f, CV_32F, grey.depth() == CV_16U ? 255.0 / 65535.0 : 1.0);
-  if (options.blur_px > 0) cv::GaussianBlur(f, f, cv::Size(), options.blur_px, options.blur_px, cv::BORDER_REPLICATE);
-  cv::Mat gx, gy;
-  cv::Sobel(f, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
-  cv::merge(std::vector<cv::Mat>{gx, gy}, out.g);
+  return f;
+}
+
+namespace {
+
+// (d/du, d/dv) of grey f after a Gaussian of sigma grid cells, in grey levels per
+// grid cell x per_cell (Sobel / 8).
+cv::Mat gradient_of(cv::Mat f, double sigma, double per_cell) {
+  if (sigma > 0) cv::GaussianBlur(f, f, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  cv::Mat gx, gy, g;
+  cv::Sobel(f, gx, CV_32F, 1, 0, 3, per_cell / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(f, gy, CV_32F, 0, 1, 3, per_cell / 8.0, 0, cv::BORDER_REPLICATE);
+  cv::merge(std::vector<cv::Mat>{gx, gy}, g);
+  return g;
+}
+
+Eigen::Vector2d bilinear(const cv::Mat& g, double u, double v) {
+  const int u0 = std::min(static_cast<int>(u), g.cols - 2), v0 = std::min(static_cast<int>(v), g.rows - 2);
+  const double fu = u - u0, fv = v - v0;
+  const cv::Vec2f* r0 = g.ptr<cv::Vec2f>(v0);
+  const cv::Vec2f* r1 = g.ptr<cv::Vec2f>(v0 + 1);
+  const cv::Vec2f a = r0[u0] * static_cast<float>((1 - fu) * (1 - fv)) + r0[u0 + 1] * static_cast<float>(fu * (1 - fv)) +
+                      r1[u0] * static_cast<float>((1 - fu) * fv) + r1[u0 + 1] * static_cast<float>(fu * fv);
+  return {a[0], a[1]};
+}
+
+}  // namespace
+
+GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions& options, cv::Rect window) {
+  GradientImage out;
+  if (image.empty()) return out;
+  const cv::Mat f = grey_levels(image);
+  out.g = gradient_of(f.clone(), options.blur_px, 1.0);
   out.width = image.cols;
   out.height = image.rows;
 
-  std::vector<float> mag(static_cast<std::size_t>(gx.total()));
-  std::size_t i = 0;
-  for (int v = 0; v < gx.rows; ++v)
-    for (int u = 0; u < gx.cols; ++u) mag[i++] = std::hypot(gx.at<float>(v, u), gy.at<float>(v, u));
+  const int scale = std::max(1, options.gradient_upsample);
+  const cv::Rect all(0, 0, image.cols, image.rows);
+  window = window.empty() ? all : (window & all);
+  if (scale > 1 && !window.empty()) {
+    // The window with a border for the blur and Sobel stencils, upsampled, then the
+    // border cut off again.
+    const int border = static_cast<int>(std::ceil(3 * options.blur_px)) + 3;
+    const cv::Rect outer = cv::Rect(window.x - border, window.y - border, window.width + 2 * border,
+                                    window.height + 2 * border) & all;
+    cv::Mat up;
+    cv::resize(f(outer), up, cv::Size(outer.width * scale, outer.height * scale), 0, 0, cv::INTER_CUBIC);
+    const cv::Mat g = gradient_of(up, options.blur_px * scale, scale);
+    const cv::Rect inner((window.x - outer.x) * scale, (window.y - outer.y) * scale, window.width * scale,
+                         window.height * scale);
+    out.g_fine = g(inner).clone();
+    out.scale = scale;
+    out.window = window;
+  }
+
+  std::vector<cv::Mat> xy;
+  cv::split(out.g, xy);
+  cv::Mat mag;
+  cv::magnitude(xy[0], xy[1], mag);
+  std::vector<float> m(mag.begin<float>(), mag.end<float>());
   const double q = std::clamp(options.saturation_quantile, 0.0, 1.0);
-  const std::size_t k = std::min(mag.size() - 1, static_cast<std::size_t>(q * static_cast<double>(mag.size() - 1)));
-  std::nth_element(mag.begin(), mag.begin() + static_cast<std::ptrdiff_t>(k), mag.end());
+  const std::size_t k = std::min(m.size() - 1, static_cast<std::size_t>(q * static_cast<double>(m.size() - 1)));
+  std::nth_element(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(k), m.end());
   // A floor keeps a flat (featureless) image from turning noise into full scores.
-  out.saturation = std::max(static_cast<double>(mag[k]), 0.5);
+  out.saturation = std::max(static_cast<double>(m[k]), 0.5);
   return out;
 }
 
 Eigen::Vector2d sample_gradient(const GradientImage& image, const Eigen::Vector2d& pixel) {
-  const double u = pixel.x(), v = pixel.y();
-  if (!(u >= 0 && v >= 0 && u <= image.width - 1 && v <= image.height - 1)) return Eigen::Vector2d::Zero();
-  const int u0 = std::min(static_cast<int>(u), image.width - 2), v0 = std::min(static_cast<int>(v), image.height - 2);
-  const double fu = u - u0, fv = v - v0;
-  const cv::Vec2f* r0 = image.g.ptr<cv::Vec2f>(v0);
-  const cv::Vec2f* r1 = image.g.ptr<cv::Vec2f>(v0 + 1);
-  const cv::Vec2f a = r0[u0] * static_cast<float>((1 - fu) * (1 - fv)) + r0[u0 + 1] * static_cast<float>(fu * (1 - fv)) +
-                      r1[u0] * static_cast<float>((1 - fu) * fv) + r1[u0 + 1] * static_cast<float>(fu * fv);
-  return {a[0], a[1]};
+  if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() <= image.width - 1 && pixel.y() <= image.height - 1))
+    return Eigen::Vector2d::Zero();
+  if (!image.g_fine.empty()) {
+    const double u = (pixel.x() - image.window.x + 0.5) * image.scale - 0.5;
+    const double v = (pixel.y() - image.window.y + 0.5) * image.scale - 0.5;
+    if (u >= 0 && v >= 0 && u <= image.g_fine.cols - 1 && v <= image.g_fine.rows - 1) return bilinear(image.g_fine, u, v);
+  }
+  return bilinear(image.g, pixel.x(), pixel.y());
 }
 
 namespace {
@@ -91,20 +136,61 @@ Pinhole footprint_pinhole(const Pinhole& k, int n) {
 
 }  // namespace
 
+namespace {
+
+// The options a gradient image depends on are the same (the FLIR's blur resolved).
+bool same_gradient(const OpticalTermOptions& a, const OpticalTermOptions& b) {
+  return a.blur_px == b.blur_px && a.gradient_upsample == b.gradient_upsample &&
+         a.fine_window_margin_m == b.fine_window_margin_m &&
+         a.saturation_quantile == b.saturation_quantile;
+}
+OpticalTermOptions flir_gradient_options(const OpticalTermOptions& o) {
+  OpticalTermOptions f = o;
+  if (f.flir_blur_px >= 0) f.blur_px = f.flir_blur_px;
+  return f;
+}
+
+// Where the object can appear in sensor i's image during a search from h: its
+// bounding sphere (radius r) at h's pose, seen from as near as the search's depth box
+// allows (6 m nearer), grown by margin_m across and 12 px (the FLIR offset box is
+// 8 px). Empty (= the whole image) when the object's centre is not in front of the sensor.
+cv::Rect object_window(const Hypothesis& h, std::size_t i, const Model& model, double margin_m) {
+  const Pinhole& k = h.rig.sensor(i).intrinsics;
+  const Eigen::Vector3d centre = h.rig.sensor_from_world(i) * (h.world_from_model * (model.bbox_min() + 0.5 * model.size()));
+  const std::optional<Eigen::Vector2d> p = project(k, centre);
+  if (!p || !(centre.z() > 1.0)) return {};
+  const double r = 0.5 * model.size().norm();
+  const double z_near = std::max(1.0, centre.z() - r - 6.0);
+  const double hu = (1.15 * r + margin_m) * k.su / z_near + 12, hv = (1.15 * r + margin_m) * k.sv / z_near + 12;
+  const int u0 = static_cast<int>(std::floor(p->x() - hu)), v0 = static_cast<int>(std::floor(p->y() - hv));
+  return {u0, v0, static_cast<int>(std::ceil(2 * hu)) + 1, static_cast<int>(std::ceil(2 * hv)) + 1};
+}
+
+}  // namespace
+
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
-                       MatchErrorOptions options)
+                       MatchErrorOptions options, const MatchError* gradients_from)
     : predictor_(&predictor), start_(std::move(start)), options_(options) {
   const MatchWeights& w = options_.weights;
   if (start_.color && !data.color.empty() && w.color > 0) {
     check_size(data.color, start_.rig.sensor(*start_.color).intrinsics, "color");
-    color_grad_ = make_gradient_image(data.color, options_.optical);
+    if (gradients_from && !gradients_from->color_grad_.empty() &&
+        same_gradient(gradients_from->options_.optical, options_.optical))
+      color_grad_ = gradients_from->color_grad_;
+    else
+      color_grad_ = make_gradient_image(data.color, options_.optical,
+                                        object_window(start_, *start_.color, predictor.model(), options_.optical.fine_window_margin_m));
     use_color_ = true;
   }
   if (start_.thermal && !data.thermal.empty() && w.flir > 0) {
     check_size(data.thermal, start_.rig.sensor(*start_.thermal).intrinsics, "thermal");
-    OpticalTermOptions fo = options_.optical;
-    if (fo.flir_blur_px >= 0) fo.blur_px = fo.flir_blur_px;
-    flir_grad_ = make_gradient_image(data.thermal, fo);
+    const OpticalTermOptions fo = flir_gradient_options(options_.optical);
+    if (gradients_from && !gradients_from->flir_grad_.empty() &&
+        same_gradient(flir_gradient_options(gradients_from->options_.optical), fo))
+      flir_grad_ = gradients_from->flir_grad_;
+    else
+      flir_grad_ = make_gradient_image(data.thermal, fo,
+                                       object_window(start_, *start_.thermal, predictor.model(), fo.fine_window_margin_m));
     use_flir_ = true;
   }
   if (start_.range && data.range && w.range > 0) {
@@ -216,7 +302,7 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
 
 double MatchError::optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
                                 int& samples, int& edge_count, std::vector<MatchedEdge>* details,
-                                double polarity) const {
+                                double polarity, double signed_share) const {
   const OpticalTermOptions& o = options_.optical;
   const RigSensor& rs = rig.sensor(sensor);
   const PredictedEdges pe =
@@ -244,11 +330,14 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
       const Eigen::Vector2d g = sample_gradient(image, p);
       const double gn = g.dot(nrm);
       // Internal edges have no defined polarity: unsigned there.
-      const double across = (polarity == 0 || e.kind == EdgeKind::internal)
+      const bool unsigned_score = polarity == 0 || e.kind == EdgeKind::internal;
+      const double across = unsigned_score
                                 ? std::abs(gn)
                                 : std::max(0.0, -polarity * gn) + o.flir_reverse_weight * std::max(0.0, polarity * gn);
-      const double along = std::abs(g.x() * nrm.y() - g.y() * nrm.x());
-      const double s = std::tanh(std::max(0.0, across - o.tangential_weight * along) * inv_sat);
+      const double along_penalty = o.tangential_weight * std::abs(g.x() * nrm.y() - g.y() * nrm.x());
+      double s = std::tanh(std::max(0.0, across - along_penalty) * inv_sat);
+      if (unsigned_score && signed_share > 0 && e.kind != EdgeKind::internal)  // part of it hot-object signed
+        s = (1 - signed_share) * s + signed_share * std::tanh(std::max(0.0, -gn - along_penalty) * inv_sat);
       edge_score += s;
       ++edge_samples;
       if (details) {
@@ -287,7 +376,8 @@ ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const
   }
   if (use_flir_) {
     t.flir = optical_term(flir_grad_, *start_.thermal, rig, options_.optical.flir_internal_edges, t.flir_samples, t.flir_edges,
-                          details ? &details->flir : nullptr, options_.optical.flir_polarity);
+                          details ? &details->flir : nullptr, options_.optical.flir_polarity,
+                          options_.optical.flir_signed_share);
     sum += w.flir * t.flir, wsum += w.flir;
   }
   t.total = wsum > 0 ? sum / wsum : 1.0;

@@ -84,6 +84,18 @@ struct RangeTermOptions {
 
 struct OpticalTermOptions {
   double blur_px = 0.7;               // Gaussian sigma before the gradient, pixels (sharp: less bias from clipped, saturated edges)
+  // Near the object the gradient is also computed on the image upsampled by this
+  // factor (bicubic), and sampled (bilinearly) there. At 1, the bilinearly interpolated
+  // |g . n| across an edge is piecewise linear with its peaks on pixel centres, so an
+  // axis-aligned edge (a boxy vehicle seen side-on) is located only to the nearest
+  // pixel row or column: errors uniform in +-0.5 px. Upsampling by k shrinks that to
+  // +-0.5/k px (test: Gradient.UpsampledGradientLocatesAnAxisAlignedEdgeBetweenPixelCentres).
+  // Sampling the x1 gradient bicubically instead was worse on the benchmark (106 vs 113
+  // of 120 frames matched).
+  int gradient_upsample = 4;
+  // The upsampled window (MatchError): the model's bounding sphere at the start pose
+  // grown by this much motion across (metres; the search box's 3 m) and 12 px.
+  double fine_window_margin_m = 3.0;
   double flir_blur_px = -1;           // the FLIR image's sigma; < 0 = blur_px
   double sample_spacing_px = 2.0;     // along each edge, pixels
   double saturation_quantile = 0.95;  // of |g| over the image: the tanh scale g_sat
@@ -111,6 +123,14 @@ struct OpticalTermOptions {
   double flir_polarity = 0.0;
   // With a polarity, the weight of a reversed-polarity gradient (0 = none earns).
   double flir_reverse_weight = 0.0;
+  // With polarity 0: the share of each FLIR silhouette sample's score taken from the
+  // hot-object (+1) score, the rest unsigned: s = (1 - w) tanh(|g.n|..) + w tanh(-g.n_out..).
+  // A reversed edge then earns half. With the pose at the truth on 120 benchmark frames
+  // (bench_match --flir-dump), the fine FLIR term's minimum over the +-8 px offset box
+  // lay more than 1 px from the true offset in 7 unsigned (w 0), 4 signed (w 1) and 2
+  // at w 0.5: unsigned scoring takes clutter's dark-to-bright edges, signed scoring loses
+  // the lower silhouette where sun-heated ground is warmer than the hull.
+  double flir_signed_share = 0.5;
 };
 
 struct MatchErrorOptions {
@@ -130,13 +150,24 @@ struct MatchData {
 // A precomputed gradient image (paper §6.1.1's edge features' data side).
 struct GradientImage {
   cv::Mat g;               // CV_32FC2: (d/du, d/dv) of the blurred grey image, grey levels per pixel
-  double saturation = 1;   // g_sat, grey levels per pixel
-  int width = 0, height = 0;
+  // The same gradient on a grid `scale` times finer over `window` (image pixels
+  // [x, x + width) x [y, y + height)), empty when not made: image pixel (u, v) is
+  // g_fine's ((u - x + 0.5) scale - 0.5, (v - y + 0.5) scale - 0.5).
+  cv::Mat g_fine;
+  int scale = 1;
+  cv::Rect window;
+  double saturation = 1;   // g_sat, grey levels per pixel (from g)
+  int width = 0, height = 0;  // the image's size, pixels
   bool empty() const { return g.empty(); }
 };
-// Grey (RGB -> luma; 16-bit scaled to 0..255), Gaussian blur, Sobel / 8.
-GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions& options);
-// Bilinear gradient at (u, v) (pixel centres at integers); zero outside [0, w-1] x [0, h-1].
+// The image as CV_32FC1 grey levels 0..255: RGB(A) -> luma, 16-bit scaled by 255/65535.
+cv::Mat grey_levels(const cv::Mat& image);
+// Grey (grey_levels), Gaussian blur (sigma blur_px), Sobel / 8; and with
+// options.gradient_upsample > 1 the same on the image upsampled bicubically over
+// `window` (image pixels; an empty window = the whole image).
+GradientImage make_gradient_image(const cv::Mat& image, const OpticalTermOptions& options, cv::Rect window = {});
+// Bilinear gradient at (u, v) (pixel centres at integers), from g_fine inside its window
+// and g elsewhere; zero outside [0, w-1] x [0, h-1].
 Eigen::Vector2d sample_gradient(const GradientImage& image, const Eigen::Vector2d& pixel);
 
 inline constexpr double kNoTerm = std::numeric_limits<double>::quiet_NaN();
@@ -181,8 +212,13 @@ struct MatchDetails {
 class MatchError {
  public:
   // Throws InputError("<match>", ...) when a data image's size differs from its sensor's.
+  // The upsampled gradient window of each optical image: where the object can be in a
+  // search from `start` (OpticalTermOptions::fine_window_margin_m).
+  // gradients_from: another MatchError of the same data and start whose gradient images are taken
+  // over where they were made with the same blur, upsampling and saturation quantile
+  // (an upsampled colour gradient costs tens of milliseconds to make).
   MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
-             MatchErrorOptions options = {});
+             MatchErrorOptions options = {}, const MatchError* gradients_from = nullptr);
 
   // The error at parameters p around the start hypothesis (match/hypothesis.h).
   ErrorTerms evaluate(const MatchParams& p, MatchDetails* details = nullptr) const;
@@ -202,8 +238,10 @@ class MatchError {
   // The individual terms (for tests and the benchmark), at a full rig.
   double range_term(const Rig& rig, ErrorTerms& counts, std::vector<MatchedRangePixel>* details) const;
   // polarity: 0 = |g.n|; +1 (-1) = only -g.n_out (+g.n_out) earns, the object brighter (darker).
+  // signed_share (polarity 0 only): that share of each silhouette sample's score is the +1 score.
   double optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
-                      int& samples, int& edges, std::vector<MatchedEdge>* details, double polarity = 0) const;
+                      int& samples, int& edges, std::vector<MatchedEdge>* details, double polarity = 0,
+                      double signed_share = 0) const;
 
  private:
   const FeaturePredictor* predictor_;  // not owned

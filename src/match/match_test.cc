@@ -15,6 +15,7 @@
 #include "match/match_error.h"
 #include "match/run_match.h"
 #include "match/search.h"
+#include "match/silhouette_region.h"
 #include "match/sim_inputs.h"
 #include "match/trace.h"
 #include "model/builtin.h"
@@ -150,12 +151,123 @@ TEST(Gradient, StepEdgeGivesHalfTheStepPerPixelAcrossIt) {
   img.colRange(10, 20).setTo(130);
   OpticalTermOptions o;
   o.blur_px = 0;
+  o.gradient_upsample = 1;  // the image's own grid
   const GradientImage g = make_gradient_image(img, o);
   const Eigen::Vector2d at = sample_gradient(g, {9.5, 10});
   EXPECT_NEAR(at.x(), 40.0, 1e-4);
   EXPECT_NEAR(at.y(), 0.0, 1e-4);
   EXPECT_NEAR(sample_gradient(g, {3, 10}).norm(), 0.0, 1e-6);
   EXPECT_EQ(sample_gradient(g, {-1, 10}).norm(), 0.0);  // outside the image
+}
+
+// Where |g_v| peaks along a vertical line through an image with a horizontal, box-filter
+// antialiased step edge at row coordinate `edge_v` (pixel centres at integers).
+double gradient_peak_row(double edge_v, const OpticalTermOptions& o, cv::Rect window = {}) {
+  cv::Mat img(24, 24, CV_8UC1);
+  for (int v = 0; v < img.rows; ++v) {
+    const double covered = std::clamp(v + 0.5 - edge_v, 0.0, 1.0);  // share of the pixel below the edge
+    img.row(v).setTo(std::lround(60 + 120 * covered));
+  }
+  const GradientImage g = make_gradient_image(img, o, window);
+  double best = -1, at = 0;
+  for (double v = 6; v <= 18; v += 0.01) {
+    const double m = std::abs(sample_gradient(g, {12, v}).y());
+    if (m > best) best = m, at = v;
+  }
+  return at;
+}
+
+TEST(Gradient, UpsampledGradientLocatesAnAxisAlignedEdgeBetweenPixelCentres) {
+  OpticalTermOptions o;  // blur 0.7 px, the fine pass's
+  double sum1 = 0, sum4 = 0, sum_window = 0;
+  int n = 0;
+  for (double edge = 11.5; edge < 12.49; edge += 0.1, ++n) {
+    o.gradient_upsample = 1;
+    const double at1 = gradient_peak_row(edge, o);
+    // Bilinear interpolation of a sampled peak is piecewise linear: its maximum lies on
+    // a pixel centre, whatever the edge's sub-pixel position.
+    EXPECT_NEAR(at1, std::round(at1), 0.011) << edge;
+    o.gradient_upsample = 4;
+    const double at4 = gradient_peak_row(edge, o);
+    // Not exact either: with little blur the peak leans toward the larger of the two
+    // grey-level jumps a box-filtered edge makes (edge 11.8: jumps of 84 and 36 levels,
+    // peak at 11.63).
+    EXPECT_NEAR(at4, edge, 0.2) << edge;
+    // Upsampled over a window only: the same inside it.
+    const double at_window = gradient_peak_row(edge, o, cv::Rect(8, 6, 8, 12));
+    EXPECT_NEAR(at_window, at4, 0.011) << edge;
+    sum1 += std::abs(at1 - edge), sum4 += std::abs(at4 - edge), sum_window += std::abs(at_window - edge);
+  }
+  EXPECT_NEAR(sum1 / n, 0.25, 0.06);  // uniform in +-0.5 px
+  EXPECT_LT(sum4 / n, 0.5 * sum1 / n);
+  // The gradient stays in grey levels per IMAGE pixel: a ramp of 3 levels per row reads
+  // 3 on either grid (away from the borders).
+  cv::Mat ramp(24, 24, CV_32FC1);
+  for (int v = 0; v < ramp.rows; ++v) ramp.row(v).setTo(40 + 3 * v);
+  for (int k : {1, 4}) {
+    o.gradient_upsample = k;
+    const Eigen::Vector2d g = sample_gradient(make_gradient_image(ramp, o), {12.3, 11.6});
+    EXPECT_NEAR(g.y(), 3.0, 1e-3) << k;
+    EXPECT_NEAR(g.x(), 0.0, 1e-3) << k;
+  }
+}
+
+// ---------------------------------------------------------------- silhouette regions
+
+// The FLIR regions of the APC at the truth.
+SilhouetteRegions truth_flir_regions(const Frame& f, const FeaturePredictor& pred) {
+  const Hypothesis h = truth_hypothesis(f);
+  const std::size_t ti = *h.thermal;
+  return silhouette_regions(pred, h.rig.sensor(ti).intrinsics, h.rig.sensor_from_world(ti), h.world_from_model);
+}
+
+TEST(SilhouetteRegion, InsidePointsAreTheSimulatedObjectAndTheBandIsNot) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const SilhouetteRegions r = truth_flir_regions(f, pred);
+  ASSERT_FALSE(r.empty());
+  // Against the simulator's own object mask (its pixel-centre rays): the 2x2 sub-pixel
+  // points agree except along the outline.
+  const cv::Mat& mask = f.sim.thermal.mask;
+  auto on_object = [&](const Eigen::Vector2f& p) {
+    return mask.at<std::uint8_t>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x()))) != 0;
+  };
+  const double in = std::count_if(r.inside.begin(), r.inside.end(), on_object) / static_cast<double>(r.inside.size());
+  const double band = std::count_if(r.band.begin(), r.band.end(), on_object) / static_cast<double>(r.band.size());
+  EXPECT_GT(in, 0.9);
+  EXPECT_LT(band, 0.1);
+  // 4 sub-pixel points per object pixel.
+  const int object_pixels = cv::countNonZero(mask);
+  EXPECT_NEAR(static_cast<double>(r.inside.size()) / (4.0 * object_pixels), 1.0, 0.1);
+}
+
+TEST(SilhouetteRegion, ContrastPeaksWhereTheFlirImageHasTheObject) {
+  const Frame& f = apc_frame();
+  const FeaturePredictor pred(f.model);
+  const SilhouetteRegions r = truth_flir_regions(f, pred);
+  const cv::Mat grey = grey_levels(f.inputs.data.thermal);
+  auto peak = [&](const cv::Mat& image) {
+    double best = -1e9;
+    Eigen::Vector2d at(99, 99);
+    for (double a = -6; a <= 6; a += 0.5)
+      for (double b = -6; b <= 6; b += 0.5) {
+        const double c = region_contrast(image, r, {a, b});
+        if (c > best) best = c, at = {a, b};
+      }
+    EXPECT_GT(best, 10.0);  // grey levels: the warm hull stands out
+    return at;
+  };
+  // Near the truth — a basin selector, not an estimate: the hull is not evenly warm
+  // (here the peak is 1 px off in u), the fine edge term refines it.
+  const Eigen::Vector2d at = peak(grey);
+  EXPECT_LE(at.norm(), 1.01) << at.transpose();
+  // The FLIR image moved by a known whole-pixel shift (3, -2): the peak moves with it.
+  cv::Mat moved;
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 3, 0, 1, -2);
+  cv::warpAffine(grey, moved, shift, grey.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  const Eigen::Vector2d moved_at = peak(moved);
+  EXPECT_LE((moved_at - at - Eigen::Vector2d(3, -2)).norm(), 0.51) << moved_at.transpose();
+  EXPECT_EQ(region_contrast(grey, SilhouetteRegions{}, {0, 0}), 0.0);
 }
 
 TEST(MatchError, EachTermIsLowestNearTheTruth) {
@@ -201,9 +313,16 @@ TEST(MatchError, FlirPolarityRewardsOnlyAHotterObject) {
   const MatchError cold_expected(pred, truth_hypothesis(f), inverted.data, o);
   EXPECT_NEAR(cold_expected.evaluate(MatchParams{}).flir, e_hot, 0.02);
   o.optical.flir_polarity = 0;
+  o.optical.flir_signed_share = 0;  // all unsigned: blind to the polarity
   const MatchError a(pred, truth_hypothesis(f), f.inputs.data, o), b(pred, truth_hypothesis(f), inverted.data, o);
-  EXPECT_NEAR(a.evaluate(MatchParams{}).flir, b.evaluate(MatchParams{}).flir, 0.02);
-  EXPECT_LE(a.evaluate(MatchParams{}).flir, e_hot + 1e-9);  // signed earns no more than unsigned
+  const double e_unsigned = a.evaluate(MatchParams{}).flir;
+  EXPECT_NEAR(e_unsigned, b.evaluate(MatchParams{}).flir, 0.02);
+  EXPECT_LE(e_unsigned, e_hot + 1e-9);  // signed earns no more than unsigned
+  // Half and half (the default): per sample the mean of the two scores, so the term
+  // is the mean of the unsigned and the hot-object signed terms.
+  o.optical.flir_signed_share = 0.5;
+  const MatchError mixed(pred, truth_hypothesis(f), f.inputs.data, o);
+  EXPECT_NEAR(mixed.evaluate(MatchParams{}).flir, 0.5 * (e_unsigned + e_hot), 1e-9);
 }
 
 // The FLIR's minimum over its offset box lies at the truth (within a pixel) with the
@@ -425,7 +544,9 @@ TEST(Search, HeadingRestartsRecoverAStartFarOffInHeading) {
               single.errors->position_m, single.errors->heading_deg, single.search.terms.total, single.search.evaluations,
               multi.errors->position_m, multi.errors->heading_deg, multi.search.terms.total, multi.search.evaluations);
   EXPECT_GT(multi.search.evaluations, single.search.evaluations);
-  EXPECT_LE(multi.search.terms.total, single.search.terms.total + 1e-9);
+  // Within a hair: the offset scan keeps its re-run by the match error minus the FLIR
+  // region score (MatchOptions::flir_region_scan), so the plain total can differ a little.
+  EXPECT_LE(multi.search.terms.total, single.search.terms.total + 0.002);
   EXPECT_LT(multi.errors->position_m, 0.25);
   EXPECT_LT(multi.errors->heading_deg, 2.0);
   EXPECT_EQ(multi.search.params, again.search.params);  // deterministic
@@ -436,12 +557,40 @@ TEST(Search, OffsetScanNeverRaisesTheMatchError) {
   MatchOptions o;
   o.init = MatchInit::perturb;
   o.seed = 5;
+  // Without the FLIR region score, whose acceptance rule is the match error minus that
+  // score (FlirOffsetScanFindsAnOffsetSixPixelsOff below).
+  o.flir_region_scan = false;
   o.offset_scan = false;
   const MatchResult plain = match_frame(f.model, f.inputs, o);
   o.offset_scan = true;
   const MatchResult scanned = match_frame(f.model, f.inputs, o);
   EXPECT_LE(scanned.search.terms.total, plain.search.terms.total + 1e-12);
   EXPECT_GE(scanned.search.evaluations, plain.search.evaluations + 17 * 17);
+}
+
+// Only the FLIR offset free, started 6 px and 5.7 px off (three of the local search's
+// 2 px steps): the offset scans find it over the whole box.
+TEST(Search, FlirOffsetScanFindsAnOffsetSixPixelsOff) {
+  const Frame& f = apc_frame();
+  const Hypothesis th = truth_hypothesis(f);
+  const double z = th.platform_from_model0().translation.z();
+  const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
+  for (const Eigen::Vector2d& off_px : {Eigen::Vector2d(6, 0), Eigen::Vector2d(-4, 4)}) {
+    MatchParams off{};
+    off[kFlirDx] = off_px.x() * z / kf.su, off[kFlirDy] = off_px.y() * z / kf.sv;
+    MatchInputs in = f.inputs;
+    in.rig = th.rig_at(off);
+    MatchOptions o;
+    o.init = MatchInit::pose;
+    MatchParamMask only_flir{};
+    only_flir[kFlirDx] = only_flir[kFlirDy] = true;
+    o.free = only_flir;
+    const MatchResult r = match_frame(f.model, in, o);
+    ASSERT_TRUE(r.errors && r.start_errors);
+    EXPECT_NEAR(r.start_errors->flir_px, off_px.norm(), 0.05);
+    EXPECT_LT(r.errors->flir_px, 0.75) << off_px.transpose();
+    EXPECT_EQ(r.errors->position_m, 0.0);  // the pose locked
+  }
 }
 
 // The range stage: a start 3 m too deep and 1 m off across (and 12 deg in heading)

@@ -2,11 +2,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/pinhole.h"
+#include "match/silhouette_region.h"
 
 namespace mv {
 
@@ -116,6 +120,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     co.optical.blur_px = o.coarse_blur_px;
     co.optical.flir_blur_px = o.coarse_flir_blur_px;
     co.optical.flir_polarity = o.coarse_flir_polarity;
+    // At a blur of pixels the bilinear peak's pixel-centre bias does not matter.
+    co.optical.gradient_upsample = 1;
     coarse.emplace(predictor, start, in.data, co);
   }
   // The coarse pass from parameters s0 (none without a coarse error).
@@ -151,26 +157,29 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     if (rc.cancelled) return rc;
     return fine_pass(rc, s0, trace);
   };
-  // Moves p to the candidate with the lowest total of e if it beats p's own (candidates
-  // evaluated in parallel; a fixed rule, so deterministic); returns the evaluations made.
-  auto take_best = [&](const MatchError& e, const std::vector<MatchParams>& cand, MatchParams& p) {
-    std::vector<double> tot(cand.size(), 2.0);
+  // Moves p to the candidate with the lowest score if it beats p's own (candidates
+  // scored in parallel; a fixed rule, so deterministic); returns the evaluations made.
+  // `score(q)` is a match error's total (or the FLIR offset criterion below).
+  using Score = std::function<double(const MatchParams&)>;
+  auto take_best = [&](const Score& score, const std::vector<MatchParams>& cand, MatchParams& p) {
+    std::vector<double> tot(cand.size(), std::numeric_limits<double>::infinity());
     auto one = [&](std::size_t j) {
       if (cancel && cancel->load()) return;
-      tot[j] = e.evaluate(cand[j]).total;
+      tot[j] = score(cand[j]);
     };
     if (o.parallel) tbb::parallel_for(std::size_t{0}, cand.size(), one);
     else for (std::size_t j = 0; j < cand.size(); ++j) one(j);
-    double best = e.evaluate(p).total;
+    double best = score(p);
     MatchParams chosen = p;
     for (std::size_t j = 0; j < cand.size(); ++j)
       if (tot[j] < best - 1e-9) best = tot[j], chosen = cand[j];
     p = chosen;
     return static_cast<int>(cand.size()) + 1;
   };
-  // Grid scan of parameters ix, iy of p on error e: +-range at step around p (inside the
-  // search box), p moved to the best; returns the evaluations made.
-  auto grid_scan = [&](const MatchError& e, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x,
+  auto total_of = [](const MatchError& e) { return [&e](const MatchParams& q) { return e.evaluate(q).total; }; };
+  // Grid scan of parameters ix, iy of p: +-range at step around p (inside the search
+  // box), p moved to the best score; returns the evaluations made.
+  auto grid_scan = [&](const Score& score, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x,
                        double step_y) {
     const int nx = static_cast<int>(std::lround(range_x / step_x)), ny = static_cast<int>(std::lround(range_y / step_y));
     std::vector<MatchParams> cand;
@@ -182,26 +191,82 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
         if (so.limits[iy] > 0 && std::abs(q[iy]) > so.limits[iy]) continue;
         cand.push_back(q);
       }
-    return take_best(e, cand, p);
+    return take_best(score, cand, p);
   };
-  // The FLIR offset of p, the pose held: the whole box at 1 px on the FLIR term alone
-  // (coarse blur and polarity), then +-1 px at 0.25 px on the fine FLIR term.
+  // The FLIR region contrast (match/silhouette_region.h) as a score in the FLIR term's
+  // units: contrast (grey levels, signed by coarse_flir_polarity, unsigned at 0) /
+  // flir_region_scale. `regions_at(p)` builds the silhouette regions at p's pose;
+  // `contrast(r, p, q)` scores regions r (built at p) for q's FLIR offset: a change of
+  // the offset moves the silhouette by the shift of the model centre's projection
+  // (exact at the centre; the object's depth extent changes the shift at its ends by a
+  // few per cent).
+  cv::Mat flir_grey;  // made on first use
+  const Eigen::Vector3d centre_in_model = model.bbox_min() + 0.5 * model.size();
+  struct FlirRegions {
+    SilhouetteRegions regions;
+    Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
+  };
+  auto flir_centre_px = [&](const MatchParams& q) {
+    const std::size_t ti = *start.thermal;
+    const Rig r = start.rig_at(q);
+    return project(r.sensor(ti).intrinsics, r.sensor_from_world(ti) * (start.world_from_model * centre_in_model));
+  };
+  auto regions_at = [&](const MatchParams& p) {
+    const std::size_t ti = *start.thermal;
+    if (flir_grey.empty()) flir_grey = grey_levels(in.data.thermal);
+    FlirRegions fr;
+    const std::optional<Eigen::Vector2d> c = flir_centre_px(p);
+    if (!c) return fr;
+    const Rig rig = start.rig_at(p);
+    fr.regions = silhouette_regions(predictor, rig.sensor(ti).intrinsics, rig.sensor_from_world(ti), start.world_from_model,
+                                    o.flir_region_band_px);
+    fr.centre_px = *c;
+    return fr;
+  };
+  auto region_score = [&](const FlirRegions& fr, const MatchParams& q) {
+    if (fr.regions.empty()) return 0.0;
+    const std::optional<Eigen::Vector2d> c = flir_centre_px(q);
+    if (!c) return 0.0;
+    const double d = region_contrast(flir_grey, fr.regions, *c - fr.centre_px);
+    return (o.coarse_flir_polarity != 0 ? o.coarse_flir_polarity * d : std::abs(d)) / o.flir_region_scale;
+  };
+  const bool use_flir_region = o.flir_region_scan && error.uses_flir() && so.free[kFlirDx] && so.free[kFlirDy];
+  // The FLIR offset of p, the pose held. Without the region scan: the whole box at 1 px
+  // on the coarse FLIR edge term, then +-1 px at 0.25 px on the fine FLIR term. With it,
+  // both grids minimise the fine FLIR term minus the region score (see MatchOptions).
   auto flir_offset_scan = [&](MatchParams& p) {
     if (!so.free[kFlirDx] || !so.free[kFlirDy] || !error.uses_flir()) return 0;
     const MatchParams fs = so.initial_steps;  // 2 px FLIR (default_search_options)
     MatchErrorOptions fo = o.error;
     fo.weights = {0, 0, 1};
+    const MatchError flir_fine(predictor, start, in.data, fo, &error);
+    if (use_flir_region) {
+      const FlirRegions fr = regions_at(p);
+      const Score flir_and_region = [&](const MatchParams& q) {
+        return flir_fine.evaluate(q).total - region_score(fr, q);
+      };
+      int n = grid_scan(flir_and_region, p, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2,
+                        fs[kFlirDy] / 2);
+      return n + grid_scan(flir_and_region, p, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8,
+                           fs[kFlirDy] / 8);
+    }
     fo.optical.blur_px = std::max(o.coarse_blur_px, o.error.optical.blur_px);
     if (o.coarse_flir_blur_px >= 0) fo.optical.flir_blur_px = std::max(o.coarse_flir_blur_px, o.error.optical.blur_px);
     fo.optical.flir_polarity = o.coarse_flir_polarity;
-    const MatchError flir_coarse(predictor, start, in.data, fo);
-    int n = grid_scan(flir_coarse, p, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2, fs[kFlirDy] / 2);
-    fo.optical.blur_px = o.error.optical.blur_px;
-    fo.optical.flir_blur_px = o.error.optical.flir_blur_px;
-    fo.optical.flir_polarity = o.error.optical.flir_polarity;
-    const MatchError flir_fine(predictor, start, in.data, fo);
-    n += grid_scan(flir_fine, p, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8, fs[kFlirDy] / 8);
-    return n;
+    fo.optical.gradient_upsample = 1;
+    const MatchError flir_coarse(predictor, start, in.data, fo, coarse ? &*coarse : nullptr);
+    int n = grid_scan(total_of(flir_coarse), p, kFlirDx, kFlirDy, so.limits[kFlirDx], so.limits[kFlirDy], fs[kFlirDx] / 2,
+                      fs[kFlirDy] / 2);
+    return n + grid_scan(total_of(flir_fine), p, kFlirDx, kFlirDy, fs[kFlirDx] / 2, fs[kFlirDy] / 2, fs[kFlirDx] / 8,
+                         fs[kFlirDy] / 8);
+  };
+  // The match error with the region score (weighted as the FLIR term is): what the
+  // offset scan compares its re-run against the search's result by.
+  auto total_with_region = [&](const MatchParams& q, double total) {
+    if (!use_flir_region) return total;
+    const MatchWeights& w = o.error.weights;
+    const double wsum = (error.uses_range() ? w.range : 0) + (error.uses_color() ? w.color : 0) + w.flir;
+    return total - w.flir / wsum * region_score(regions_at(q), q);
   };
   // A search with restarts: the coarse pass from the start and from the start turned by
   // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
@@ -241,7 +306,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       MatchErrorOptions co = o.error;
       co.weights = {0, 1, 0};
       co.optical.blur_px = o.colour_scan_blur_px;
-      const MatchError colour_only(predictor, start, in.data, co);
+      const MatchError colour_only(predictor, start, in.data, co, &error);
       const Pinhole& kc = start.rig.sensor(*start.color).intrinsics;
       const double z = std::max(1.0, start.platform_from_model0().translation.z() + base[kDz]);
       const int n = static_cast<int>(std::lround(o.colour_scan_px / o.colour_scan_step_px));
@@ -260,7 +325,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
             if (so.limits[k] > 0 && std::abs(q[k]) > so.limits[k]) inside = false;
           if (inside) cand.push_back(q);
         }
-      evaluations += take_best(colour_only, cand, base);
+      evaluations += take_best(total_of(colour_only), cand, base);
       // The FLIR offset likewise (the colour scan kept the FLIR image fixed).
       evaluations += flir_offset_scan(base);
     }
@@ -348,7 +413,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     MatchParams p = rs.params;
     int evals = 0;
     auto scan = [&](const MatchError& e, int ix, int iy, double range_x, double range_y, double step_x, double step_y) {
-      evals += grid_scan(e, p, ix, iy, range_x, range_y, step_x, step_y);
+      evals += grid_scan(total_of(e), p, ix, iy, range_x, range_y, step_x, step_y);
     };
     const MatchParams fs = so.initial_steps;  // 2 px FLIR, 0.5 px LADAR (default_search_options)
     evals += flir_offset_scan(p);
@@ -371,8 +436,9 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     TraceSink collect;
     if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
     SearchResult rf = local_search(error, fine, collect, cancel, p);
-    // Kept only if the whole match error improves on the search's result.
-    if (rf.terms.total < rs.terms.total) {
+    // Kept only if the whole match error (with the region score) improves on the
+    // search's result.
+    if (total_with_region(rf.params, rf.terms.total) < total_with_region(rs.params, rs.terms.total)) {
       for (const TraceStep& t : steps)
         if (t.phase != "start") trace(t);
       rf.evaluations += rs.evaluations + evals;
@@ -396,7 +462,10 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     std::vector<TraceStep> best_trace;
     bool have = false;
     for (int i = 0; i < n; ++i) {
-      if (cancel && cancel->load()) break;
+      if (cancel && cancel->load()) {
+        r.search.cancelled = true;  // also when no search has run yet
+        break;
+      }
       MatchParams s{};
       s[kDheading] = 2 * std::numbers::pi * i / n;
       std::vector<TraceStep> trace;

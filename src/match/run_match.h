@@ -118,6 +118,20 @@ struct MatchOptions {
   // offset_scan; the restarts start from there. The range stage leaves the object
   // where the LADAR sees it, i.e. off in colour by the start's LADAR offset error (up
   // to ~1 LADAR px = ~2.3 colour px, more with the position error). 0 = off.
+  // The FLIR offset scans (after the colour scan and after the search; the pose held)
+  // minimise, over the offset box, the fine FLIR term minus a region score: the
+  // contrast between the mean grey inside the predicted silhouette and a band of
+  // flir_region_band_px around it (match/silhouette_region.h; signed by
+  // coarse_flir_polarity, unsigned at 0), divided by flir_region_scale grey levels.
+  // The offset scan's re-run is then kept if the match error minus the region score
+  // (weighted as the FLIR term) drops. Why: the edge term's minimum over the box lay on
+  // clutter several pixels off in some frames; with the pose at the truth on 120
+  // benchmark frames (bench_match --flir-dump), the minimum lay more than 1 px from the
+  // true offset in 2 (the region score alone: 2, other frames; together: 1). Off: the
+  // coarse edge term over the box, then the fine one over +-1 px.
+  bool flir_region_scan = true;
+  double flir_region_band_px = 3.0;
+  double flir_region_scale = 50.0;
   double colour_scan_px = 6.0;
   double colour_scan_step_px = 0.5;
   double colour_scan_blur_px = 0.7;
