@@ -127,10 +127,12 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   // The coarse pass from parameters s0 (none without a coarse error).
   // extra_floor > 1: stop at extra_floor x the coarse floors (the restarts' capped passes);
   // start_factor > 0 caps the initial steps at start_factor x the coarse floors (a capped pass's winner continues at 2x its floor).
+  bool hold_ladar_in_coarse = false;  // set once the range stage and the colour scan have placed the LADAR offset
   auto coarse_pass = [&](const MatchParams& s0, const TraceSink& trace, double extra_floor = 1.0,
                          double start_factor = 0.0) {
     SearchOptions c = so;
     c.polish = false;
+    if (hold_ladar_in_coarse) c.free[kLadarDx] = c.free[kLadarDy] = false;
     for (double& f : c.floor_steps) f *= o.coarse_floor_factor;
     if (start_factor > 0)
       for (int i = 0; i < kMatchParamCount; ++i)
@@ -328,6 +330,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       evaluations += take_best(total_of(colour_only), cand, base);
       // The FLIR offset likewise (the colour scan kept the FLIR image fixed).
       evaluations += flir_offset_scan(base);
+      hold_ladar_in_coarse = o.coarse_holds_ladar_offset;
     }
     if (!coarse || o.restarts <= 0 || !so.free[kDheading]) {
       SearchResult r = search(base, trace);

@@ -132,6 +132,13 @@ struct MatchOptions {
   bool flir_region_scan = true;
   double flir_region_band_px = 3.0;
   double flir_region_scale = 50.0;
+  // After the range stage and the colour scan (which leave the LADAR offset within
+  // ~0.3 px of the truth on the benchmark), the coarse passes hold the LADAR offset;
+  // the fine passes and the offset scan move it again. The blurred coarse objective
+  // otherwise slid the object 0.3-0.6 m across with the LADAR (1-2 px) and FLIR (2-3 px)
+  // offsets compensating, onto background edges in colour: 8 of 60 frames on seed 3.
+  // Holding the FLIR offset as well did worse (49 vs 52 of 60 on seed 3).
+  bool coarse_holds_ladar_offset = true;
   double colour_scan_px = 6.0;
   double colour_scan_step_px = 0.5;
   double colour_scan_blur_px = 0.7;
