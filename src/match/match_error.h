@@ -35,7 +35,10 @@
 // contrast sign is not known a priori and changes ALONG one silhouette edge (a vehicle
 // darker than the sky above it may be lighter than the shaded ground below it; in the
 // FLIR a sun-lit cold side can be darker than warm soil in the evening), so a signed
-// score would reward the wrong edges as often as the right ones.
+// score would reward the wrong edges as often as the right ones. The FLIR's fine score
+// is half unsigned, half signed for a hot object (OpticalTermOptions::flir_signed_share):
+// a running vehicle is mostly warmer than its surroundings, and there a clutter edge of
+// the wrong polarity earns only half.
 #pragma once
 
 #include <Eigen/Core>

@@ -198,10 +198,10 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   // The FLIR region contrast (match/silhouette_region.h) as a score in the FLIR term's
   // units: contrast (grey levels, signed by coarse_flir_polarity, unsigned at 0) /
   // flir_region_scale. `regions_at(p)` builds the silhouette regions at p's pose;
-  // `contrast(r, p, q)` scores regions r (built at p) for q's FLIR offset: a change of
-  // the offset moves the silhouette by the shift of the model centre's projection
-  // (exact at the centre; the object's depth extent changes the shift at its ends by a
-  // few per cent).
+  // `region_score(regions, q)` scores them for q's FLIR offset (q = p but for the
+  // offset): a change of the offset moves the silhouette by the shift of the model
+  // centre's projection (exact at the centre; the object's depth extent changes the
+  // shift at its ends by a few per cent).
   cv::Mat flir_grey;  // made on first use
   const Eigen::Vector3d centre_in_model = model.bbox_min() + 0.5 * model.size();
   struct FlirRegions {
