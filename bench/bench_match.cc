@@ -191,6 +191,8 @@ void apply_env(MatchOptions& o) {
   if (const char* v = std::getenv("MV_MATCH_FINE_FROM_RANGE")) o.fine_from_range_stage = std::atoi(v) != 0;
   if (const char* v = std::getenv("MV_MATCH_GROUND_PLANE")) o.error.range.ground_plane = std::atoi(v) != 0;
   if (const char* v = std::getenv("MV_MATCH_POLISH")) o.polish = std::atoi(v) != 0;
+  if (const char* v = std::getenv("MV_MATCH_RANGE_RESTARTS")) o.range_stage_restarts = std::atoi(v);
+  if (const char* v = std::getenv("MV_MATCH_RANGE_RESTART_DEG")) o.range_stage_restart_deg = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_COARSE_HOLD_LADAR")) o.coarse_holds_ladar_offset = std::atoi(v) != 0;
   if (const char* v = std::getenv("MV_MATCH_FLIR_REGION_SCALE")) o.flir_region_scale = std::atof(v);
   if (const char* v = std::getenv("MV_MATCH_FLIR_SIGNED")) o.error.optical.flir_signed_share = std::atof(v);

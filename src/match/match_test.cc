@@ -615,6 +615,32 @@ TEST(Search, RangeStageRecoversAStartMetresOffInDepth) {
   EXPECT_NE(r.search.evaluations, without.search.evaluations);
 }
 
+// The range stage's restarts: a start 24 deg off in heading and 0.8 m across; the
+// range stage also runs from the start turned by +-15 deg, and the lowest range term's
+// result goes on. On this frame a single range stage recovers as well (its range basin
+// is wide); on the benchmark's seed 3, 2 frames were recovered only with the restarts.
+TEST(Search, RangeStageRestartsRecoverAStartFarOffInHeading) {
+  const Frame& f = apc_frame();
+  const Hypothesis th = truth_hypothesis(f);
+  MatchParams off{};
+  off[kDx] = 0.8, off[kDheading] = -24 * kDeg;
+  MatchInputs in = f.inputs;
+  in.rig = th.rig_at(off);
+  MatchOptions o;
+  o.init = MatchInit::pose;
+  ASSERT_EQ(o.range_stage_restarts, 1);
+  const MatchResult r = match_frame(f.model, in, o);
+  o.range_stage_restarts = 0;
+  const MatchResult single = match_frame(f.model, in, o);
+  ASSERT_TRUE(r.errors && single.errors);
+  std::printf("range stage from 3 headings: %.3f m %.2f deg (%d evaluations); from the start only: %.3f m %.2f deg (%d)\n",
+              r.errors->position_m, r.errors->heading_deg, r.search.evaluations, single.errors->position_m,
+              single.errors->heading_deg, single.search.evaluations);
+  EXPECT_LT(r.errors->position_m, 0.25);
+  EXPECT_LT(r.errors->heading_deg, 2.0);
+  EXPECT_GT(r.search.evaluations, single.search.evaluations);
+}
+
 TEST(MatchJob, CancellingStopsWithin100Milliseconds) {
   const Frame& f = apc_frame();
   Scene scene = default_scene();

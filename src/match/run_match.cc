@@ -287,8 +287,20 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       rs.free = MatchParamMask{};
       for (int i : {kDx, kDy, kDz, kDheading}) rs.free[i] = so.free[i];
       for (double& f : rs.floor_steps) f *= o.coarse_floor_factor;
-      const SearchResult rr = local_search(range_only, rs, {}, cancel, MatchParams{});
-      evaluations += rr.evaluations, seconds += rr.seconds;
+      // From the start and from the start turned by +-k range_stage_restart_deg; the
+      // lowest range term wins (ties to the earlier start).
+      SearchResult rr;
+      for (int k = 0; k <= 2 * std::max(0, so.free[kDheading] ? o.range_stage_restarts : 0); ++k) {
+        MatchParams s0{};
+        s0[kDheading] = ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0) * o.range_stage_restart_deg * std::numbers::pi / 180.0;
+        const SearchResult r1 = local_search(range_only, rs, {}, cancel, s0);
+        evaluations += r1.evaluations, seconds += r1.seconds;
+        if (k == 0 || r1.terms.total < rr.terms.total) rr = r1;
+        if (r1.cancelled) {
+          rr.cancelled = true;
+          break;
+        }
+      }
       if (rr.cancelled) {
         SearchResult c = rr;
         c.start_terms = c.terms = error.evaluate(MatchParams{});

@@ -91,6 +91,13 @@ struct MatchOptions {
   // a few times in 20, in a basin where the colour and FLIR silhouettes fit a wrong,
   // nearer or farther object (range term ~0.5 against ~0.15 at the truth).
   bool range_stage = true;
+  // The range stage also runs from the start turned by +-k range_stage_restart_deg,
+  // k = 1..range_stage_restarts, and the lowest range term's result goes on. A start
+  // ~15 deg off in heading otherwise sometimes settled in a range basin 20 deg off, from
+  // which no later stage returned (totals ~0.55 against ~0.27 at the truth). Range-only
+  // evaluations are cheap (no edge prediction): +0.05 s per frame.
+  int range_stage_restarts = 1;
+  double range_stage_restart_deg = 15.0;
   // The restarts' coarse passes stop at restart_floor_factor x the coarse floors; only
   // the winner continues down to the coarse floors (1 = every start searched in full).
   // Off (1) by default: at 4 the 20-frame benchmark sample lost 4 of 14 successes (the
