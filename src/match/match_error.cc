@@ -49,6 +49,7 @@ cv::Mat gradient_of(cv::Mat f, double sigma, double per_cell) {
 }
 
 Eigen::Vector2d bilinear(const cv::Mat& g, double u, double v) {
+  if (g.cols < 2 || g.rows < 2) return Eigen::Vector2d::Zero();  // no 2 x 2 stencil
   const int u0 = std::min(static_cast<int>(u), g.cols - 2), v0 = std::min(static_cast<int>(v), g.rows - 2);
   const double fu = u - u0, fv = v - v0;
   const cv::Vec2f* r0 = g.ptr<cv::Vec2f>(v0);

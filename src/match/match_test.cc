@@ -158,6 +158,11 @@ TEST(Gradient, StepEdgeGivesHalfTheStepPerPixelAcrossIt) {
   EXPECT_NEAR(at.y(), 0.0, 1e-4);
   EXPECT_NEAR(sample_gradient(g, {3, 10}).norm(), 0.0, 1e-6);
   EXPECT_EQ(sample_gradient(g, {-1, 10}).norm(), 0.0);  // outside the image
+  // A one-pixel image has no stencil: zero, not a read past it (either grid).
+  for (int k : {1, 4}) {
+    o.gradient_upsample = k;
+    EXPECT_EQ(sample_gradient(make_gradient_image(cv::Mat(1, 1, CV_8UC1, cv::Scalar(9)), o), {0, 0}).norm(), 0.0);
+  }
 }
 
 // Where |g_v| peaks along a vertical line through an image with a horizontal, box-filter
