@@ -413,7 +413,7 @@ int sensitivity(int frames, std::uint64_t seed) {
   return 0;
 }
 
-// --flir-dump [--pose truth|search]: per frame, with the pose held at the truth, every
+// --flir-dump: per frame, with the pose held at the truth, every
 // FLIR offset over +-8 px at 0.5 px relative to the truth's: the fine FLIR edge term
 // unsigned and signed (polarity +1), and the region contrast (match/silhouette_region.h).
 // One line "frame du dv unsigned signed contrast" per offset, for offline analysis.
@@ -436,8 +436,8 @@ int flir_dump(int frames, std::uint64_t seed) {
     const MatchError signed_term(pred, th, in.data, eo);
     const SilhouetteRegions reg = silhouette_regions(pred, k, th.rig.sensor_from_world(ti), th.world_from_model);
     const cv::Mat grey = grey_levels(in.data.thermal);
-    // The silhouette moves by -su dT / Z per offset change dT? Measured, not assumed:
-    // the model centre's projection at +1 px worth of offset.
+    // Which way the silhouette moves for a positive offset change: measured from the
+    // model centre's projection, not assumed.
     MatchParams one{};
     one[kFlirDx] = z / k.su;
     const Eigen::Vector3d c = bf.model.bbox_min() + 0.5 * bf.model.size();
@@ -626,7 +626,8 @@ void BM_MatchErrorEvaluation(benchmark::State& state) {
 BENCHMARK(BM_MatchErrorEvaluation)->Unit(benchmark::kMicrosecond);
 
 // Making the gradient images of one frame (colour 720x480 and FLIR 256x256) at the
-// fine pass's blur, on one core: x1 (the image's grid) and x4 (the default upsampling).
+// fine pass's blur, on one core: x1 (the image's grid) and x4 over the whole images
+// (BM_MatchErrorConstruction: x4 over the object's window only, as a match makes them).
 void BM_GradientImages(benchmark::State& state) {
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   const SpeedFixture& f = fixture();
@@ -638,6 +639,15 @@ void BM_GradientImages(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GradientImages)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_MatchErrorConstruction(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const SpeedFixture& f = fixture();
+  const FeaturePredictor pred(f.model);
+  const Hypothesis h = Hypothesis::from_rig(f.inputs.rig, f.inputs.world_from_model);
+  for (auto _ : state) benchmark::DoNotOptimize(MatchError(pred, h, f.inputs.data).uses_color());
+}
+BENCHMARK(BM_MatchErrorConstruction)->Unit(benchmark::kMillisecond);
 
 void BM_WholeSearchFromPerturbation(benchmark::State& state) {
   const SpeedFixture& f = fixture();
