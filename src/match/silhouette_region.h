@@ -9,7 +9,7 @@
 // clutter several pixels off. The region contrast averages over every pixel of the
 // object and of its surroundings instead; on the 60 benchmark frames, with the pose
 // held at the truth, its maximum over the box lay within 1 px of the true offset in
-// 59 (the edge terms': 53-56, depending on blur and polarity).
+// 59 (the fine edge term's minimum: 53 unsigned, 56 signed; bench_match --flir-dump).
 //
 // Pixels: image coordinates with pixel centres at integers (geometry/pinhole.h).
 #pragma once
