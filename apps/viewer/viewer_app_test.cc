@@ -45,9 +45,11 @@ const PanelInfo* panel(const std::vector<PanelInfo>& ps, const std::string& name
 }
 
 bool reddish(const cv::Vec3b& p) { return p[0] > p[1] + 60 && p[0] > p[2] + 60; }
+bool greenish(const cv::Vec3b& p) { return p[1] > p[0] + 60 && p[1] > p[2] + 60; }
 
-// Fraction of the points that have a red pixel within `r` pixels.
-double red_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, int r = 2) {
+// Fraction of the points that have a pixel of colour `is` within `r` pixels.
+template <class Pred>
+double colour_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, Pred is, int r = 2) {
   int hits = 0, n = 0;
   for (const auto& p : pts) {
     const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
@@ -55,10 +57,15 @@ double red_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts,
     ++n;
     bool found = false;
     for (int dy = -r; dy <= r && !found; ++dy)
-      for (int dx = -r; dx <= r && !found; ++dx) found = reddish(img.at<cv::Vec3b>(y0 + dy, x0 + dx));
+      for (int dx = -r; dx <= r && !found; ++dx) found = is(img.at<cv::Vec3b>(y0 + dy, x0 + dx));
     hits += found;
   }
   return n ? static_cast<double>(hits) / n : 0;
+}
+double red_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts) { return colour_fraction(img, pts, reddish); }
+// Red, or green drawn over it: internal edges (green) are drawn after the silhouette.
+double edge_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts) {
+  return colour_fraction(img, pts, [](const cv::Vec3b& p) { return reddish(p) || greenish(p); });
 }
 
 TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt) {
@@ -116,8 +123,14 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   }
   ASSERT_GT(on.size(), 20u);
   const double f_on = red_fraction(img, on), f_off = red_fraction(img, off);
-  EXPECT_GT(f_on, 0.85) << "silhouette samples with red nearby";
+  const double e_on = edge_fraction(img, on), e_off = edge_fraction(img, off);
+  std::printf("silhouette samples near red %.3f, near red or green %.3f; 25 px off: %.3f, %.3f\n", f_on, e_on, f_off, e_off);
+  // At the panel's 0.64x scale the vehicle is ~60 px long and the internal edges
+  // (green, drawn last) cover parts of the silhouette lines.
+  EXPECT_GT(f_on, 0.75) << "silhouette samples with red nearby";
+  EXPECT_GT(e_on, 0.95) << "silhouette samples with a drawn edge nearby";
   EXPECT_LT(f_off, 0.5 * f_on) << "red away from the silhouette";
+  EXPECT_LT(e_off, 0.5 * e_on) << "edges away from the silhouette";
 
   // Clicking the centre of the model panel picks a model point near the POI's ray.
   ASSERT_TRUE(r.model.point());
