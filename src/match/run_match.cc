@@ -420,8 +420,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   };
   // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
   // LADAR offset only the range term, so each is scanned over a grid on its own term
-  // (FLIR: the whole box at 1 px on the blurred gradients, then +-1 px at 0.25 px on the
-  // sharp ones; LADAR: +-1 px at 0.25 px), and the fine search continues from there.
+  // (FLIR: flir_offset_scan over the whole box; LADAR: +-1 px at 0.25 px), and the fine
+  // search continues from there.
   // This catches an offset left in a wrong local minimum of a weak term (the FLIR's).
   auto offset_scan = [&](SearchResult& rs, const TraceSink& trace) {
     if (!o.offset_scan || rs.cancelled) return;

@@ -104,11 +104,12 @@ struct MatchOptions {
   // capped passes' errors do not yet rank the starts right); it saves ~25% evaluations.
   double restart_floor_factor = 1.0;
   // After the search (every init but `headings`): the FLIR offset scanned over its whole
-  // box on the FLIR term alone and the LADAR offset over +-1 px on the range term alone,
-  // the pose held; then the fine search from the best offsets, kept if the match error
-  // drops (see run_match.cc). On by default since the box-wide FLIR grid uses the signed
-  // (coarse_flir_polarity) term, whose minimum is at the true offset: on the 20-frame
-  // sample it fixed the FLIR offset of 1 more frame; it costs ~15% of the evaluations.
+  // box (on the FLIR term alone, or with flir_region_scan the fine FLIR term minus the
+  // region score) and the LADAR offset over +-1 px on the range term alone, the pose
+  // held; then the fine search from the best offsets, kept if the match error (minus
+  // the region score) drops (see run_match.cc). With the signed box-wide FLIR grid it
+  // fixed the FLIR offset of 1 more frame of the 20-frame sample; it costs ~15% of the
+  // evaluations.
   bool offset_scan = true;
   // With a range stage and restarts: also run the fine pass straight from the range
   // stage's result and keep whichever of the two fine results has the lower match
@@ -117,14 +118,6 @@ struct MatchOptions {
   // cannot return; the range stage's result is unbiased but farther from the optical
   // minimum. Costs one more fine pass.
   bool fine_from_range_stage = true;
-  // After the range stage: the colour-only lateral shift (object across the colour
-  // image, FLIR and LADAR offsets compensating) scanned over +-colour_scan_px at
-  // colour_scan_step_px on the colour term alone (gradients blurred by
-  // colour_scan_blur_px, sharp: at 1.5 px the blurred term preferred background edges
-  // more often, 43 vs 46 of 60 frames), then the FLIR offset over its box as in
-  // offset_scan; the restarts start from there. The range stage leaves the object
-  // where the LADAR sees it, i.e. off in colour by the start's LADAR offset error (up
-  // to ~1 LADAR px = ~2.3 colour px, more with the position error). 0 = off.
   // The FLIR offset scans (after the colour scan and after the search; the pose held)
   // minimise, over the offset box, the fine FLIR term minus a region score: the
   // contrast between the mean grey inside the predicted silhouette and a band of
@@ -146,6 +139,14 @@ struct MatchOptions {
   // offsets compensating, onto background edges in colour: 8 of 60 frames on seed 3.
   // Holding the FLIR offset as well did worse (49 vs 52 of 60 on seed 3).
   bool coarse_holds_ladar_offset = true;
+  // After the range stage: the colour-only lateral shift (object across the colour
+  // image, FLIR and LADAR offsets compensating) scanned over +-colour_scan_px at
+  // colour_scan_step_px on the colour term alone (gradients blurred by
+  // colour_scan_blur_px, sharp: at 1.5 px the blurred term preferred background edges
+  // more often, 43 vs 46 of 60 frames), then the FLIR offset over its box as in
+  // offset_scan; the restarts start from there. The range stage leaves the object
+  // where the LADAR sees it, i.e. off in colour by the start's LADAR offset error (up
+  // to ~1 LADAR px = ~2.3 colour px, more with the position error). 0 = off.
   double colour_scan_px = 6.0;
   double colour_scan_step_px = 0.5;
   double colour_scan_blur_px = 0.7;
