@@ -15,15 +15,30 @@ endif()
 
 option(MODELVIEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MODELVIEW_BENCH "Build the benchmarks" ON)
+# The libFuzzer harnesses of fuzz/ (docs/fuzzing.md; scripts/fuzz.sh builds them in
+# build-fuzz/). Clang only; every layer is instrumented for libFuzzer and built with
+# ASan + UBSan; no tests, benchmarks, GL layer or apps are built in this mode.
+option(MODELVIEW_FUZZ "Build the libFuzzer harnesses (clang; ASan + UBSan; no tests, GL or apps)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(MODELVIEW_SANITIZE)
+if(MODELVIEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MODELVIEW_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}). Configure a fresh build folder with "
+                        "CC=clang CXX=clang++ cmake -S . -B build-fuzz -DMODELVIEW_FUZZ=ON, or run scripts/fuzz.sh.")
+  endif()
+  set(MODELVIEW_BENCH OFF)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)  # the harnesses add -fsanitize=fuzzer (fuzz/CMakeLists.txt)
+elseif(MODELVIEW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(GTest REQUIRED)
+if(NOT MODELVIEW_FUZZ)
+  find_package(GTest REQUIRED)
+endif()
 
 # OpenCV (core, imgproc, imgcodecs only). Debian's per-component -dev packages ship
 # no OpenCVConfig.cmake, so the headers and libraries are found directly and
@@ -40,7 +55,11 @@ enable_testing()
 include(GoogleTest)
 
 # modelview_test(<name> <sources...> LIBS <libs...>): one gtest binary per layer.
+# Builds nothing in a MODELVIEW_FUZZ build.
 function(modelview_test name)
+  if(MODELVIEW_FUZZ)
+    return()
+  endif()
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
@@ -51,7 +70,13 @@ function(modelview_test name)
 endfunction()
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(MODELVIEW_FUZZ)
+  # The developer tools of src/ are not harnesses: only `all` would build them.
+  set_target_properties(predict_preview sim_preview PROPERTIES EXCLUDE_FROM_ALL ON)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(apps)
+endif()
 if(MODELVIEW_BENCH)
   add_subdirectory(bench)
 endif()

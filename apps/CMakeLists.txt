@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 
 # The `modelview` command line: one file per subcommand (apps/commands.h).
-add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc cmd_view.cc render_common.cc)
+add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc cmd_view.cc render_common.cc cli_checks.cc)
 target_include_directories(modelview PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(modelview PRIVATE mv_gl mv_view mv_match mv_sim mv_scene CLI11::CLI11)
 target_link_libraries(modelview PRIVATE mv_viewer)  # `modelview view` (apps/viewer)

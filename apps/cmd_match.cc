@@ -2,11 +2,14 @@
 // LADAR data (paper §4.3, §8): the local search over pose and sensor offsets.
 // The result is a scene file with the refined pose and rig, loadable everywhere;
 // --trace writes every accepted step as a JSON line (match/trace.h).
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
+#include "apps/cli_checks.h"
 #include "apps/commands.h"
+#include "geometry/file_io.h"
 #include "geometry/error.h"
 #include "match/run_match.h"
 #include "match/trace.h"
@@ -34,7 +37,18 @@ void print_terms(const char* label, const ErrorTerms& t) {
 int run(const MatchArgs& a) {
   const auto init = match_init_from_string(a.init);
   if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose or headings; got '" + a.init + "'");
+  require_output_extension(a.out, {".yaml", ".yml"}, "--out");
+  if (!a.trace.empty()) require_output_extension(a.trace, {".jsonl"}, "--trace");
+  // Outputs are checked against every input before anything is read further.
+  require_output_distinct(a.out, {a.scene}, "--out");
   const Scene scene = load_scene(a.scene);
+  const std::vector<std::string> inputs = scene.input_files();
+  require_output_distinct(a.out, inputs, "--out");
+  if (!a.trace.empty()) {
+    require_output_distinct(a.trace, inputs, "--trace");
+    if (std::filesystem::absolute(a.trace).lexically_normal() == std::filesystem::absolute(a.out).lexically_normal())
+      throw InputError("<command line>", "--trace", "names the same file as --out");
+  }
   MatchOptions options;
   options.init = *init;
   options.seed = a.seed;
@@ -42,8 +56,9 @@ int run(const MatchArgs& a) {
   std::unique_ptr<TraceWriter> trace;
   if (!a.trace.empty()) trace = std::make_unique<TraceWriter>(a.trace);
   const MatchResult result = run_match(scene, options, trace ? trace->sink() : TraceSink{});
-  save_match_result(result, a.out);
+  // The trace first and the result last: a result on disk always has its trace beside it.
   if (trace) trace->close();
+  save_match_result(result, a.out);
 
   const auto& steps = result.search;
   print_terms("start", steps.start_terms);
@@ -70,7 +85,7 @@ Command add_match_command(CLI::App& modelview) {
   c->add_option("scene", a->scene, "scene file with data files (docs/scene-format.md)")->required();
   c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed) or headings")
       ->capture_default_str();
-  c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str();
+  c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str()->check(whole_number_check());
   c->add_option("--out", a->out, "result scene file (written atomically)")->required();
   c->add_option("--trace", a->trace, "write every accepted search step as a JSON line");
   c->add_flag("--polish", a->polish, "finish with a Ceres least-squares polish");

@@ -5,7 +5,9 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/cli_checks.h"
 #include "apps/commands.h"
+#include "geometry/file_io.h"
 #include "apps/render_common.h"
 #include "geometry/error.h"
 #include "gl/png_export.h"
@@ -48,6 +50,10 @@ ViewOptions view_options(const RenderArgs& a) {
   o.fusion_per_pixel_depth = !a.constant_depth;
   o.range.palette = load_palette_argument(a.palette);
   o.range.style = a.style == "outline" ? QuadStyle::outline : QuadStyle::filled;
+  for (const auto& [values, flag] : {std::pair{&a.sensor_depth, "--sensor-depth"}, std::pair{&a.viewer_depth, "--viewer-depth"}})
+    if (!values->empty() && !(std::isfinite((*values)[0]) && std::isfinite((*values)[1]) && (*values)[0] >= 0 &&
+                              (*values)[0] < (*values)[1]))
+      throw InputError("<command line>", flag, "expected MIN,MAX metres with 0 <= MIN < MAX, both finite");
   if (!a.sensor_depth.empty()) {
     o.range.sensor_min_m = a.sensor_depth[0];
     o.range.sensor_max_m = a.sensor_depth[1];
@@ -64,8 +70,16 @@ int run_render(const RenderArgs& a) {
   if (a.view.empty() == a.all_dir.empty())
     throw InputError("<command line>", "--view/--all", "give exactly one of --view NAME (with --out) or --all DIR");
   if (!a.view.empty() && a.out.empty()) throw InputError("<command line>", "--out", "--view needs --out FILE.png");
+  if (!a.view.empty()) require_output_extension(a.out, {".png"}, "--out");
   const ViewOptions options = view_options(a);
   Scene scene = load_scene(a.scene_path);
+  // No output may replace an input: the scene, its data and models, the trace, the palette.
+  std::vector<std::string> inputs = scene.input_files();
+  if (!a.trace.empty()) inputs.push_back(a.trace);
+  if (options.range.palette.name == a.palette) inputs.push_back(a.palette);  // a palette file, not a built-in
+  if (!a.view.empty()) require_output_distinct(a.out, inputs, "--out");
+  else
+    for (const std::string& name : all_output_files(a.all_dir)) require_output_distinct(name, inputs, "--all");
   std::vector<std::pair<int, int>> matched_uv;
   if (!a.trace.empty()) {
     // Step K of a search: its pose and offsets, and the range pixels it matched (§6.2's yellow/cyan).
@@ -83,7 +97,9 @@ int run_render(const RenderArgs& a) {
   SceneViews views(std::move(scene));
   if (const auto range = views.rig().find_kind(SensorKind::range); range && !matched_uv.empty()) {
     std::vector<int> pixels;
-    for (const auto& [u, v] : matched_uv) pixels.push_back(v * views.rig().sensor(*range).intrinsics.width + u);
+    const Pinhole& k = views.rig().sensor(*range).intrinsics;
+    for (const auto& [u, v] : matched_uv)  // a trace from a file may name pixels off the image
+      if (u < k.width && v < k.height) pixels.push_back(v * k.width + u);
     views.set_matched_pixels(std::move(pixels));
   }
   HeadlessRenderer renderer(4);

@@ -9,8 +9,10 @@
 #include <memory>
 #include <regex>
 
+#include "apps/cli_checks.h"
 #include "apps/commands.h"
 #include "geometry/error.h"
+#include "geometry/file_io.h"
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
 
@@ -69,10 +71,12 @@ void check_dataset_root(const fs::path& root) {
   if (!fs::exists(root, ec)) return;
   if (!fs::is_directory(root, ec)) throw InputError(root.string(), "exists and is not a directory");
   static const std::regex frame_dir(R"(^frame-\d{4,}$)");
-  for (const auto& entry : fs::directory_iterator(root))
-    if (!entry.is_directory() || !std::regex_match(entry.path().filename().string(), frame_dir))
-      throw InputError(root.string(), "exists and holds other files (" + entry.path().filename().string() +
-                                          "); choose a new or empty folder");
+  for (const auto& entry : fs::directory_iterator(root)) {
+    const std::string name = entry.path().filename().string();
+    if (is_temporary_name(name)) continue;  // a killed run's; removed when its frame is written
+    if (!entry.is_directory() || !std::regex_match(name, frame_dir))
+      throw InputError(root.string(), "exists and holds other files (" + name + "); choose a new or empty folder");
+  }
 }
 
 std::string frame_name(int i) {
@@ -117,7 +121,7 @@ Command add_simulate_command(CLI::App& modelview) {
   auto a = std::make_shared<SimulateArgs>();
   CLI::App* c = modelview.add_subcommand("simulate", "Simulate color, FLIR and LADAR frames of a vehicle with ground truth");
   c->add_option("--out", a->out, "frame directory to write (with --count: a folder of frame-NNNN directories)")->required();
-  c->add_option("--seed", a->seed, "random seed (the same seed gives byte-identical frames)")->capture_default_str();
+  c->add_option("--seed", a->seed, "random seed (the same seed gives byte-identical frames)")->capture_default_str()->check(whole_number_check());
   c->add_option("--vehicle", a->vehicle, "built-in vehicle: apc, tank or truck")->capture_default_str()->each([a](const std::string&) {
     a->vehicle_given = true;
   });

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/cli_checks.h"
 #include "apps/commands.h"
 #include "apps/render_common.h"
 #include "apps/viewer/script.h"
@@ -48,7 +49,7 @@ int run_view(const ViewArgs& a) {
   viewer::ViewerAppOptions opt;
   std::tie(opt.width, opt.height) = parse_size_argument(a.size, "--size", 320, 240);
   std::string script = a.commands;
-  if (!a.script_file.empty()) script = read_file(a.script_file) + ";" + script;
+  if (!a.script_file.empty()) script = read_file(a.script_file, std::uintmax_t{4} << 20) + ";" + script;  // scripts are typed by people
   if (a.demo)
     script += "; frames 3; run; wait; frames 2; screenshot " + (fs::path(a.out_dir) / "viewer.png").string() + "; quit";
   opt.script = viewer::parse_script(script, a.script_file.empty() ? "--commands" : a.script_file);
@@ -110,7 +111,7 @@ Command add_view_command(CLI::App& modelview) {
   c->add_option("--layout", a->layout, "layout file (default ~/.config/modelview/viewer.ini)");
   c->add_flag("--no-layout", a->no_layout, "neither read nor write a layout file");
   c->add_option("--init", a->init, "search start: pose, truth, perturb or headings (default pose; perturb for the built-in)");
-  c->add_option("--seed", a->seed, "seed of the perturbed start")->capture_default_str();
+  c->add_option("--seed", a->seed, "seed of the perturbed start")->capture_default_str()->check(whole_number_check());
   c->add_option("--msaa", a->msaa, "multisampling of panels at rest")->capture_default_str()->check(CLI::Range(1, 16));
   c->add_option("--frame-dir", a->frame_dir, "where the built-in default frame is written")->capture_default_str();
   c->add_option("--out", a->out_dir, "screenshots, and the headless mosaic when there is no display")->capture_default_str();

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/cli_checks.h"
 #include "apps/commands.h"
 #include "geometry/error.h"
 
@@ -21,11 +22,19 @@ int main(int argc, char** argv) {
         mv::app::add_simulate_command(app),
         mv::app::add_match_command(app),
     };
+    // An unknown subcommand is named, not reported as "A subcommand is required".
+    if (argc > 1 && argv[1][0] != '-' && !mv::app::has_subcommand(app, argv[1])) {
+      std::cerr << "error: <command line>: unknown subcommand '" << argv[1]
+                << "' (known: " << mv::app::subcommand_names(app) << ")\n";
+      return 2;
+    }
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      // --help is a ParseError too, with status 0; app.exit prints help or the message.
-      return app.exit(e) == 0 ? 0 : 2;
+      // --help and --version are ParseErrors too, with status 0: app.exit prints them.
+      if (e.get_exit_code() == 0) return app.exit(e);
+      std::cerr << "error: <command line>: " << mv::app::cli_problem(e) << "\n";
+      return 2;
     }
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();

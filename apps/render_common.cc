@@ -16,7 +16,8 @@ std::pair<int, int> parse_size_argument(const std::string& text, const std::stri
   int w = 0, h = 0;
   char x = 0;
   std::istringstream in(text);
-  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < min_width || h < min_height || w > 8192 || h > 8192)
+  const bool whole = (in >> w >> x >> h) && (in >> std::ws).eof();  // nothing after H ("12x12x12")
+  if (!whole || (x != 'x' && x != 'X') || w < min_width || h < min_height || w > 8192 || h > 8192)
     throw InputError("<command line>", flag,
                      "expected WxH with " + std::to_string(min_width) + "x" + std::to_string(min_height) +
                          " to 8192x8192 pixels, got '" + text + "'");
@@ -35,6 +36,13 @@ std::pair<int, int> output_size(const Display& d, const ViewOptions& o) {
   // Small images (the 120 x 24 LADAR) are shown at least 480 pixels wide.
   const int scale = std::max(1, static_cast<int>(std::ceil(480.0 / d.width)));
   return {d.width * scale, d.height * scale};
+}
+
+std::vector<std::string> all_output_files(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const std::string& name : SceneViews::names()) files.push_back((fs::path(dir) / (name + ".png")).string());
+  files.push_back((fs::path(dir) / "mosaic.png").string());
+  return files;
 }
 
 void render_all(const SceneViews& views, const ViewOptions& options, HeadlessRenderer& renderer, const std::string& dir,

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "gl/renderer.h"
 #include "view/scene_views.h"
@@ -22,6 +23,9 @@ Palette load_palette_argument(const std::string& name_or_path);
 // Output size for a display: image displays keep their image's size (upscaled so
 // the small LADAR image is visible), 3-D displays use the options' size.
 std::pair<int, int> output_size(const Display& display, const ViewOptions& options);
+
+// Every file render_all may write into `dir` (whatever the scene's data allows).
+std::vector<std::string> all_output_files(const std::string& dir);
 
 // Writes every display the scene's data allows into `dir` (created if missing) as
 // <name>.png, plus mosaic.png laid out like the paper's Figure 1; says which displays

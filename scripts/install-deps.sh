@@ -2,7 +2,8 @@
 # Installs every Debian 12 package ModelView needs to build, test and render.
 # Idempotent: quiet and fast when everything is already present. Runs as root
 # (or through sudo when available). Pass --bench to add the benchmark-only
-# baselines (Open3D).
+# baselines (Open3D), --fuzz to add clang, libFuzzer and the sanitizer runtimes
+# (libclang-rt-14-dev) and llvm-symbolizer for scripts/fuzz.sh; both may be given.
 set -euo pipefail
 
 packages=(
@@ -18,9 +19,13 @@ packages=(
   xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(libopen3d-dev)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --bench) packages+=(libopen3d-dev) ;;
+    --fuzz) packages+=(clang libclang-rt-14-dev llvm-14) ;;
+    *) echo "error: install-deps: unknown option '$arg' (use --bench, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

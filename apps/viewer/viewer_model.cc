@@ -364,8 +364,9 @@ void ViewerModel::apply_step(const TraceStep& step) {
   if (const auto l = rig().find_kind(SensorKind::range)) {
     const auto it = views_->data().ranges.find(rig().sensor(*l).name);
     const int w = it == views_->data().ranges.end() ? 0 : it->second.width;
-    for (const MatchedRangePixel& m : step.matched.range)
-      if (m.kind == RangeMatchKind::fit) pixels.push_back(m.v * w + m.u);
+    const int h = it == views_->data().ranges.end() ? 0 : it->second.height;
+    for (const MatchedRangePixel& m : step.matched.range)  // a trace from a file may name pixels off the image
+      if (m.kind == RangeMatchKind::fit && m.u < w && m.v < h) pixels.push_back(m.v * w + m.u);
   }
   views_->set_matched_pixels(std::move(pixels));
   touch(kMatchedInput | kRangeInput);

@@ -1,6 +1,7 @@
 #include "geometry/pinhole.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -31,9 +32,17 @@ void validate(const Pinhole& k, const std::string& file, const std::string& key)
   if (!std::isfinite(k.tv)) bad("tv", "must be a finite number");
   if (k.width <= 0) bad("width", "image width must be positive (got " + std::to_string(k.width) + ")");
   if (k.height <= 0) bad("height", "image height must be positive (got " + std::to_string(k.height) + ")");
+  if (k.width > kMaxSensorSide || k.height > kMaxSensorSide)
+    bad(k.width > kMaxSensorSide ? "width" : "height",
+        "image side must be at most " + std::to_string(kMaxSensorSide) + " pixels (got " +
+            std::to_string(std::max(k.width, k.height)) + ")");
   const Distortion& d = k.distortion;
   for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3})
     if (!std::isfinite(c)) bad("distortion", "coefficients must be finite numbers");
+  for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3})
+    if (std::abs(c) > kMaxDistortionCoefficient)
+      bad("distortion", "coefficients must be within +-" + std::to_string(int(kMaxDistortionCoefficient)) +
+                            " (got " + std::to_string(c) + ")");
 }
 
 namespace {

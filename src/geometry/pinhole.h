@@ -44,7 +44,12 @@ struct Pinhole {
 // Throws InputError(file, key, ...) unless every value is finite, su and sv are
 // positive, the size is positive and the centre is finite. `file`/`key` name where
 // the intrinsics came from, for the message.
+// Also refuses image sides above kMaxSensorSide and distortion coefficients beyond
+// +-kMaxDistortionCoefficient (real lenses, fisheyes included, stay within a few units;
+// 1e308 makes the iterative undistortion crawl).
 void validate(const Pinhole& k, const std::string& file = "<intrinsics>", const std::string& key = "intrinsics");
+inline constexpr int kMaxSensorSide = 16384;                 // pixels
+inline constexpr double kMaxDistortionCoefficient = 1000;    // unitless
 
 // Eq 2 (with distortion when set). Empty when the point is at or behind the image
 // plane (Z <= 1e-9 m) or not finite. The pixel may lie outside the image.

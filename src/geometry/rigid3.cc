@@ -1,5 +1,7 @@
 #include "geometry/rigid3.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,6 +20,18 @@ Rigid3 Rigid3::from_matrix(const Eigen::Matrix4d& m) {
 
 bool Rigid3::is_finite() const {
   return rotation.coeffs().allFinite() && translation.allFinite();
+}
+
+std::optional<std::string> pose_problem(const Rigid3& pose) {
+  if (!pose.rotation.coeffs().allFinite()) return "rotation is not finite";
+  if (!pose.translation.allFinite()) return "translation is not finite";
+  const double far = pose.translation.cwiseAbs().maxCoeff();
+  if (far > kMaxPoseTranslationM) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "translation %.3g m is beyond the %.0f km limit", far, kMaxPoseTranslationM / 1000);
+    return std::string(buf);
+  }
+  return std::nullopt;
 }
 
 bool Rigid3::is_approx(const Rigid3& other, double tol) const {

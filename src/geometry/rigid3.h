@@ -4,6 +4,9 @@
 // Name every value b_from_a; compose right to left: c_from_a = c_from_b * b_from_a.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <Eigen/Geometry>
 
 namespace mv {
@@ -43,6 +46,15 @@ struct Rigid3 {
   // and `tol` in rotation angle (radians).
   bool is_approx(const Rigid3& other, double tol = 1e-12) const;
 };
+
+// The farthest any pose read from a file may place a frame from its reference
+// (metres, per translation component): sensors, platforms and models of one scene
+// stand within a few kilometres, and farther values overflow the float BVH and the
+// pixel arithmetic downstream. Readers refuse larger values, naming the key.
+inline constexpr double kMaxPoseTranslationM = 1e4;
+// Empty when `pose` is finite and within kMaxPoseTranslationM; otherwise what is
+// wrong ("translation 1e+19 m is beyond the 10 km limit").
+std::optional<std::string> pose_problem(const Rigid3& pose);
 
 // Vehicle attitude in the model frame (+x forward, +y up, +z right):
 // R = Ry(heading) Rz(pitch) Rx(roll), radians. Heading turns about +y (up), pitch

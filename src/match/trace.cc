@@ -1,9 +1,10 @@
 #include "match/trace.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <random>
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
@@ -103,41 +104,75 @@ std::string trace_step_to_json(const TraceStep& s) {
   return j.dump();
 }
 
+namespace {
+
+// A count or index: a JSON integer (not 1.5, not 1e3) within [minimum, INT_MAX].
+int whole_number(const json& j, const char* key, int minimum = 0) {
+  if (!j.is_number_integer()) throw std::invalid_argument(std::string(key) + " must be a whole number, got " + j.dump());
+  const auto v = j.is_number_unsigned() ? static_cast<long double>(j.get<std::uint64_t>()) : j.get<std::int64_t>();
+  if (v < minimum || v > std::numeric_limits<int>::max())
+    throw std::invalid_argument(std::string(key) + " is out of range: " + j.dump());
+  return static_cast<int>(v);
+}
+
+// A metres offset: null (absent) or two finite numbers within the pose limit.
+Eigen::Vector2d offset_from(const json& j, const char* key) {
+  const Eigen::Vector2d v = vec2_from(j);
+  if (j.is_null()) return v;
+  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxPoseTranslationM)
+    throw std::invalid_argument(std::string(key) + " must be two finite numbers within " +
+                                std::to_string(int(kMaxPoseTranslationM)) + " m, got " + j.dump());
+  return v;
+}
+
+double scale_from(const json& j, const char* key) {
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || v < 0 || v > 1e6) throw std::invalid_argument(std::string(key) + " must be in [0, 1e6] px, got " + j.dump());
+  return v;
+}
+
+}  // namespace
+
 TraceStep trace_step_from_json(const std::string& line, const std::string& file, int line_number) {
   try {
     const json j = json::parse(line);
     TraceStep s;
-    s.step = j.at("step").get<int>();
+    s.step = whole_number(j.at("step"), "step");
     s.phase = j.at("phase").get<std::string>();
-    s.evaluations = j.at("evaluations").get<int>();
+    s.evaluations = whole_number(j.at("evaluations"), "evaluations");
     s.params = params_from(j.at("params"));
     s.steps = params_from(j.at("steps"));
     const json& q = j.at("platform_from_world").at("q_wxyz");
     const json& t = j.at("platform_from_world").at("t_m");
-    s.platform_from_world = Rigid3(Eigen::Quaterniond(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(),
-                                                      q.at(3).get<double>()),
-                                   Eigen::Vector3d(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>()));
-    if (!s.platform_from_world.is_finite()) throw std::invalid_argument("platform_from_world is not finite");
-    s.flir_offset_m = vec2_from(j.at("flir_offset_m"));
-    s.ladar_offset_m = vec2_from(j.at("ladar_offset_m"));
+    if (q.size() != 4 || t.size() != 3) throw std::invalid_argument("platform_from_world needs q_wxyz[4] and t_m[3]");
+    const Eigen::Quaterniond quat(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>());
+    // Written normalised; a zero or far-from-unit quaternion is not a rotation.
+    if (!(std::abs(quat.norm() - 1.0) <= 1e-3))
+      throw std::invalid_argument("platform_from_world.q_wxyz must be a unit quaternion, its norm is " + std::to_string(quat.norm()));
+    s.platform_from_world =
+        Rigid3(quat, Eigen::Vector3d(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>()));
+    if (const auto problem = pose_problem(s.platform_from_world))
+      throw std::invalid_argument("platform_from_world: " + *problem);
+    s.flir_offset_m = offset_from(j.at("flir_offset_m"), "flir_offset_m");
+    s.ladar_offset_m = offset_from(j.at("ladar_offset_m"), "ladar_offset_m");
     s.offsets_px.flir = vec2_from(j.at("offsets_px").at("flir"));
     s.offsets_px.ladar = vec2_from(j.at("offsets_px").at("ladar"));
-    s.color_su = j.at("color_su").get<double>();
-    s.color_sv = j.at("color_sv").get<double>();
+    s.color_su = scale_from(j.at("color_su"), "color_su");
+    s.color_sv = scale_from(j.at("color_sv"), "color_sv");
     const json& e = j.at("terms");
     s.terms.range = get_num(e.at("range"));
     s.terms.color = get_num(e.at("color"));
     s.terms.flir = get_num(e.at("flir"));
     s.terms.total = e.at("total").get<double>();
-    s.terms.range_pixels = e.at("range_pixels").get<int>();
-    s.terms.range_unexplained = e.at("range_unexplained").get<int>();
-    s.terms.color_samples = e.at("color_samples").get<int>();
-    s.terms.flir_samples = e.at("flir_samples").get<int>();
+    s.terms.range_pixels = whole_number(e.at("range_pixels"), "range_pixels");
+    s.terms.range_unexplained = whole_number(e.at("range_unexplained"), "range_unexplained");
+    s.terms.color_samples = whole_number(e.at("color_samples"), "color_samples");
+    s.terms.flir_samples = whole_number(e.at("flir_samples"), "flir_samples");
     const json& m = j.at("matched");
     s.matched.color = edges_from(m.at("color"));
     s.matched.flir = edges_from(m.at("flir"));
     for (const json& r : m.at("range"))
-      s.matched.range.push_back({r.at("u").get<int>(), r.at("v").get<int>(), get_num(r.at("model_m")),
+      s.matched.range.push_back({whole_number(r.at("u"), "u"), whole_number(r.at("v"), "v"), get_num(r.at("model_m")),
                                  get_num(r.at("data_m")), range_kind_from(r.at("kind").get<std::string>()),
                                  r.at("cost").get<double>()});
     return s;
@@ -149,9 +184,11 @@ TraceStep trace_step_from_json(const std::string& line, const std::string& file,
 }
 
 TraceWriter::TraceWriter(std::string path) : path_(std::move(path)) {
-  // A unique temporary beside the target, so the final rename stays on one file system.
-  std::random_device rd;
-  tmp_ = path_ + ".tmp" + std::to_string(rd());
+  // A temporary beside the target, so the final rename stays on one file system;
+  // ones left by killed runs are removed first.
+  require_replaceable(path_);
+  remove_stale_temporaries(path_);
+  tmp_ = temporary_name(path_);
   out_.open(tmp_, std::ios::out | std::ios::trunc);
   if (!out_) throw InputError(path_, "cannot write the trace file (is the folder there?)");
 }

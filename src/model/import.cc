@@ -14,6 +14,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "model/mesh_preflight.h"
 
 namespace mv {
 namespace {
@@ -80,7 +81,8 @@ std::optional<Axis> axis_from_string(std::string_view s) {
 }
 
 Model import_model(const std::string& path, const ImportOptions& options, ImportReport* report) {
-  require_readable_file(path);
+  const MeshLimits limits;
+  preflight_mesh_file(path, limits);
   if (!std::isfinite(options.metres_per_unit) || options.metres_per_unit <= 0)
     throw InputError(path, "metres_per_unit", "must be a finite number > 0, got " + std::to_string(options.metres_per_unit));
   const Eigen::Vector3d forward = axis_vector(options.forward);
@@ -133,8 +135,12 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
   };
 
   // Walk the node tree with an explicit stack: a hostile file cannot overflow ours.
+  // The preflight bounds glTF graphs; these bounds hold for every format.
   std::vector<std::pair<const aiNode*, Eigen::Matrix4d>> stack{{scene->mRootNode, Eigen::Matrix4d::Identity()}};
+  std::uint64_t nodes_seen = 0;
   while (!stack.empty()) {
+    if (++nodes_seen > limits.max_node_instances)
+      throw InputError(path, "the node tree holds more than " + std::to_string(limits.max_node_instances) + " nodes");
     const auto [node, parent_from_node] = stack.back();
     stack.pop_back();
     const Eigen::Matrix4d root_from_node = parent_from_node * to_eigen(node->mTransformation);
@@ -147,6 +153,8 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
       if (mi >= scene->mNumMeshes) throw InputError(path, "node " + std::string(node->mName.C_Str()), "mesh index out of range");
       const aiMesh* mesh = scene->mMeshes[mi];
       if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+      if (triangles.size() + mesh->mNumFaces > limits.max_triangles)
+        throw InputError(path, "the model holds more than " + std::to_string(limits.max_triangles) + " triangles");
       const int surface = surface_for(mi);
       const int base = static_cast<int>(positions.size());
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {

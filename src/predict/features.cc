@@ -379,11 +379,15 @@ void FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3&
     }
     if (all_in_front) {
       // One pixel of margin against rounding (float BVH, the corner projections).
-      u0 = static_cast<int>(std::max(0.0, std::floor(umin) - 1));
-      v0 = static_cast<int>(std::max(0.0, std::floor(vmin) - 1));
-      u1 = static_cast<int>(std::min<double>(w - 1, std::ceil(umax) + 1));
-      v1 = static_cast<int>(std::min<double>(h - 1, std::ceil(vmax) + 1));
-      if (u0 > u1 || v0 > v1) return;  // the model is off the image
+      // Compared in double and cast only once inside the image: a pose far off
+      // axis projects its corners to 1e20 px.
+      const double du0 = std::max(0.0, std::floor(umin) - 1), dv0 = std::max(0.0, std::floor(vmin) - 1);
+      const double du1 = std::min<double>(w - 1, std::ceil(umax) + 1), dv1 = std::min<double>(h - 1, std::ceil(vmax) + 1);
+      if (!(du0 <= du1 && dv0 <= dv1)) return;  // the model is off the image
+      u0 = static_cast<int>(du0);
+      v0 = static_cast<int>(dv0);
+      u1 = static_cast<int>(du1);
+      v1 = static_cast<int>(dv1);
     }
   }
 

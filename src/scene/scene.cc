@@ -27,6 +27,10 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Hand-typed quaternions are rounded; this catches typos like [1, 0, 0, 1] without
 // rejecting [0.7071, 0, 0.7071, 0].
 constexpr double kQuaternionNormTol = 1e-3;
+// Heading, pitch and roll beyond ten turns are typos, and sin/cos lose precision there.
+constexpr double kMaxAngleDeg = 3600;
+// The scene file itself: text written by people or by ModelView, never this large.
+constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{16} << 20;
 
 bool is_builtin(std::string_view source) { return source.starts_with(kBuiltinPrefix); }
 
@@ -156,6 +160,14 @@ class Reader {
     if (n.Scalar().empty()) fail(key, n, "must not be empty");
     return n.Scalar();
   }
+  // A name shown to people (sensors, models): printable, one line.
+  std::string name(const YAML::Node& n, const std::string& key) const {
+    std::string s = string(n, key);
+    for (unsigned char c : s)
+      if (c < 0x20 || c == 0x7f) fail(key, n, "must not contain control characters (found byte " + std::to_string(c) + ")");
+    if (s.size() > 256) fail(key, n, "is " + std::to_string(s.size()) + " characters long; names are at most 256");
+    return s;
+  }
   template <class Enum>
   Enum choice(const YAML::Node& n, const std::string& key, std::optional<Enum> (*from)(std::string_view),
               std::initializer_list<Enum> all) const {
@@ -199,9 +211,14 @@ class Reader {
         r.rotation = norm == 1.0 ? quat : quat.normalized();
       } else {
         const auto v = numbers(hpr, child(rkey, "heading_pitch_roll_deg"), 3, "[heading, pitch, roll] (degrees)");
+        for (int i = 0; i < 3; ++i)
+          if (std::abs(v[i]) > kMaxAngleDeg)
+            fail(index(child(rkey, "heading_pitch_roll_deg"), i), hpr[i],
+                 "angle " + hpr[i].Scalar() + " deg is beyond +-" + number_text(kMaxAngleDeg) + " deg");
         r.rotation = rotation_from_heading_pitch_roll(v[0] * kDeg, v[1] * kDeg, v[2] * kDeg);
       }
     }
+    if (const auto problem = pose_problem(r)) fail(child(key, "translation"), n["translation"] ? n["translation"] : n, *problem);
     return r;
   }
 
@@ -274,7 +291,7 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
                          bool check_files) {
   rd.check_keys(n, key, {"name", "kind", "intrinsics", "sensor_from_platform", "data", "range_units"});
   SensorEntry s;
-  s.sensor.name = rd.string(rd.required(n, key, "name"), child(key, "name"));
+  s.sensor.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   s.sensor.kind = rd.choice<SensorKind>(rd.required(n, key, "kind"), child(key, "kind"), sensor_kind_from_string,
                                         {SensorKind::color, SensorKind::thermal, SensorKind::range});
   s.sensor.intrinsics = parse_intrinsics(rd, rd.required(n, key, "intrinsics"), child(key, "intrinsics"));
@@ -298,7 +315,7 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
   rd.check_keys(n, key, {"name", "source", "up", "forward", "metres_per_unit", "merge_angle_deg",
                          "coplanar_tolerance_m", "weld_tolerance_m", "world_from_model"});
   ModelEntry m;
-  m.name = rd.string(rd.required(n, key, "name"), child(key, "name"));
+  m.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   const YAML::Node src = rd.required(n, key, "source");
   m.source = rd.string(src, child(key, "source"));
   if (is_builtin(m.source)) {
@@ -346,7 +363,7 @@ GroundTruth parse_truth(const Reader& rd, const Scene& scene, const YAML::Node& 
     const std::string skey = child(key, "sensor_from_platform");
     rd.expect_map(s, skey);
     for (const auto& kv : s) {
-      const std::string name = rd.string(kv.first, skey);
+      const std::string name = rd.name(kv.first, skey);
       if (!scene.find_sensor(name)) {
         std::vector<std::string> names;
         for (const auto& e : scene.sensors) names.push_back(e.sensor.name);
@@ -598,11 +615,21 @@ std::optional<std::size_t> Scene::find_sensor(std::string_view name) const {
   return std::nullopt;
 }
 
+std::vector<std::string> Scene::input_files() const {
+  std::vector<std::string> files;
+  if (!path.empty()) files.push_back(path);
+  for (const SensorEntry& s : sensors)
+    if (!s.data_file.empty()) files.push_back(resolve(s.data_file));
+  for (const ModelEntry& m : models)
+    if (!is_builtin(m.source)) files.push_back(resolve(m.source));
+  return files;
+}
+
 Scene parse_scene(const std::string& yaml_text, const std::string& path_for_messages) {
   return parse(yaml_text, path_for_messages, false);
 }
 
-Scene load_scene(const std::string& path) { return parse(read_file(path), path, true); }
+Scene load_scene(const std::string& path) { return parse(read_file(path, kMaxSceneFileBytes), path, true); }
 
 std::string to_yaml(const Scene& scene) {
   std::string out;

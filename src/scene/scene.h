@@ -70,6 +70,10 @@ struct Scene {
   std::string resolve(const std::string& relative) const;
   // Index of the sensor called `name`, if any.
   std::optional<std::size_t> find_sensor(std::string_view name) const;
+  // Every file this scene reads: the scene file itself (when it has one), each data
+  // file and each model file, resolved. Outputs must not be any of these
+  // (geometry/file_io.h require_output_distinct).
+  std::vector<std::string> input_files() const;
 };
 
 // Reads and strictly validates a scene file: unknown keys, wrong types, missing keys,

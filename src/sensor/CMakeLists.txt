@@ -1,4 +1,4 @@
-add_library(mv_sensor STATIC rig.cc image.cc range_image.cc posed_model.cc)
+add_library(mv_sensor STATIC rig.cc image.cc image_header.cc range_image.cc posed_model.cc)
 target_include_directories(mv_sensor PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_sensor PUBLIC mv_model mv_geometry mv_opencv)
 

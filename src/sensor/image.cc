@@ -53,8 +53,21 @@ cv::Mat first_channel(const cv::Mat& m) {
 
 }  // namespace
 
-cv::Mat read_image_file(const std::string& path) {
+cv::Mat read_image_file(const std::string& path, int expected_width, int expected_height) {
   const std::string data = read_file(path);
+  const auto header = image_header_size(data);
+  if (!header)
+    throw InputError(path, "not an image this reader knows (expected PNG, JPEG, BMP, PGM/PPM or TIFF), or its header is cut short");
+  if (header->width <= 0 || header->height <= 0)
+    throw InputError(path, "image header declares no pixels (" + std::to_string(header->width) + "x" +
+                               std::to_string(header->height) + ")");
+  if (expected_width > 0 && expected_height > 0 && (header->width != expected_width || header->height != expected_height))
+    throw InputError(path, "image is " + std::to_string(header->width) + "x" + std::to_string(header->height) +
+                               " but the intrinsics say " + size_text(expected_width, expected_height));
+  if (header->width > kMaxImageSide || header->height > kMaxImageSide || header->width * header->height > kMaxImagePixels)
+    throw InputError(path, "image is " + std::to_string(header->width) + "x" + std::to_string(header->height) +
+                               ", larger than this reader accepts (" + std::to_string(kMaxImageSide) + " pixels a side, " +
+                               std::to_string(kMaxImagePixels >> 20) + " Mpx)");
   require_complete(path, data);
   cv::Mat decoded;
   try {
@@ -64,6 +77,9 @@ cv::Mat read_image_file(const std::string& path) {
     throw InputError(path, std::string("cannot decode image: ") + e.what());
   }
   if (decoded.empty()) throw InputError(path, "cannot decode image (unknown format or corrupt data)");
+  if (decoded.cols != header->width || decoded.rows != header->height)
+    throw InputError(path, "decoded image is " + size_text(decoded.cols, decoded.rows) + " but its header says " +
+                               std::to_string(header->width) + "x" + std::to_string(header->height));
   if (decoded.depth() != CV_8U && decoded.depth() != CV_16U)
     throw InputError(path, "unsupported sample depth: expected 8- or 16-bit integer samples");
   if (decoded.channels() > 4)
@@ -78,7 +94,7 @@ void check_image_size(const std::string& path, const cv::Mat& image, int expecte
 }
 
 cv::Mat load_image(const std::string& path, SensorKind kind, int expected_width, int expected_height) {
-  const cv::Mat stored = read_image_file(path);
+  const cv::Mat stored = read_image_file(path, expected_width, expected_height);
   check_image_size(path, stored, expected_width, expected_height);
   cv::Mat out;
   if (kind == SensorKind::color) {

@@ -8,7 +8,9 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "sensor/rig.h"
 
@@ -39,7 +41,22 @@ void save_image(const std::string& path, const cv::Mat& image);
 // order is OpenCV's BGR). A PNG must end in its IEND chunk and a JPEG in its EOI
 // marker, because OpenCV decodes some truncated files partially without an error.
 // Throws InputError(path, ...) as load_image.
-cv::Mat read_image_file(const std::string& path);
+// Limits before work: the width and height are read from the file's header and
+// checked against `expected_width` x `expected_height` (when both are > 0) and
+// against kMaxImageSide and kMaxImagePixels before anything is decoded, so an image
+// bomb (a small file declaring 32768x32768) is refused without decoding it. Formats
+// whose header this reader knows: PNG, JPEG, BMP, PGM/PPM/PBM, TIFF; others are refused.
+cv::Mat read_image_file(const std::string& path, int expected_width = 0, int expected_height = 0);
+
+inline constexpr int kMaxImageSide = 16384;               // pixels, either side
+inline constexpr long long kMaxImagePixels = 1LL << 26;   // 64 Mpx: 256 MB as RGBA8
+
+// The width and height an image file's header declares; empty when the format is
+// not one of those above or the header is cut short. Nothing is decoded.
+struct ImageHeaderSize {
+  long long width = 0, height = 0;
+};
+std::optional<ImageHeaderSize> image_header_size(std::string_view data);
 // Throws InputError(path, "image is WxH but the intrinsics say W'xH'") on a mismatch.
 void check_image_size(const std::string& path, const cv::Mat& image, int expected_width, int expected_height);
 // Encodes `image` exactly as given (no channel swap) by the extension of `path` and

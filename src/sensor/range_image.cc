@@ -88,7 +88,7 @@ double raw_to_range(std::uint16_t raw, const RangeUnits& units) {
 RangeImage load_range_image(const std::string& path, const RangeUnits& units, int expected_width,
                             int expected_height) {
   validate(units, path);
-  const cv::Mat stored = read_image_file(path);
+  const cv::Mat stored = read_image_file(path, expected_width, expected_height);
   if (stored.depth() != CV_16U || stored.channels() != 1)
     throw InputError(path, std::string("range image must be 16-bit single channel, this one is ") +
                                (stored.depth() == CV_16U ? "16" : "8") + "-bit with " +

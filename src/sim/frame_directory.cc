@@ -1,5 +1,10 @@
 #include "sim/frame_directory.h"
 
+#include <fcntl.h>
+#include <stdio.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <initializer_list>
@@ -101,6 +106,11 @@ std::vector<std::string> frame_file_names(const SimFrame& frame) {
   return names;
 }
 
+namespace {
+// Writes every file of `frame` into the (new, empty) folder `root`.
+void write_frame_files(const SimFrame& frame, const fs::path& root);
+}  // namespace
+
 void write_frame_directory(const SimFrame& frame, const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
@@ -108,7 +118,7 @@ void write_frame_directory(const SimFrame& frame, const std::string& dir) {
     std::vector<std::string> others;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const std::string name = entry.path().filename().string();
-      if (!entry.is_regular_file() || !is_frame_file_name(name)) others.push_back(name);
+      if ((!entry.is_regular_file() || !is_frame_file_name(name)) && !is_temporary_name(name)) others.push_back(name);
     }
     if (ec) throw InputError(dir, "", cat({"cannot list the directory: ", ec.message()}));
     if (!others.empty())
@@ -116,11 +126,40 @@ void write_frame_directory(const SimFrame& frame, const std::string& dir) {
                        cat({"exists and holds other files (", others.front(),
                             others.size() > 1 ? cat({" and ", std::to_string(others.size() - 1), " more"}) : "",
                             "); refusing to overwrite: choose an empty or new directory"}));
-  } else {
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError(dir, "", cat({"cannot create the directory: ", ec.message()}));
   }
-  const fs::path root(dir);
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  const fs::path final_dir = target.filename().empty() ? target.parent_path() : target;  // "out/frame/" -> "out/frame"
+  if (final_dir.has_parent_path()) {
+    fs::create_directories(final_dir.parent_path(), ec);
+    if (ec) throw InputError(dir, "", cat({"cannot create the parent directory: ", ec.message()}));
+  }
+  remove_stale_temporaries(final_dir.string());
+  const fs::path root(temporary_name(final_dir.string()));
+  fs::remove_all(root, ec);
+  fs::create_directory(root, ec);
+  if (ec) throw InputError(dir, "", cat({"cannot create the directory: ", ec.message()}));
+  try {
+    write_frame_files(frame, root);
+  } catch (...) {
+    fs::remove_all(root, ec);
+    throw;
+  }
+  // One rename puts the whole frame in place: an exchange with the old frame, or a
+  // plain rename when there was none.
+  const bool replacing = fs::exists(final_dir, ec);
+  const int moved = replacing ? ::renameat2(AT_FDCWD, root.c_str(), AT_FDCWD, final_dir.c_str(), RENAME_EXCHANGE)
+                              : ::rename(root.c_str(), final_dir.c_str());
+  if (moved != 0) {
+    const std::string why = std::strerror(errno);
+    fs::remove_all(root, ec);
+    throw InputError(dir, "", cat({"cannot move the new frame into place: ", why}));
+  }
+  if (replacing) fs::remove_all(root, ec);  // now the old frame
+}
+
+namespace {
+
+void write_frame_files(const SimFrame& frame, const fs::path& root) {
   auto path = [&](const std::string& name) { return (root / name).string(); };
 
   nlohmann::json sensors = nlohmann::json::array();
@@ -186,5 +225,7 @@ void write_frame_directory(const SimFrame& frame, const std::string& dir) {
   write_file_atomically(path(kTruthFile), truth.dump(2) + "\n");
   save_scene(frame_scene(frame, path(kSceneFile)), path(kSceneFile));
 }
+
+}  // namespace
 
 }  // namespace mv

@@ -36,9 +36,12 @@ std::vector<std::string> frame_file_names(const SimFrame& frame);
 // Writes `frame` into `dir` (created with its parents when missing). An existing
 // directory must be empty or a previous frame directory — holding only files whose
 // names frame directories use — otherwise InputError(dir, "", "... exists and holds
-// other files ...") is thrown before anything is written. Every file is written
-// atomically (geometry/file_io.h), scene.yaml last, so a reader never sees a scene
-// whose data files are missing. Throws InputError(path, ...) on a failed write.
+// other files ...") is thrown before anything is written.
+// The whole frame is atomic: it is written into a temporary sibling folder
+// (temporary_name(dir), geometry/file_io.h) and then swapped with `dir` in one
+// rename (renameat2 RENAME_EXCHANGE), so a process killed at any moment leaves the
+// old frame or the new one, never a mix; a temporary left by a killed run is removed
+// by the next. Throws InputError(path, ...) on a failed write.
 void write_frame_directory(const SimFrame& frame, const std::string& dir);
 
 }  // namespace mv

@@ -37,7 +37,7 @@ Palette builtin_palette(std::string_view name) {
 }
 
 Palette load_palette(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_file(path, std::uintmax_t{1} << 20);  // a palette is a few hundred lines
   std::istringstream in(text);
   std::string line;
   std::vector<std::array<double, 3>> rows;

@@ -1,0 +1,2 @@
+modelview_scene: 1
+rig: {platform_from_world: {translation: [0, 0

@@ -1,0 +1,1 @@
+modelview_scene: 2

@@ -1,0 +1,424 @@
+#!/usr/bin/env python3
+"""Writes the hand-made seed corpora of fuzz/corpus/ (docs/fuzzing.md).
+
+Small valid inputs for each reader plus a few malformed ones. Run from anywhere:
+    python3 fuzz/make_seeds.py
+It rewrites only the files it names; fuzz/corpus/image/*.jpg, *.tif, *.webp and
+fuzz/corpus/range_image/*.tif were encoded once with OpenCV (cv::imencode) and are kept.
+"""
+import base64
+import json
+import os
+import shutil
+import struct
+import zlib
+
+ROOT = os.path.dirname(os.path.abspath(__file__))
+PROJECT = os.path.dirname(ROOT)
+CORPUS = os.path.join(ROOT, "corpus")
+
+
+def put(harness, name, data):
+    d = os.path.join(CORPUS, harness)
+    os.makedirs(d, exist_ok=True)
+    if isinstance(data, str):
+        data = data.encode()
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
+
+
+# ---------------------------------------------------------------- meshes: a unit cube
+CUBE_V = [(x, y, z) for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)]
+# Outward counter-clockwise quads, vertex index = 4x + 2y + z.
+CUBE_Q = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+CUBE_T = [t for a, b, c, d in CUBE_Q for t in ((a, b, c), (a, c, d))]
+
+
+def normal(t):
+    a, b, c = (CUBE_V[i] for i in t)
+    u = [b[k] - a[k] for k in range(3)]
+    v = [c[k] - a[k] for k in range(3)]
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def obj():
+    v = "".join("v %g %g %g\n" % p for p in CUBE_V)
+    put("model_obj", "cube_tris.obj", "# unit cube\no cube\n" + v + "".join("f %d %d %d\n" % tuple(i + 1 for i in t) for t in CUBE_T))
+    quads = "".join("f %d %d %d %d\n" % tuple(i + 1 for i in q) for q in CUBE_Q)
+    put("model_obj", "cube_quads.obj", v + quads)
+    vt = "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+    vn = "vn 1 0 0\n"
+    faces = "".join("f %d/1/1 %d/2/1 %d/3/1 %d/4/1\n" % tuple(i + 1 for i in q) for q in CUBE_Q)
+    put("model_obj", "cube_groups.obj",
+        "mtllib missing.mtl\n" + v + vt + vn + "g hull\nusemtl olive\n" + faces[: faces.index("\n", 40) + 1] +
+        "g turret\nusemtl sand\n" + faces[faces.index("\n", 40) + 1:] + "l 1 2\np 3\n")
+    put("model_obj", "negative_indices.obj", v + "f -8 -7 -5\nf -8 -5 -6\n")
+    put("model_obj", "bad_index.obj", v + "f 1 2 99\n")
+    put("model_obj", "degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")
+    put("model_obj", "garbage.obj", "v 1 nan 2\nv inf 0 0\nv 0 1e308 0\nf 1 2 3\nf 1\n")
+
+
+def ply():
+    head = "ply\nformat %s 1.0\ncomment unit cube\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n" \
+           "element face 12\nproperty list uchar int vertex_indices\nend_header\n"
+    body = "".join("%g %g %g\n" % p for p in CUBE_V) + "".join("3 %d %d %d\n" % t for t in CUBE_T)
+    put("model_ply", "cube_ascii.ply", head % "ascii" + body)
+    b = b"".join(struct.pack("<fff", *p) for p in CUBE_V) + b"".join(struct.pack("<Biii", 3, *t) for t in CUBE_T)
+    put("model_ply", "cube_binary_le.ply", (head % "binary_little_endian").encode() + b)
+    bb = b"".join(struct.pack(">fff", *p) for p in CUBE_V) + b"".join(struct.pack(">Biii", 3, *t) for t in CUBE_T)
+    put("model_ply", "cube_binary_be.ply", (head % "binary_big_endian").encode() + bb)
+    quad_head = head.replace("element face 12", "element face 6") % "ascii"
+    put("model_ply", "cube_quads_color.ply",
+        quad_head.replace("property float z\n", "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n") +
+        "".join("%g %g %g 200 100 50\n" % p for p in CUBE_V) + "".join("4 %d %d %d %d\n" % q for q in CUBE_Q))
+    put("model_ply", "truncated_binary.ply", (head % "binary_little_endian").encode() + b[:40])
+    put("model_ply", "face_count_too_big.ply", (head % "ascii").replace("element face 12", "element face 1000000") + body)
+    put("model_ply", "bad_index.ply", (head % "ascii").replace("element face 12", "element face 1") +
+        "".join("%g %g %g\n" % p for p in CUBE_V) + "3 0 1 4000000\n")
+
+
+def stl():
+    facets = "".join("  facet normal %g %g %g\n    outer loop\n" % normal(t) +
+                     "".join("      vertex %g %g %g\n" % CUBE_V[i] for i in t) + "    endloop\n  endfacet\n" for t in CUBE_T)
+    put("model_stl", "cube_ascii.stl", "solid cube\n" + facets + "endsolid cube\n")
+    b = b"".join(struct.pack("<3f", *normal(t)) + b"".join(struct.pack("<3f", *CUBE_V[i]) for i in t) + b"\0\0" for t in CUBE_T)
+    put("model_stl", "cube_binary.stl", b"binary cube".ljust(80, b" ") + struct.pack("<I", len(CUBE_T)) + b)
+    put("model_stl", "binary_count_too_big.stl", b"x".ljust(80, b" ") + struct.pack("<I", 0xFFFFFFF) + b[:100])
+    put("model_stl", "ascii_unterminated.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n")
+
+
+def off():
+    v = "".join("%g %g %g\n" % p for p in CUBE_V)
+    put("model_off", "cube.off", "OFF\n# unit cube\n8 6 12\n" + v + "".join("4 %d %d %d %d\n" % q for q in CUBE_Q))
+    put("model_off", "cube_tris.off", "OFF\n8 12 0\n" + v + "".join("3 %d %d %d\n" % t for t in CUBE_T))
+    put("model_off", "cube_coff.off", "COFF\n8 6 0\n" + "".join("%g %g %g 255 0 0 255\n" % p for p in CUBE_V) +
+        "".join("4 %d %d %d %d\n" % q for q in CUBE_Q))
+    put("model_off", "bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+    put("model_off", "counts_too_big.off", "OFF\n99999999 99999999 0\n0 0 0\n")
+    put("model_off", "truncated.off", "OFF\n8 6 12\n" + v[:30])
+
+
+def gltf():
+    pos = b"".join(struct.pack("<3f", *p) for p in CUBE_V)
+    idx = b"".join(struct.pack("<3H", *t) for t in CUBE_T)
+    buf = pos + idx
+    doc = {
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"name": "cube", "mesh": 0, "translation": [0, 0.5, 0]}],
+        "meshes": [{"name": "cube", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+        "materials": [{"name": "olive", "pbrMetallicRoughness": {"baseColorFactor": [0.3, 0.35, 0.2, 1]}}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min": [-0.5] * 3, "max": [0.5] * 3},
+            {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"},
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": len(pos), "target": 34962},
+            {"buffer": 0, "byteOffset": len(pos), "byteLength": len(idx), "target": 34963},
+        ],
+        "buffers": [{"byteLength": len(buf)}],
+    }
+    d = json.loads(json.dumps(doc))
+    d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(buf).decode()
+    put("model_gltf", "cube.gltf", json.dumps(d, indent=1))
+    # Two nodes sharing the mesh, one mirrored.
+    d2 = json.loads(json.dumps(d))
+    d2["scenes"][0]["nodes"] = [0, 1]
+    d2["nodes"].append({"name": "mirror", "mesh": 0, "scale": [-1, 1, 1], "translation": [2, 0, 0]})
+    put("model_gltf", "cube_two_nodes.gltf", json.dumps(d2))
+    d3 = json.loads(json.dumps(d))
+    d3["accessors"][1]["count"] = 3600
+    put("model_gltf", "accessor_past_buffer.gltf", json.dumps(d3))
+    d4 = json.loads(json.dumps(d))
+    d4["buffers"][0]["uri"] = "missing.bin"
+    put("model_gltf", "missing_buffer.gltf", json.dumps(d4))
+    d5 = json.loads(json.dumps(d))
+    d5["nodes"][0]["children"] = [0]
+    put("model_gltf", "node_cycle.gltf", json.dumps(d5))
+    put("model_gltf", "truncated.gltf", json.dumps(d)[:300])
+
+    # The same cube as a binary glTF: header, JSON chunk, BIN chunk (4-byte aligned).
+    j = json.dumps(doc).encode()
+    j += b" " * (-len(j) % 4)
+    b = buf + b"\0" * (-len(buf) % 4)
+    glb = struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(j) + 8 + len(b)) + \
+        struct.pack("<II", len(j), 0x4E4F534A) + j + struct.pack("<II", len(b), 0x004E4942) + b
+    put("model_glb", "cube.glb", glb)
+    put("model_glb", "truncated.glb", glb[:200])
+    bad_len = bytearray(glb)
+    bad_len[12:16] = struct.pack("<I", 0x7FFFFFF0)
+    put("model_glb", "chunk_length_too_big.glb", bytes(bad_len))
+
+
+# ---------------------------------------------------------------- images
+def png(width, height, color_type, bit_depth, rows, extra_chunks=b"", iend=True):
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    raw = b"".join(b"\0" + r for r in rows)
+    out = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, bit_depth, color_type, 0, 0, 0))
+    out += extra_chunks + chunk(b"IDAT", zlib.compress(raw, 9))
+    if iend:
+        out += chunk(b"IEND", b"")
+    return out
+
+
+def images():
+    w, h = 8, 6
+    put("image", "gray8.png", png(w, h, 0, 8, [bytes((u * 30 + v * 7) & 255 for u in range(w)) for v in range(h)]))
+    put("image", "rgb8.png", png(w, h, 2, 8, [bytes(c for u in range(w) for c in (u * 30, v * 40, 128)) for v in range(h)]))
+    put("image", "rgba8.png", png(w, h, 6, 8, [bytes(c for u in range(w) for c in (u * 30, v * 40, 9, 200)) for v in range(h)]))
+    put("image", "gray16.png", png(w, h, 0, 16, [b"".join(struct.pack(">H", u * 4000 + v) for u in range(w)) for v in range(h)]))
+    put("image", "rgb16.png", png(w, h, 2, 16, [b"".join(struct.pack(">3H", u * 4000, v * 9000, 7) for u in range(w)) for v in range(h)]))
+    put("image", "gray_alpha8.png", png(w, h, 4, 8, [bytes(c for u in range(w) for c in (u * 30, 255)) for v in range(h)]))
+    plte = struct.pack(">I", 6) + b"PLTE" + b"\xff\0\0\0\0\xff"
+    plte += struct.pack(">I", zlib.crc32(b"PLTE\xff\0\0\0\0\xff") & 0xFFFFFFFF)
+    put("image", "palette1.png", png(w, h, 3, 1, [bytes([0b10101010]) for _ in range(h)], extra_chunks=plte))
+    put("image", "gray8.pgm", b"P5\n# grey\n%d %d\n255\n" % (w, h) + bytes(range(w * h)))
+    put("image", "gray16.pgm", b"P5\n%d %d\n65535\n" % (w, h) + b"".join(struct.pack(">H", i * 1000) for i in range(w * h)))
+    put("image", "ascii.pgm", "P2\n3 2\n15\n0 5 10\n15 3 7\n")
+    put("image", "rgb.ppm", b"P6\n%d %d\n255\n" % (w, h) + bytes(i % 256 for i in range(w * h * 3)))
+    row = bytes(c for u in range(w) for c in (u * 30, 50, 200))  # BGR, 24 bytes: already 4-aligned
+    put("image", "bgr24.bmp", b"BM" + struct.pack("<IHHI", 54 + len(row) * h, 0, 0, 54) +
+        struct.pack("<IiiHHIIiiII", 40, w, h, 1, 24, 0, len(row) * h, 2835, 2835, 0, 0) + row * h)
+    good = png(w, h, 0, 8, [bytes(w) for _ in range(h)])
+    put("image", "no_iend.png", png(w, h, 0, 8, [bytes(w) for _ in range(h)], iend=False))
+    put("image", "truncated.png", good[:40])
+    bad_crc = bytearray(good)
+    bad_crc[29] ^= 0xFF
+    put("image", "bad_crc.png", bytes(bad_crc))
+    # A small file whose header claims 30000 x 30000 pixels (a decompression bomb, mild).
+    put("image", "huge_header.png", png(30000, 30000, 0, 8, [bytes(64)]))
+    put("image", "bit_depth_7.png", png(w, h, 0, 7, [bytes(w) for _ in range(h)]))
+    put("image", "pgm_size_too_big.pgm", b"P5\n100000 100000\n255\n" + bytes(16))
+    put("image", "empty.png", b"")
+
+    # Range images: 16-bit single channel, 120 x 24 (the Fort Carson LADAR).
+    rw, rh = 120, 24
+    counts = [[(0 if (u + v) % 17 == 0 else 1000 + 20 * u + v) for u in range(rw)] for v in range(rh)]
+    put("range_image", "ladar_raw.png", png(rw, rh, 0, 16, [b"".join(struct.pack(">H", c) for c in r) for r in counts]))
+    put("range_image", "ladar_zero.png", png(rw, rh, 0, 16, [bytes(2 * rw) for _ in range(rh)]))
+    put("range_image", "ladar_raw.pgm", b"P5\n%d %d\n65535\n" % (rw, rh) + b"".join(struct.pack(">H", c) for r in counts for c in r))
+    over = [list(r) for r in counts]
+    over[3][7] = 4200
+    put("range_image", "count_above_max_raw.png", png(rw, rh, 0, 16, [b"".join(struct.pack(">H", c) for c in r) for r in over]))
+    put("range_image", "eight_bit.png", png(rw, rh, 0, 8, [bytes(rw) for _ in range(rh)]))
+    put("range_image", "wrong_size.png", png(rw, rh - 1, 0, 16, [bytes(2 * rw) for _ in range(rh - 1)]))
+    put("range_image", "rgb16.png", png(4, 4, 2, 16, [bytes(24) for _ in range(4)]))
+    put("range_image", "huge_header.png", png(40000, 40000, 0, 16, [bytes(64)]))
+
+
+# ---------------------------------------------------------------- scenes
+def scenes():
+    os.makedirs(os.path.join(CORPUS, "scene"), exist_ok=True)
+    src = os.path.join(PROJECT, "data", "scenes")
+    for name in sorted(os.listdir(src)):
+        if name.endswith(".yaml"):
+            shutil.copyfile(os.path.join(src, name), os.path.join(CORPUS, "scene", name))
+    q = "[-0.04213309278308512, 0.9650064789340802, -0.011289528185853222, 0.258572706721188]"
+    put("scene", "full_rig_mesh.yaml", f"""modelview_scene: 1
+rig:
+  mode: full
+  platform_from_world: {{translation: [1, -2, 50], rotation: {{heading_pitch_roll_deg: [30, -5, 2]}}}}
+sensors:
+  - name: cam
+    kind: color
+    intrinsics: {{su: 700, sv: 700, tu: 319.5, tv: 239.5, width: 640, height: 480,
+                 distortion: {{k1: -0.1, k2: 0.01, p1: 0.001, p2: -0.001, k3: 0}}}}
+    data: frames/0001.png
+  - name: ir
+    kind: thermal
+    intrinsics: {{su: 400, sv: 400, tu: 159.5, tv: 119.5, width: 320, height: 240}}
+    sensor_from_platform: {{translation: [0.1, 0, 0.05], rotation: {{heading_pitch_roll_deg: [1, 2, 3]}}}}
+  - name: lidar
+    kind: range
+    intrinsics: {{su: 200, sv: 200, tu: 63.5, tv: 15.5, width: 128, height: 32}}
+    sensor_from_platform: {{rotation: {{quaternion_wxyz: [1, 0, 0, 0]}}}}
+    range_units: {{encoding: millimetres}}
+models:
+  - name: truck
+    source: meshes/truck.obj
+    up: "+z"
+    forward: "-y"
+    metres_per_unit: 0.0254
+    merge_angle_deg: 2.5
+    coplanar_tolerance_m: 0.002
+    weld_tolerance_m: 0
+    world_from_model: {{translation: [3, 0, 0]}}
+  - name: tank
+    source: builtin:tank
+truth:
+  platform_from_world: {{translation: [1, -2, 51]}}
+  sensor_from_platform:
+    ir: {{translation: [0.11, 0, 0.05]}}
+  world_from_model:
+    - {{}}
+    - rotation: {{heading_pitch_roll_deg: [90, 0, 0]}}
+""")
+    put("scene", "minimal.yaml", """modelview_scene: 1
+rig: {platform_from_world: {translation: [0, 0, 20]}}
+sensors: [{name: c, kind: color, intrinsics: {su: 100, sv: 100, tu: 31.5, tv: 23.5, width: 64, height: 48}}]
+""")
+    put("scene", "range_units_m.yaml", f"""modelview_scene: 1
+rig:
+  mode: constrained
+  platform_from_world:
+    translation: [0, 0, 100]
+    rotation: {{quaternion_wxyz: {q}}}
+sensors:
+  - {{name: ladar, kind: range, intrinsics: {{su: 440, sv: 400, tu: 59.5, tv: 11.5, width: 120, height: 24}},
+     sensor_from_platform: {{translation: [0.2, 0.15, 0]}}, range_units: {{max_range_m: 300, max_raw: 65535}}}}
+  - {{name: flir, kind: thermal, intrinsics: {{su: 580, sv: 630, tu: 127.5, tv: 127.5, width: 256, height: 256}}}}
+models:
+  - {{name: a, source: "builtin:apc"}}
+  - {{name: b, source: "builtin:truck", world_from_model: {{translation: [10, 0, 0]}}}}
+""")
+    # Malformed: each should be an InputError.
+    put("scene", "bad_syntax.yaml", "modelview_scene: 1\nrig: {platform_from_world: {translation: [0, 0\n")
+    put("scene", "bad_type.yaml", "modelview_scene: 1\nrig: {platform_from_world: {translation: [0, 0, [1]]}}\nsensors: []\n")
+    put("scene", "unknown_key.yaml", open(os.path.join(CORPUS, "scene", "minimal.yaml")).read() + "colour: 3\n")
+    put("scene", "duplicate_sensor.yaml", """modelview_scene: 1
+rig: {platform_from_world: {}}
+sensors:
+  - {name: c, kind: color, intrinsics: {su: 1, sv: 1, tu: 0, tv: 0, width: 1, height: 1}}
+  - {name: c, kind: thermal, intrinsics: {su: 1, sv: 1, tu: 0, tv: 0, width: 1, height: 1}}
+""")
+    put("scene", "constrained_rotation.yaml", """modelview_scene: 1
+rig: {mode: constrained, platform_from_world: {}}
+sensors:
+  - {name: c, kind: color, intrinsics: {su: 1, sv: 1, tu: 0, tv: 0, width: 1, height: 1},
+     sensor_from_platform: {translation: [0, 0, 1], rotation: {heading_pitch_roll_deg: [10, 0, 0]}}}
+""")
+    put("scene", "huge_numbers.yaml", """modelview_scene: 1
+rig: {platform_from_world: {translation: [1e308, -1e308, .inf]}}
+sensors: [{name: c, kind: color, intrinsics: {su: 1e-320, sv: 1e300, tu: nan, tv: 0, width: 2147483648, height: -1}}]
+""")
+    put("scene", "anchors_aliases.yaml", """modelview_scene: 1
+rig: &r {platform_from_world: &p {translation: [0, 0, 5]}}
+sensors:
+  - &s {name: a, kind: color, intrinsics: &i {su: 10, sv: 10, tu: 1, tv: 1, width: 3, height: 3}}
+  - {name: b, kind: thermal, intrinsics: *i, sensor_from_platform: *p}
+truth: {platform_from_world: *p, sensor_from_platform: {a: *p, b: {}}}
+""")
+    put("scene", "not_a_map.yaml", "- 1\n- 2\n")
+    put("scene", "empty.yaml", "")
+    put("scene", "version_2.yaml", "modelview_scene: 2\n")
+
+
+# ---------------------------------------------------------------- palettes
+def palettes():
+    put("palette", "doc_example.txt", "# near: white, far: dark blue\n255 255 255\n128 160 255\n0 0 80\n")
+    put("palette", "unit_range.txt", "0 0 0\n0.5 0.25 1\n1 1 1\n")
+    put("palette", "comments_blank.txt", "\n# a palette\n\n  10 20 30   # near\n\t200 100 0\n\n# end\n")
+    put("palette", "crlf.txt", "0 0 0\r\n255 0 0\r\n255 255 0\r\n255 255 255\r\n")
+    put("palette", "one_color.txt", "1 2 3\n")
+    put("palette", "out_of_range.txt", "0 0 0\n256 0 0\n")
+    put("palette", "mixed_scales.txt", "0.5 0.5 0.5\n255 255 255\n")
+    put("palette", "bad_line.txt", "0 0 0\n1 2\n3 4 5 6\nred green blue\n")
+    put("palette", "nan.txt", "nan 0 0\ninf 1 1\n-0 -1 1e999\n")
+    put("palette", "empty.txt", "")
+
+
+# ---------------------------------------------------------------- trace lines
+def traces():
+    names = ["dx", "dy", "dz", "dheading", "dpitch", "droll", "flir_dx", "flir_dy", "ladar_dx", "ladar_dy",
+             "color_su_scale", "color_sv_scale"]
+    params = {n: 0.0 for n in names}
+    steps = {n: (0.01 if "scale" in n else 0.05) for n in names}
+    step = {
+        "step": 0, "phase": "start", "evaluations": 1, "params": params, "steps": steps,
+        "platform_from_world": {"q_wxyz": [-0.04213309278308512, 0.9650064789340802, -0.011289528185853222, 0.258572706721188],
+                                "t_m": [0.0, 0.0, 100.0]},
+        "flir_offset_m": [-0.25, 0.0], "ladar_offset_m": [0.2, 0.15],
+        "offsets_px": {"flir": [1.5, -0.5], "ladar": None},
+        "color_su": 978.0, "color_sv": 947.0,
+        "terms": {"range": 0.25, "color": 0.5, "flir": None, "total": 0.75, "range_pixels": 120,
+                  "range_unexplained": 3, "color_samples": 400, "flir_samples": 0},
+        "matched": {"color": [{"edge": 2, "kind": "silhouette", "model": [328.2, 236.1, 319.1, 235.8],
+                               "data": [328.1, 240.1, 318.9, 239.8], "score": 0.0995}],
+                    "flir": [{"edge": 5, "kind": "internal", "model": [10, 20, 30, 40], "data": [11, 21, 31, 41], "score": 1}],
+                    "range": [{"u": 3, "v": 4, "model_m": 99.5, "data_m": 99.7, "kind": "fit", "cost": 0.04},
+                              {"u": 5, "v": 4, "model_m": None, "data_m": 101.0, "kind": "unexplained", "cost": 1},
+                              {"u": 6, "v": 4, "model_m": 98.0, "data_m": None, "kind": "omission", "cost": 1},
+                              {"u": 7, "v": 4, "model_m": 98.0, "data_m": 90.0, "kind": "occluded", "cost": 0.5}]},
+    }
+    put("trace", "start.json", json.dumps(step))
+    s2 = json.loads(json.dumps(step))
+    s2.update(step=7, phase="search", evaluations=121)
+    s2["params"].update(dx=0.1, dheading=-0.02, flir_dx=0.01, color_su_scale=1.002)
+    s2["matched"] = {"color": [], "flir": [], "range": []}
+    s2["offsets_px"] = {"flir": None, "ladar": [0.25, 3.0]}
+    put("trace", "search_step.json", json.dumps(s2, separators=(",", ":")))
+    s3 = json.loads(json.dumps(s2))
+    s3.update(phase="final", color_su=0, color_sv=0, flir_offset_m=None, ladar_offset_m=[None, None])
+    s3["terms"].update(range=None, color=None)
+    put("trace", "final_absent.json", json.dumps(s3))
+    # Malformed: each should be an InputError.
+    put("trace", "missing_key.json", json.dumps({k: v for k, v in step.items() if k != "terms"}))
+    put("trace", "wrong_type.json", json.dumps(step).replace('"step": 0', '"step": "zero"'))
+    put("trace", "bad_json.json", json.dumps(step)[:120])
+    put("trace", "zero_quaternion.json", json.dumps(step).replace("[-0.04213309278308512, 0.9650064789340802, -0.011289528185853222, 0.258572706721188]", "[0, 0, 0, 0]"))
+    put("trace", "huge_translation.json", json.dumps(step).replace('"t_m": [0.0, 0.0, 100.0]', '"t_m": [1e300, -1e300, 1e308]'))
+    put("trace", "step_fraction.json", json.dumps(step).replace('"step": 0', '"step": 1.5'))
+    put("trace", "not_object.json", "[1, 2, 3]")
+
+
+# ---------------------------------------------------------------- BREP soups
+def brep_input(positions, triangles, surfaces, n_surfaces, options=(2, 2, 2), raw=False):
+    """Bytes that fuzz_brep.cc's FuzzedDataProvider decodes into this soup.
+
+    Every value it reads is an integer in a range below 256 (one byte each, taken from
+    the END of the input: value = min + byte % (max - min + 1)), so the bytes are the
+    values in reading order, reversed. Positions are quarter units on the grid."""
+    out = list(options) + [0 if raw else 1, n_surfaces, len(positions)]
+    for p in positions:
+        for c in p:
+            out += [int(round(c * 4)) + 16, 1]  # the coordinate, then "no nudge"
+    for t, s in zip(triangles, surfaces):
+        out += [i + 1 for i in t] + [s + 1]
+    return bytes(reversed(out))
+
+
+def breps():
+    put("brep", "cube_two_surfaces.bin", brep_input(CUBE_V, CUBE_T, [0] * 6 + [1] * 6, 2))
+    tet = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    put("brep", "tetrahedron.bin", brep_input(tet, [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)], [0, 0, 0, 0], 1))
+    fin = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1)]
+    put("brep", "fin_three_triangles.bin", brep_input(fin, [(0, 1, 2), (1, 0, 3), (0, 1, 4)], [0, 1, 2], 3))
+    put("brep", "duplicate_triangles.bin", brep_input(tet[:3], [(0, 1, 2), (0, 1, 2), (0, 2, 1)], [0, 0, 0], 1))
+    put("brep", "degenerate_only.bin", brep_input([(0, 0, 0), (1, 0, 0), (2, 0, 0)], [(0, 1, 2)], [0], 1))
+    put("brep", "bad_indices.bin", brep_input(tet, [(0, 1, 4), (-1, 1, 2)], [0, -1], 1))
+    put("brep", "cube_one_surface.bin", brep_input(CUBE_V, CUBE_T, [0] * 12, 1, options=(2, 2, 2)))
+    # Quads split along both diagonals on a plane (coplanar merging across a 2x2 grid).
+    grid = [(x * 0.5, 0, z * 0.5) for x in range(3) for z in range(3)]
+    tris = []
+    for x in range(2):
+        for z in range(2):
+            a, b, c, d = 3 * x + z, 3 * x + z + 1, 3 * (x + 1) + z + 1, 3 * (x + 1) + z
+            tris += [(a, b, c), (a, c, d)]
+    put("brep", "flat_grid.bin", brep_input(grid, tris, [0] * len(tris), 1))
+    put("brep", "empty.bin", b"")
+
+
+# ---------------------------------------------------------------- viewer scripts
+def scripts():
+    put("script", "doc_commands.txt", "az 30; run; wait; screenshot out.png; quit")
+    put("script", "every_verb.txt", """# every verb of docs/viewer.md
+az 30; el 10; dist 120; poi 0 1 2; orbit 5 -5; reset-camera
+heading 15; pitch -2; roll 0.5; depth 101; offset flir 0.1 -0.2; intrinsics color 980 950 345 228; reset-rig
+palette pseudo; palette my.pal; style outline; style filled; sensor-window 90 110; viewer-window 0 200; gamma 1.8
+fusion-depth 100; fusion-depth auto; depth-mode per-pixel; depth-mode constant; hsv value; hsv saturation
+init perturb; seed 7; run-paused; step; resume; pause; cancel; run; wait; scrub 3; scrub last; follow on; matched-edges off
+open scene.yaml; save out.yaml; save out.yaml overwrite
+show range; hide flir; pick color 0.5 0.25; screenshot a.png; screenshot-panel color b.png; frames 3; quit
+""")
+    put("script", "separators.txt", "az 30; run\n# a comment; quit\nwait ;; screenshot out.png # tail\r\nsave x.yaml overwrite")
+    put("script", "numbers.txt", "az -1e2; el +.5; dist 1E-3; gamma 0x10; seed 18446744073709551616; frames -1")
+    put("script", "unknown_verb.txt", "fly 3")
+    put("script", "too_few.txt", "poi 1 2")
+    put("script", "not_number.txt", "az thirty; el nan; dist inf")
+    put("script", "too_many.txt", "quit now")
+
+
+if __name__ == "__main__":
+    obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts()
