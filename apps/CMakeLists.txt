@@ -20,3 +20,9 @@ target_include_directories(simulate_render_cli_test PRIVATE ${PROJECT_SOURCE_DIR
 
 # The displays rendered headless and checked pixel by pixel.
 modelview_test(rendered_views_test rendered_views_test.cc LIBS mv_gl mv_view mv_sim)
+
+# Hostile input through the command line (issue 11).
+modelview_test(hostile_input_cli_test hostile_input_cli_test.cc LIBS mv_sensor)
+target_compile_definitions(hostile_input_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
+target_include_directories(hostile_input_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(hostile_input_cli_test modelview)

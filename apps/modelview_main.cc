@@ -22,6 +22,11 @@ int main(int argc, char** argv) {
         mv::app::add_simulate_command(app),
         mv::app::add_match_command(app),
     };
+    if (argc < 2) {
+      std::cerr << "error: <command line>: no subcommand given (known: " << mv::app::subcommand_names(app)
+                << "; run with --help)\n";
+      return 2;
+    }
     // An unknown subcommand is named, not reported as "A subcommand is required".
     if (argc > 1 && argv[1][0] != '-' && !mv::app::has_subcommand(app, argv[1])) {
       std::cerr << "error: <command line>: unknown subcommand '" << argv[1]

@@ -294,7 +294,7 @@ rig: {platform_from_world: {translation: [1e308, -1e308, .inf]}}
 sensors: [{name: c, kind: color, intrinsics: {su: 1e-320, sv: 1e300, tu: nan, tv: 0, width: 2147483648, height: -1}}]
 """)
     put("scene", "anchors_aliases.yaml", """modelview_scene: 1
-rig: &r {platform_from_world: &p {translation: [0, 0, 5]}}
+rig: &r {platform_from_world: &p {translation: [0.1, -0.2, 0]}}
 sensors:
   - &s {name: a, kind: color, intrinsics: &i {su: 10, sv: 10, tu: 1, tv: 1, width: 3, height: 3}}
   - {name: b, kind: thermal, intrinsics: *i, sensor_from_platform: *p}

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "geometry/error.h"
 
@@ -39,10 +40,12 @@ void validate(const Pinhole& k, const std::string& file, const std::string& key)
   const Distortion& d = k.distortion;
   for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3})
     if (!std::isfinite(c)) bad("distortion", "coefficients must be finite numbers");
-  for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3})
-    if (std::abs(c) > kMaxDistortionCoefficient)
-      bad("distortion", "coefficients must be within +-" + std::to_string(int(kMaxDistortionCoefficient)) +
-                            " (got " + std::to_string(c) + ")");
+  for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3}) {
+    if (std::abs(c) <= kMaxDistortionCoefficient) continue;
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", c);
+    bad("distortion", "coefficients must be within +-" + std::to_string(int(kMaxDistortionCoefficient)) + " (got " + got + ")");
+  }
 }
 
 namespace {

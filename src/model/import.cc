@@ -82,7 +82,7 @@ std::optional<Axis> axis_from_string(std::string_view s) {
 
 Model import_model(const std::string& path, const ImportOptions& options, ImportReport* report) {
   const MeshLimits limits;
-  preflight_mesh_file(path, limits);
+  const MeshPreflight preflight = preflight_mesh_file(path, limits);
   if (!std::isfinite(options.metres_per_unit) || options.metres_per_unit <= 0)
     throw InputError(path, "metres_per_unit", "must be a finite number > 0, got " + std::to_string(options.metres_per_unit));
   const Eigen::Vector3d forward = axis_vector(options.forward);
@@ -178,6 +178,10 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
     for (unsigned c = 0; c < node->mNumChildren; ++c) stack.emplace_back(node->mChildren[c], root_from_node);
   }
   if (triangles.empty()) throw InputError(path, "contains no triangles");
+  if (preflight.declared_triangles && triangles.size() < *preflight.declared_triangles)
+    throw InputError(path, std::to_string(*preflight.declared_triangles - triangles.size()) + " of " +
+                               std::to_string(*preflight.declared_triangles) +
+                               " triangles have vertex indices out of range (or an index buffer shorter than declared)");
 
   Model model;
   try {

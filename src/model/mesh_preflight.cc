@@ -61,7 +61,8 @@ std::uint64_t accessor_count(const std::string& path, const json& doc, const jso
 }
 
 // Triangles one instance of mesh `m` holds (indexed: indices / 3; else positions / 3).
-std::uint64_t mesh_triangles(const std::string& path, const json& doc, std::size_t m) {
+// `lists_only` is cleared when a primitive is not a triangle list (mode 4, the default).
+std::uint64_t mesh_triangles(const std::string& path, const json& doc, std::size_t m, bool& lists_only) {
   const json& mesh = doc["meshes"][m];
   const std::string key = "meshes[" + std::to_string(m) + "]";
   if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
@@ -71,6 +72,7 @@ std::uint64_t mesh_triangles(const std::string& path, const json& doc, std::size
     const json& prim = mesh["primitives"][p];
     const std::string pkey = key + ".primitives[" + std::to_string(p) + "]";
     if (!prim.is_object()) throw InputError(path, pkey, "primitive is not an object");
+    if (prim.contains("mode") && prim["mode"] != 4) lists_only = false;
     if (prim.contains("indices")) total = saturating_add(total, accessor_count(path, doc, prim["indices"], pkey + ".indices") / 3);
     else if (prim.contains("attributes") && prim["attributes"].is_object() && prim["attributes"].contains("POSITION"))
       total = saturating_add(total, accessor_count(path, doc, prim["attributes"]["POSITION"], pkey + ".attributes.POSITION") / 3);
@@ -78,7 +80,7 @@ std::uint64_t mesh_triangles(const std::string& path, const json& doc, std::size
   return total;
 }
 
-void check_gltf_json(const std::string& path, std::string_view text, const MeshLimits& limits) {
+MeshPreflight check_gltf_json(const std::string& path, std::string_view text, const MeshLimits& limits) {
   if (json_depth(text, limits.max_json_depth) > limits.max_json_depth)
     throw InputError(path, "JSON is nested more than " + std::to_string(limits.max_json_depth) + " levels deep");
   json doc;
@@ -110,6 +112,7 @@ void check_gltf_json(const std::string& path, std::string_view text, const MeshL
   }
   // Roots: the scenes' nodes, and any node without a parent (assimp imports those too).
   std::vector<std::size_t> roots;
+  std::size_t scene_roots = 0;
   if (doc.contains("scenes") && doc["scenes"].is_array())
     for (std::size_t s = 0; s < doc["scenes"].size(); ++s) {
       const json& scene = doc["scenes"][s];
@@ -117,8 +120,18 @@ void check_gltf_json(const std::string& path, std::string_view text, const MeshL
         for (const json& r : scene["nodes"])
           roots.push_back(checked_index(path, r, doc, "nodes", "scenes[" + std::to_string(s) + "].nodes"));
     }
+  scene_roots = roots.size();
   for (std::size_t i = 0; i < n; ++i)
     if (parents[i] == 0) roots.push_back(i);
+  // assimp imports the default scene only; the triangle count can be checked against
+  // its result when that scene is the file's one scene and holds every parentless node.
+  std::vector<std::size_t> scene_set(roots.begin(), roots.begin() + scene_roots), orphan_set(roots.begin() + scene_roots, roots.end());
+  std::sort(scene_set.begin(), scene_set.end());
+  std::sort(orphan_set.begin(), orphan_set.end());
+  const bool one_scene = doc.contains("scenes") && doc["scenes"].is_array() && doc["scenes"].size() == 1 &&
+                         std::adjacent_find(scene_set.begin(), scene_set.end()) == scene_set.end() && scene_set == orphan_set;
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
 
   // Depth-first from every root with an explicit stack: depth and cycles. A DAG
   // revisits shared nodes, so instance counts are summed by dynamic programming
@@ -154,6 +167,7 @@ void check_gltf_json(const std::string& path, std::string_view text, const MeshL
   std::vector<std::uint64_t> instances(n, 0);
   for (const std::size_t r : roots) instances[r] = saturating_add(instances[r], 1);
   std::uint64_t total_instances = 0, total_triangles = 0;
+  bool lists_only = true;
   std::vector<std::int64_t> triangles_of_mesh(doc.contains("meshes") && doc["meshes"].is_array() ? doc["meshes"].size() : 0, -1);
   for (auto it = order.rbegin(); it != order.rend(); ++it) {  // parents before children
     const std::size_t node = *it;
@@ -161,7 +175,8 @@ void check_gltf_json(const std::string& path, std::string_view text, const MeshL
     for (const std::size_t c : children[node]) instances[c] = saturating_add(instances[c], instances[node]);
     if (mesh_of[node] >= 0) {
       std::int64_t& t = triangles_of_mesh[static_cast<std::size_t>(mesh_of[node])];
-      if (t < 0) t = static_cast<std::int64_t>(std::min<std::uint64_t>(mesh_triangles(path, doc, mesh_of[node]), INT64_MAX));
+      if (t < 0)
+        t = static_cast<std::int64_t>(std::min<std::uint64_t>(mesh_triangles(path, doc, mesh_of[node], lists_only), INT64_MAX));
       total_triangles = saturating_add(total_triangles, saturating_mul(instances[node], static_cast<std::uint64_t>(t)));
     }
   }
@@ -171,6 +186,9 @@ void check_gltf_json(const std::string& path, std::string_view text, const MeshL
   if (total_triangles > limits.max_triangles)
     throw InputError(path, "meshes", "the model instantiates " + std::to_string(total_triangles) + " triangles (limit " +
                                          std::to_string(limits.max_triangles) + ")");
+  MeshPreflight out;
+  if (lists_only && one_scene) out.declared_triangles = total_triangles;
+  return out;
 }
 
 std::uint32_t le32(std::string_view d, std::size_t at) {
@@ -179,12 +197,12 @@ std::uint32_t le32(std::string_view d, std::size_t at) {
   return v;
 }
 
-void check_glb(const std::string& path, std::string_view data, const MeshLimits& limits) {
+MeshPreflight check_glb(const std::string& path, std::string_view data, const MeshLimits& limits) {
   if (data.size() < 20 || data.substr(0, 4) != "glTF") throw InputError(path, "not a GLB file (no glTF header)");
   const std::uint32_t json_length = le32(data, 12);
   if (data.substr(16, 4) != "JSON" || json_length > data.size() - 20)
     throw InputError(path, "GLB's first chunk must be JSON and fit in the file");
-  check_gltf_json(path, data.substr(20, json_length), limits);
+  return check_gltf_json(path, data.substr(20, json_length), limits);
 }
 
 // Whitespace-separated tokens with line numbers, '#' comments removed (OFF, PLY header).
@@ -297,17 +315,18 @@ std::string mesh_extension(const std::string& path) {
   return ext;
 }
 
-void preflight_mesh_file(const std::string& path, const MeshLimits& limits) {
+MeshPreflight preflight_mesh_file(const std::string& path, const MeshLimits& limits) {
   const std::string ext = mesh_extension(path);
   static constexpr std::string_view kFormats[] = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb"};
   if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats))
     throw InputError(path, "unsupported mesh format '" + ext + "' (ModelView reads .obj, .ply, .stl, .off, .gltf and .glb)");
   const std::string data = read_file(path, limits.max_file_bytes);
-  if (ext == ".gltf") check_gltf_json(path, data, limits);
-  else if (ext == ".glb") check_glb(path, data, limits);
-  else if (ext == ".off") check_off(path, data);
+  if (ext == ".gltf") return check_gltf_json(path, data, limits);
+  if (ext == ".glb") return check_glb(path, data, limits);
+  if (ext == ".off") check_off(path, data);
   else if (ext == ".ply") check_ply(path, data);
   else if (ext == ".stl" && !std::string_view(data).starts_with("solid")) check_binary_stl(path, data);
+  return {};
 }
 
 }  // namespace mv

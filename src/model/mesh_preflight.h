@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace mv {
@@ -24,10 +25,18 @@ struct MeshLimits {
   std::uint64_t max_triangles = 10'000'000;    // triangles after instancing
 };
 
+// What the preflight learnt that the import can check assimp's result against.
+struct MeshPreflight {
+  // glTF/GLB whose primitives are all plain triangle lists: the triangles the file
+  // declares after instancing. assimp drops triangles whose vertex indices are out of
+  // range without a word, so fewer triangles after the import means bad indices.
+  std::optional<std::uint64_t> declared_triangles;
+};
+
 // Throws InputError(path, [key,] problem) when the file breaks one of the limits or
 // its structure is malformed in a way the checks see. Reads the file (up to
 // max_file_bytes). Returns normally when the file may be handed to assimp.
-void preflight_mesh_file(const std::string& path, const MeshLimits& limits = {});
+MeshPreflight preflight_mesh_file(const std::string& path, const MeshLimits& limits = {});
 
 // The lower-case extension with its dot (".gltf"); "" when none.
 std::string mesh_extension(const std::string& path);

@@ -105,7 +105,8 @@ std::vector<Model> load_vehicle_models(const SimOptions& options, const std::str
       }
     } catch (const InputError& e) {
       // Keep the file the problem is in (the model file), and say which vehicle it was.
-      throw InputError(e.file(), e.key().empty() ? key : e.key(), key + ": " + e.problem());
+      if (e.key().empty()) throw InputError(e.file(), key, e.problem());
+      throw InputError(e.file(), e.key(), e.problem() + " (" + key + ")");
     }
   }
   return models;

@@ -1,5 +1,5 @@
 modelview_scene: 1
-rig: &r {platform_from_world: &p {translation: [0, 0, 5]}}
+rig: &r {platform_from_world: &p {translation: [0.1, -0.2, 0]}}
 sensors:
   - &s {name: a, kind: color, intrinsics: &i {su: 10, sv: 10, tu: 1, tv: 1, width: 3, height: 3}}
   - {name: b, kind: thermal, intrinsics: *i, sensor_from_platform: *p}
