@@ -26,3 +26,9 @@ modelview_test(hostile_input_cli_test hostile_input_cli_test.cc LIBS mv_sensor)
 target_compile_definitions(hostile_input_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
 target_include_directories(hostile_input_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(hostile_input_cli_test modelview)
+
+# Real processes killed at random moments (issue 11).
+modelview_test(kill_cli_test kill_cli_test.cc LIBS mv_match mv_scene)
+target_compile_definitions(kill_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
+target_include_directories(kill_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(kill_cli_test modelview)
