@@ -62,3 +62,18 @@ TEST(Rigid3, RotationAngleBetween) {
 
 }  // namespace
 }  // namespace mv
+
+namespace mv {
+namespace {
+
+TEST(PoseProblem, PosesWithinTenKilometresPassAndFartherOrNonFiniteOnesAreNamed) {
+  EXPECT_FALSE(pose_problem(Rigid3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1e4, -1e4, 0))).has_value());
+  EXPECT_EQ(pose_problem(Rigid3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, -1.5e4))).value(),
+            "translation 1.5e+04 m is beyond the 10 km limit");
+  Rigid3 nan;
+  nan.translation.x() = std::nan("");
+  EXPECT_EQ(pose_problem(nan).value(), "translation is not finite");
+}
+
+}  // namespace
+}  // namespace mv

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -159,6 +160,52 @@ TEST(Image, RealThermalAndColorFilesFromSharedData) {
   cv::cvtColor(bgr, expected, cv::COLOR_BGR2RGB);
   EXPECT_EQ(cv::norm(color, expected, cv::NORM_INF), 0.0);
   EXPECT_THROW(load_image(rgb, SensorKind::color, 720, 480), InputError);
+}
+
+}  // namespace
+}  // namespace mv
+
+namespace mv {
+namespace {
+using testing_files::catch_input_error;
+using testing_files::ScratchDir;
+
+// Every format the header reader knows, encoded by OpenCV (an independent writer):
+// the header gives the size the image was made with, without decoding.
+TEST(ImageHeader, GivesTheSizeOfEveryKnownFormatWithoutDecoding) {
+  for (const char* ext : {".png", ".jpg", ".bmp", ".pgm", ".ppm", ".tif"}) {
+    SCOPED_TRACE(ext);
+    const bool grey = std::string(ext) == ".pgm";
+    const cv::Mat image(23, 37, grey ? CV_8UC1 : CV_8UC3, cv::Scalar::all(90));
+    std::vector<unsigned char> bytes;
+    ASSERT_TRUE(cv::imencode(ext, image, bytes));
+    const auto size = image_header_size(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    ASSERT_TRUE(size.has_value());
+    EXPECT_EQ(size->width, 37);
+    EXPECT_EQ(size->height, 23);
+  }
+  EXPECT_FALSE(image_header_size("GIF89a....").has_value());
+  EXPECT_FALSE(image_header_size("\x89PNG\r\n\x1a\n\0\0").has_value());  // cut short
+  // PNM with a comment between the tokens (Netpbm allows it).
+  const auto pnm = image_header_size("P5\n# made by hand\n640 480\n255\n");
+  ASSERT_TRUE(pnm.has_value());
+  EXPECT_EQ(pnm->width, 640);
+  EXPECT_EQ(pnm->height, 480);
+}
+
+// A file that declares 32768 x 32768 (a 4.3 GB decode) but holds a few bytes is refused
+// from its header: the message gives the declared size, and nothing is decoded.
+TEST(ImageHeader, AnImageBombIsRefusedBeforeDecoding) {
+  ScratchDir dir;
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR\0\0\x80\0\0\0\x80\0\x08\x06\0\0\0\0\0\0\0", 25);
+  png += std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  const std::string path = dir.file("bomb.png");
+  std::ofstream(path, std::ios::binary) << png;
+  const InputError expected_size = catch_input_error([&] { load_image(path, SensorKind::color, 720, 480); });
+  EXPECT_EQ(expected_size.problem(), "image is 32768x32768 but the intrinsics say 720x480");
+  const InputError too_large = catch_input_error([&] { read_image_file(path); });
+  EXPECT_NE(too_large.problem().find("larger than this reader accepts"), std::string::npos) << too_large.problem();
 }
 
 }  // namespace
