@@ -293,6 +293,33 @@ TEST(Scene, HeadingPitchRollDegreesReadAsRotation) {
   EXPECT_LT(rotation_angle_between(s.platform_from_world.rotation, expected), 1e-15);
 }
 
+// docs/scene-format.md: R = Ry(h) Rz(p) Rx(r) in the model frame (+x nose, +y up, +z
+// right). Checked on a hand-written model pose against the axes' images worked out by
+// hand and against the three matrices written out.
+TEST(Scene, HandWrittenPitchAndRollTurnTheModelAsDocumented) {
+  const auto pose_of = [](const std::string& hpr) {
+    return parse_scene(replaced(kValid, "source: builtin:apc\n",
+                                "source: builtin:apc\n    world_from_model: {rotation: {heading_pitch_roll_deg: " + hpr + "}}\n"),
+                       "a.yaml")
+        .models.at(0)
+        .world_from_model.rotation;
+  };
+  const double c10 = std::cos(10 * kDeg), s10 = std::sin(10 * kDeg);
+  // Pitch 10: the nose rises.
+  EXPECT_LT((pose_of("[0, 10, 0]") * Eigen::Vector3d::UnitX() - Eigen::Vector3d(c10, s10, 0)).norm(), 1e-12);
+  // Roll 10: the right side goes down.
+  EXPECT_LT((pose_of("[0, 0, 10]") * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, -s10, c10)).norm(), 1e-12);
+  // Heading 90: the nose turns from +x to -z (right-handed about +y).
+  EXPECT_LT((pose_of("[90, 0, 0]") * Eigen::Vector3d::UnitX() - Eigen::Vector3d(0, 0, -1)).norm(), 1e-12);
+  // All three: the product of the matrices, heading first (outermost).
+  const double h = 30 * kDeg, p = 10 * kDeg, r = 5 * kDeg;
+  Eigen::Matrix3d ry, rz, rx;
+  ry << std::cos(h), 0, std::sin(h), 0, 1, 0, -std::sin(h), 0, std::cos(h);
+  rz << std::cos(p), -std::sin(p), 0, std::sin(p), std::cos(p), 0, 0, 0, 1;
+  rx << 1, 0, 0, 0, std::cos(r), -std::sin(r), 0, std::sin(r), std::cos(r);
+  EXPECT_LT((pose_of("[30, 10, 5]").toRotationMatrix() - ry * rz * rx).norm(), 1e-12);
+}
+
 TEST(Scene, ResolveIsRelativeToTheSceneFolder) {
   Scene s;
   s.path = "/data/run1/scene.yaml";
