@@ -9,6 +9,7 @@
 
 #include "apps/cli_checks.h"
 #include "apps/commands.h"
+#include "apps/match_options_file.h"
 #include "geometry/file_io.h"
 #include "geometry/error.h"
 #include "match/run_match.h"
@@ -18,10 +19,28 @@ namespace mv::app {
 namespace {
 
 struct MatchArgs {
-  std::string scene, out, trace, init = "pose";
+  std::string scene, out, trace, init = "pose", options_file;
+  std::vector<std::string> assignments;  // --set key=value
   std::uint64_t seed = 1;
-  bool polish = false;
+  bool polish = false, print_options = false;
+  CLI::Option *init_flag = nullptr, *seed_flag = nullptr;
 };
+
+// Defaults, then the options file, then --set, then the flags given explicitly.
+MatchOptions match_options(const MatchArgs& a) {
+  MatchOptions options;
+  if (!a.options_file.empty()) apply_match_options_file(options, a.options_file);
+  apply_match_option_assignments(options, a.assignments);
+  if (a.init_flag->count() > 0) {
+    const auto init = match_init_from_string(a.init);
+    if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose or headings; got '" + a.init + "'");
+    options.init = *init;
+  }
+  if (a.seed_flag->count() > 0) options.seed = a.seed;
+  if (a.polish) options.polish = true;
+  validate(options, "<command line>");
+  return options;
+}
 
 void print_terms(const char* label, const ErrorTerms& t) {
   auto term = [](double x) {
@@ -35,8 +54,13 @@ void print_terms(const char* label, const ErrorTerms& t) {
 }
 
 int run(const MatchArgs& a) {
-  const auto init = match_init_from_string(a.init);
-  if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose or headings; got '" + a.init + "'");
+  const MatchOptions options = match_options(a);
+  if (a.print_options) {
+    std::cout << match_options_text(options);
+    return 0;
+  }
+  if (a.scene.empty()) throw InputError("<command line>", "scene", "is required");
+  if (a.out.empty()) throw InputError("<command line>", "--out", "is required");
   require_output_extension(a.out, {".yaml", ".yml"}, "--out");
   if (!a.trace.empty()) require_output_extension(a.trace, {".jsonl"}, "--trace");
   // Outputs are checked against every input before anything is read further.
@@ -49,10 +73,6 @@ int run(const MatchArgs& a) {
     if (std::filesystem::absolute(a.trace).lexically_normal() == std::filesystem::absolute(a.out).lexically_normal())
       throw InputError("<command line>", "--trace", "names the same file as --out");
   }
-  MatchOptions options;
-  options.init = *init;
-  options.seed = a.seed;
-  options.polish = a.polish;
   std::unique_ptr<TraceWriter> trace;
   if (!a.trace.empty()) trace = std::make_unique<TraceWriter>(a.trace);
   const MatchResult result = run_match(scene, options, trace ? trace->sink() : TraceSink{});
@@ -82,11 +102,14 @@ int run(const MatchArgs& a) {
 Command add_match_command(CLI::App& modelview) {
   auto a = std::make_shared<MatchArgs>();
   CLI::App* c = modelview.add_subcommand("match", "Recover the model's pose and the sensor offsets from color, FLIR and LADAR together");
-  c->add_option("scene", a->scene, "scene file with data files (docs/scene-format.md)")->required();
-  c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed) or headings")
-      ->capture_default_str();
-  c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str()->check(whole_number_check());
-  c->add_option("--out", a->out, "result scene file (written atomically)")->required();
+  c->add_option("scene", a->scene, "scene file with data files (docs/scene-format.md)");
+  a->init_flag = c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed) or headings")
+                     ->capture_default_str();
+  a->seed_flag = c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str()->check(whole_number_check());
+  c->add_option("--out", a->out, "result scene file (written atomically)");
+  c->add_option("--options", a->options_file, "match options file (YAML; keys in docs/matching.md)");
+  c->add_option("--set", a->assignments, "set one match option: --set coarse.blur_px=2 (repeatable; after --options)");
+  c->add_flag("--print-options", a->print_options, "print every match option with its value (a complete options file) and exit");
   c->add_option("--trace", a->trace, "write every accepted search step as a JSON line");
   c->add_flag("--polish", a->polish, "finish with a Ceres least-squares polish");
   return {c, [a] { return run(*a); }};

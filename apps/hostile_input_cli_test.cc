@@ -329,3 +329,25 @@ TEST(HostileInput, EverySharedBadInputIsAClearError) {
 }
 
 }  // namespace
+
+namespace {
+using namespace mv_cli_test;
+
+TEST(MatchOptionsCli, FileSetAndFlagsApplyInOrderAndBadOnesAreNamed) {
+  TempDir d;
+  d.write("o.yaml", "coarse:\n  blur_px: 2\nrestarts.count: 3\ninit: truth\n");
+  const Result r = run(d, "match --options o.yaml --set restarts.count=2 --init perturb --print-options");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("coarse.blur_px: 2  #"), std::string::npos);
+  EXPECT_NE(r.out.find("restarts.count: 2  #"), std::string::npos);  // --set after the file
+  EXPECT_NE(r.out.find("init: perturb  #"), std::string::npos);      // the flag last
+  d.write("bad.yaml", "coarse:\n  blur_px: 2\nrestarts: {count: 12}\n");
+  const Result bad = run(d, "match --options bad.yaml --print-options");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "error: bad.yaml: restarts.count: must be within [0, 10], got 12 (line 3)\n");
+  const Result unknown = run(d, "match --set coarse.blurpx=3 --print-options");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("coarse.blurpx: unknown match option (nearest: coarse.blur_px"), std::string::npos) << unknown.err;
+}
+
+}  // namespace

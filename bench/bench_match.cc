@@ -1,11 +1,12 @@
 // bench_match: coregistration accuracy and speed (issue 5).
 //
-//   bench_match --accuracy [--frames 60] [--seed 1]
+//   bench_match --accuracy [--frames 60] [--seed 1] [--options FILE] [--set key=value ...]
 //       Simulates the frames (all built-in vehicles in turn, 80-150 m, 08:00 / 12:00 /
 //       16:00), perturbs the truth (±1 m across and down, ±3 m depth, ±15° heading,
 //       ±2° pitch and roll, ±4 px FLIR, ±1 px LADAR; seeded per frame) and runs: the
 //       full match, range only, optical only and (when built with Open3D) a
-//       point-to-plane ICP baseline. Prints one table.
+//       point-to-plane ICP baseline. Prints one table. The match options are
+//       match/match_options.h's (bench_match --accuracy --help lists the modes).
 //   bench_match [Google Benchmark flags]
 //       One match-error evaluation at the Fort Carson preset on one core, and one whole
 //       search (median per frame).
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "apps/cli_checks.h"
+#include "apps/match_options_file.h"
+#include "geometry/error.h"
 #include "geometry/range_projection.h"
 #include "match/silhouette_region.h"
 #include "match/sim_inputs.h"
@@ -81,6 +86,19 @@ struct Variant {
   bool judges_flir = true, judges_ladar = true;
 };
 
+// What the command line sets for every mode (no environment variables): the match
+// options the modes start from (--options FILE, --set key=value: the names of
+// match/match_options.h) and the diagnostics' switches.
+struct BenchSettings {
+  MatchOptions base;
+  bool diag_truth_only = false;   // --diag: only the search from the truth (the objective's bias)
+  std::string grid_png;           // --range-grid: colour and FLIR crops, 4x, predicted edges drawn, into this folder
+  bool full_only = false;         // --accuracy: the full match only
+  std::vector<int> only_frames;   // --accuracy: only these frames
+  bool icp_debug = false;         // the ICP baseline's per-frame details
+  bool icp_from_truth = false;    // the ICP baseline started at the truth
+};
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -103,7 +121,8 @@ bool success(const PoseErrors& e, bool flir, bool ladar) {
 //   each, Tukey-weighted (k = min(max distance, 3 sigma of the LADAR's range noise)):
 //   without a robust kernel, terrain returns next to the vehicle and the near-planar
 //   side views (a degenerate point-to-plane system) flip some solutions by 180 deg. The LADAR offset stays at the start's: ICP only moves the object.
-Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis& truth, const Hypothesis& start) {
+Outcome icp_baseline(const BenchSettings& settings, const Model& model, const MatchInputs& in, const Hypothesis& truth,
+                     const Hypothesis& start) {
   const auto t0 = std::chrono::steady_clock::now();
   const FeaturePredictor pred(model);
   const std::size_t li = *start.range;
@@ -139,7 +158,7 @@ Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis
     o.e = pose_errors(truth, start.rig);
   } else {
     Eigen::Matrix4d model_from_ladar_m = model_from_ladar.matrix();
-    if (std::getenv("MV_ICP_DEBUG")) {
+    if (settings.icp_debug) {
       std::vector<double> d;
       for (const Eigen::Vector3d& p : data_pts.points_) {
         const Eigen::Vector3d q = model_from_ladar * p;
@@ -156,7 +175,7 @@ Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis
               std::make_shared<open3d::pipelines::registration::TukeyLoss>(std::min(max_d, 3 * kLadarSigmaM))),
           open3d::pipelines::registration::ICPConvergenceCriteria(1e-7, 1e-7, 30));
       model_from_ladar_m = res.transformation_;
-      if (std::getenv("MV_ICP_DEBUG"))
+      if (settings.icp_debug)
         std::fprintf(stderr, "    icp d %.1f: %zu data, %zu model, fitness %.3f rmse %.3f\n", max_d, data_pts.points_.size(),
                      model_pts.points_.size(), res.fitness_, res.inlier_rmse_);
     }
@@ -172,56 +191,24 @@ Outcome icp_baseline(const Model& model, const MatchInputs& in, const Hypothesis
 }
 #endif
 
-// Experiment switches (environment): MV_MATCH_OFFSET_SCAN=0/1, MV_MATCH_FLIR_POLARITY=x,
-// MV_MATCH_RESTARTS=n, MV_MATCH_COARSE_FLIR_BLUR=x, MV_MATCH_RANGE_STAGE=0/1.
-void apply_env(MatchOptions& o) {
-  if (const char* v = std::getenv("MV_MATCH_OFFSET_SCAN")) o.offset_scan = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_FLIR_POLARITY")) o.error.optical.flir_polarity = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_RESTARTS")) o.restarts = std::atoi(v);
-  if (const char* v = std::getenv("MV_MATCH_COARSE_FLIR_BLUR")) o.coarse_flir_blur_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_RANGE_STAGE")) o.range_stage = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_RESTART_FLOOR")) o.restart_floor_factor = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_COARSE_BLUR")) o.coarse_blur_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_W_RANGE")) o.error.weights.range = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_FLIR_BLUR")) o.error.optical.flir_blur_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_BLUR")) o.error.optical.blur_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN")) o.colour_scan_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_BLUR")) o.colour_scan_blur_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_COLOUR_SCAN_STEP")) o.colour_scan_step_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_FINE_FROM_RANGE")) o.fine_from_range_stage = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_GROUND_PLANE")) o.error.range.ground_plane = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_POLISH")) o.polish = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_RANGE_RESTARTS")) o.range_stage_restarts = std::atoi(v);
-  if (const char* v = std::getenv("MV_MATCH_RANGE_RESTART_DEG")) o.range_stage_restart_deg = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_COARSE_HOLD_LADAR")) o.coarse_holds_ladar_offset = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_FLIR_REGION_SCALE")) o.flir_region_scale = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_FLIR_SIGNED")) o.error.optical.flir_signed_share = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_FLIR_REGION")) o.flir_region_scan = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_UPSAMPLE")) o.error.optical.gradient_upsample = std::atoi(v);
-  if (const char* v = std::getenv("MV_MATCH_FLIR_INTERNAL")) o.error.optical.flir_internal_edges = std::atoi(v) != 0;
-  if (const char* v = std::getenv("MV_MATCH_SPACING")) o.error.optical.sample_spacing_px = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_TANGENTIAL")) o.error.optical.tangential_weight = std::atof(v);
-  if (const char* v = std::getenv("MV_MATCH_SAT_Q")) o.error.optical.saturation_quantile = std::atof(v);
-}
 
 // --diag: per frame, the full search's start / final errors and terms, the terms at the
 // truth, and a search started at the truth: final total > truth total = the search is
 // trapped; final total < truth total = the objective prefers a wrong pose.
-int diagnose(int frames, std::uint64_t seed, int first) {
+int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
     const BenchFrame bf = load_bench_frame(i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
-    MatchOptions mo;
+    MatchOptions mo = settings.base;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
-    apply_env(mo);
     MatchOptions mt = mo;
     mt.init = MatchInit::truth;
     const MatchResult rt = match_frame(model, in, mt);
-    // MV_DIAG_TRUTH_ONLY=1: only the search from the truth (the objective's bias), twice as fast.
-    const MatchResult r = std::getenv("MV_DIAG_TRUTH_ONLY") ? rt : match_frame(model, in, mo);
+    // --diag-truth-only: only the search from the truth (the objective's bias), twice as fast.
+    const MatchResult r = settings.diag_truth_only ? rt : match_frame(model, in, mo);
     const FeaturePredictor pred(model);
     const MatchError err(pred, r.start, in.data, mo.error);
     const ErrorTerms at_truth = err.evaluate_rig(*in.truth);
@@ -282,13 +269,12 @@ int diagnose(int frames, std::uint64_t seed, int first) {
 // --range-grid I: frame I's range term per LADAR pixel at the truth and where the
 // search from the truth ends (f fit, F fit with cost >= 0.3, o omission, c occluded,
 // u unexplained, . not counted, # data return not counted), for looking at the bias.
-int range_grid(int i, std::uint64_t seed) {
+int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
   const BenchFrame bf = load_bench_frame(i, seed);
   const Model& model = bf.model;
   const MatchInputs& in = bf.inputs;
-  MatchOptions mt;
+  MatchOptions mt = settings.base;
   mt.init = MatchInit::truth;
-  apply_env(mt);
   const MatchResult rt = match_frame(model, in, mt);
   const FeaturePredictor pred(model);
   const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
@@ -323,7 +309,7 @@ int range_grid(int i, std::uint64_t seed) {
       g[static_cast<std::size_t>(p.v * r.width + p.u)] = c;
       u0 = std::min(u0, p.u), u1 = std::max(u1, p.u);
     }
-    if (const char* dir = std::getenv("MV_GRID_PNG")) {  // colour and FLIR crops, 4x, predicted edges drawn
+    if (const std::string& dir = settings.grid_png; !dir.empty()) {  // colour and FLIR crops, 4x, predicted edges drawn
       for (int s = 0; s < 2; ++s) {
         const cv::Mat& img = s == 0 ? in.data.color : in.data.thermal;
         const auto& edges = s == 0 ? d.color : d.flir;
@@ -366,7 +352,7 @@ int range_grid(int i, std::uint64_t seed) {
 // one-pixel move in its own sensor's image: the object 1 colour px across (colour), the
 // FLIR offset 1 FLIR px (FLIR), the LADAR offset 1 LADAR px (range), averaged over
 // +-x and +-y; and the heading's effect (2 deg) on each term. For choosing the weights.
-int sensitivity(int frames, std::uint64_t seed) {
+int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
   double sum[3] = {0, 0, 0}, sum_h[3] = {0, 0, 0};
   for (int i = 0; i < frames; ++i) {
     const BenchFrame bf = load_bench_frame(i, seed);
@@ -375,7 +361,7 @@ int sensitivity(int frames, std::uint64_t seed) {
     const MatchInputs& in = bf.inputs;
     const FeaturePredictor pred(model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
-    const MatchError err(pred, th, in.data);
+    const MatchError err(pred, th, in.data, settings.base.error);
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& kc = th.rig.sensor(*th.color).intrinsics;
     const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
@@ -417,7 +403,7 @@ int sensitivity(int frames, std::uint64_t seed) {
 // FLIR offset over +-8 px at 0.5 px relative to the truth's: the fine FLIR edge term
 // unsigned and signed (polarity +1), and the region contrast (match/silhouette_region.h).
 // One line "frame du dv unsigned signed contrast" per offset, for offline analysis.
-int flir_dump(int frames, std::uint64_t seed) {
+int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
   for (int i = 0; i < frames; ++i) {
     const BenchFrame bf = load_bench_frame(i, seed);
     const MatchInputs& in = bf.inputs;
@@ -426,8 +412,7 @@ int flir_dump(int frames, std::uint64_t seed) {
     const std::size_t ti = *th.thermal;
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(ti).intrinsics;
-    MatchOptions mo;
-    apply_env(mo);
+    MatchOptions mo = settings.base;
     MatchErrorOptions eo = mo.error;
     eo.weights = {0, 0, 1};
     eo.optical.flir_polarity = 0;
@@ -461,7 +446,7 @@ int flir_dump(int frames, std::uint64_t seed) {
 // --flir-profile: per frame, the FLIR term alone around the truth (the pose held) over
 // the FLIR offset: the 2-D argmin over +-8 px at 0.5 px and the profile along flir_dx,
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
-int flir_profile(int frames, std::uint64_t seed, int first) {
+int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
     const BenchFrame bf = load_bench_frame(i, seed);
     const SimOptions& so = bf.options;
@@ -476,7 +461,7 @@ int flir_profile(int frames, std::uint64_t seed, int first) {
       for (double blur : {0.7, 1.5, 3.0}) {
         MatchErrorOptions eo;
         eo.weights = {0, 0, 1};
-        if (const char* v = std::getenv("MV_MATCH_UPSAMPLE")) eo.optical.gradient_upsample = std::atoi(v);
+        eo.optical.gradient_upsample = settings.base.error.optical.gradient_upsample;
         eo.optical.flir_polarity = pol;
         eo.optical.blur_px = blur;
         const MatchError fe(pred, th, in.data, eo);
@@ -502,40 +487,31 @@ int flir_profile(int frames, std::uint64_t seed, int first) {
   return 0;
 }
 
-int accuracy(int frames, std::uint64_t seed) {
+int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
   std::vector<Variant> variants = {{"full (color+FLIR+LADAR)", {}, true, true},
                                    {"range only", {}, false, false},
                                    {"optical only", {}, true, false}};
 #ifdef MV_HAVE_OPEN3D
   variants.push_back({"ICP point-to-plane (Open3D)", {}, false, false});
 #endif
-  // MV_ACC_FULL_ONLY=1: the full match only (experiments).
-  if (std::getenv("MV_ACC_FULL_ONLY")) variants.resize(1);
-  // MV_ACC_FRAMES=0,6,11: only those frames (experiments).
-  std::vector<int> only;
-  if (const char* v = std::getenv("MV_ACC_FRAMES"))
-    for (const char* c = v; *c;) {
-      only.push_back(std::atoi(c));
-      while (*c && *c != ',') ++c;
-      if (*c == ',') ++c;
-    }
+  if (settings.full_only) variants.resize(1);
+  const std::vector<int>& only = settings.only_frames;
   for (int i = 0; i < frames; ++i) {
     if (!only.empty() && std::find(only.begin(), only.end(), i) == only.end()) continue;
     const BenchFrame bf = load_bench_frame(i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
-    MatchOptions mo;
+    MatchOptions mo = settings.base;
     mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
-    apply_env(mo);
     for (std::size_t v = 0; v < variants.size(); ++v) {
       Outcome o;
       if (variants[v].name.starts_with("ICP")) {
 #ifdef MV_HAVE_OPEN3D
         const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-        const Hypothesis start = std::getenv("MV_ICP_FROM_TRUTH") ? truth : truth.moved_to(sample_perturbation(truth, mo.perturbation, mo.seed));
-        o = icp_baseline(model, in, truth, start);
+        const Hypothesis start = settings.icp_from_truth ? truth : truth.moved_to(sample_perturbation(truth, mo.perturbation, mo.seed));
+        o = icp_baseline(settings, model, in, truth, start);
 #endif
       } else {
         MatchOptions m = mo;
@@ -664,37 +640,58 @@ BENCHMARK(BM_WholeSearchFromPerturbation)->Unit(benchmark::kMillisecond)->Iterat
 }  // namespace
 }  // namespace mv
 
+// The accuracy modes (--accuracy ...) parse their flags strictly; anything else is
+// Google Benchmark's command line.
+int accuracy_main(int argc, char** argv) {
+  CLI::App app{"bench_match --accuracy: coregistration accuracy on simulated frames (docs/matching.md)"};
+  int frames = 60, first = 0, range_grid = -1;
+  std::uint64_t seed = 1;
+  bool accuracy = false, flir_profile = false, sensitivity = false, flir_dump = false, diag = false;
+  std::string options_file;
+  std::vector<std::string> assignments;
+  mv::BenchSettings settings;
+  app.add_flag("--accuracy", accuracy, "the accuracy table (the default mode)");
+  app.add_option("--frames", frames, "frames")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "the frames' seed")->check(mv::app::whole_number_check());
+  app.add_option("--first", first, "first frame (--diag, --flir-profile)")->check(CLI::Range(0, 100000));
+  app.add_flag("--flir-profile", flir_profile, "the FLIR term alone around the truth");
+  app.add_flag("--sensitivity", sensitivity, "each term's rise for a small move from the truth");
+  app.add_flag("--flir-dump", flir_dump, "the fine FLIR term's minimum over the offset box at the truth");
+  app.add_option("--range-grid", range_grid, "frame I's range term per LADAR pixel")->check(CLI::Range(0, 100000));
+  app.add_flag("--diag", diag, "per frame: start, final and truth errors, and a search from the truth");
+  app.add_option("--options", options_file, "match options file (YAML; docs/matching.md)");
+  app.add_option("--set", assignments, "one match option, key=value (repeatable; after --options)");
+  app.add_flag("--diag-truth-only", settings.diag_truth_only, "--diag: only the search from the truth");
+  app.add_option("--grid-png", settings.grid_png, "--range-grid: write colour and FLIR crops with predicted edges here");
+  app.add_flag("--full-only", settings.full_only, "--accuracy: the full match only");
+  app.add_option("--only-frames", settings.only_frames, "--accuracy: only these frames (0,6,11)")->delimiter(',');
+  app.add_flag("--icp-debug", settings.icp_debug, "the ICP baseline's details per frame");
+  app.add_flag("--icp-from-truth", settings.icp_from_truth, "start the ICP baseline at the truth");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "error: <command line>: " << mv::app::cli_problem(e) << "\n";
+    return 2;
+  }
+  try {
+    if (!options_file.empty()) mv::app::apply_match_options_file(settings.base, options_file);
+    mv::app::apply_match_option_assignments(settings.base, assignments);
+  } catch (const mv::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  if (flir_profile) return mv::flir_profile(settings, frames, seed, first);
+  if (sensitivity) return mv::sensitivity(settings, frames, seed);
+  if (flir_dump) return mv::flir_dump(settings, frames, seed);
+  if (range_grid >= 0) return mv::range_grid(settings, range_grid, seed);
+  if (diag) return mv::diagnose(settings, frames, seed, first);
+  return mv::accuracy(settings, frames, seed);
+}
+
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
-    if (std::strcmp(argv[i], "--accuracy") == 0) {
-      int frames = 60;
-      std::uint64_t seed = 1;
-      for (int j = 1; j + 1 < argc; ++j) {
-        if (std::strcmp(argv[j], "--frames") == 0) frames = std::atoi(argv[j + 1]);
-        if (std::strcmp(argv[j], "--seed") == 0) seed = std::strtoull(argv[j + 1], nullptr, 10);
-      }
-      for (int j = 1; j < argc; ++j)
-        if (std::strcmp(argv[j], "--flir-profile") == 0) {
-          int first = 0;
-          for (int k = 1; k + 1 < argc; ++k)
-            if (std::strcmp(argv[k], "--first") == 0) first = std::atoi(argv[k + 1]);
-          return mv::flir_profile(frames, seed, first);
-        }
-      for (int j = 1; j < argc; ++j)
-        if (std::strcmp(argv[j], "--sensitivity") == 0) return mv::sensitivity(frames, seed);
-      for (int j = 1; j < argc; ++j)
-        if (std::strcmp(argv[j], "--flir-dump") == 0) return mv::flir_dump(frames, seed);
-      for (int j = 1; j + 1 < argc; ++j)
-        if (std::strcmp(argv[j], "--range-grid") == 0) return mv::range_grid(std::atoi(argv[j + 1]), seed);
-      for (int j = 1; j < argc; ++j)
-        if (std::strcmp(argv[j], "--diag") == 0) {
-          int first = 0;
-          for (int k = 1; k + 1 < argc; ++k)
-            if (std::strcmp(argv[k], "--first") == 0) first = std::atoi(argv[k + 1]);
-          return mv::diagnose(frames, seed, first);
-        }
-      return mv::accuracy(frames, seed);
-    }
+    if (std::strcmp(argv[i], "--accuracy") == 0) return accuracy_main(argc, argv);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

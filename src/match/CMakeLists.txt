@@ -4,7 +4,7 @@ find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_library(mv_match STATIC hypothesis.cc match_error.cc search.cc trace.cc run_match.cc image_alignment.cc
+add_library(mv_match STATIC hypothesis.cc match_error.cc search.cc trace.cc run_match.cc image_alignment.cc match_options.cc
             silhouette_region.cc)
 target_include_directories(mv_match PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_match
@@ -12,3 +12,4 @@ target_link_libraries(mv_match
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 
 modelview_test(match_test match_test.cc LIBS mv_match mv_sim)
+modelview_test(match_options_test match_options_test.cc LIBS mv_match)

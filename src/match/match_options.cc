@@ -1,0 +1,292 @@
+#include "match/match_options.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include "geometry/error.h"
+
+namespace mv {
+namespace {
+
+using Kind = MatchOptionField::Kind;
+template <class T>
+using Ref = T& (*)(MatchOptions&);
+
+std::string number_text(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
+double parse_real(std::string_view s) {
+  double v = 0;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+    throw std::invalid_argument("expected a finite number, got '" + std::string(s) + "'");
+  return v;
+}
+
+template <class T>
+T parse_whole(std::string_view s) {
+  T v = 0;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size())
+    throw std::invalid_argument("expected a whole number, got '" + std::string(s) + "'");
+  return v;
+}
+
+bool parse_bool(std::string_view s) {
+  for (const char* t : {"true", "yes", "on", "1"})
+    if (s == t) return true;
+  for (const char* f : {"false", "no", "off", "0"})
+    if (s == f) return false;
+  throw std::invalid_argument("expected true or false, got '" + std::string(s) + "'");
+}
+
+void check_range(double v, double min, double max) {
+  if (!(v >= min && v <= max))
+    throw std::invalid_argument("must be within [" + number_text(min) + ", " + number_text(max) + "], got " + number_text(v));
+}
+
+MatchOptionField real(std::string key, Ref<double> ref, double min, double max, std::string doc) {
+  return {std::move(key), Kind::real, min, max, std::move(doc),
+          [ref](const MatchOptions& o) { return number_text(ref(const_cast<MatchOptions&>(o))); },
+          [ref, min, max](MatchOptions& o, std::string_view s) {
+            const double v = parse_real(s);
+            check_range(v, min, max);
+            ref(o) = v;
+          }};
+}
+
+template <class T>
+MatchOptionField integer(std::string key, Ref<T> ref, double min, double max, std::string doc) {
+  return {std::move(key), Kind::integer, min, max, std::move(doc),
+          [ref](const MatchOptions& o) { return std::to_string(ref(const_cast<MatchOptions&>(o))); },
+          [ref, min, max](MatchOptions& o, std::string_view s) {
+            const long long v = parse_whole<long long>(s);
+            check_range(static_cast<double>(v), min, max);
+            ref(o) = static_cast<T>(v);
+          }};
+}
+
+MatchOptionField boolean(std::string key, Ref<bool> ref, std::string doc) {
+  return {std::move(key), Kind::boolean, 0, 1, std::move(doc),
+          [ref](const MatchOptions& o) { return std::string(ref(const_cast<MatchOptions&>(o)) ? "true" : "false"); },
+          [ref](MatchOptions& o, std::string_view s) { ref(o) = parse_bool(s); }};
+}
+
+std::vector<MatchOptionField> make_fields() {
+  std::vector<MatchOptionField> f;
+  f.push_back({"init", Kind::choice, 0, 0, "start: pose (the scene's), truth, perturb (truth moved at random) or headings",
+               [](const MatchOptions& o) { return std::string(to_string(o.init)); },
+               [](MatchOptions& o, std::string_view s) {
+                 const auto i = match_init_from_string(std::string(s));
+                 if (!i) throw std::invalid_argument("expected pose, truth, perturb or headings, got '" + std::string(s) + "'");
+                 o.init = *i;
+               }});
+  f.push_back({"seed", Kind::unsigned64, 0, 0, "seed of the perturbed start",
+               [](const MatchOptions& o) { return std::to_string(o.seed); },
+               [](MatchOptions& o, std::string_view s) { o.seed = parse_whole<std::uint64_t>(s); }});
+  f.push_back(integer<std::size_t>("model", [](MatchOptions& o) -> std::size_t& { return o.model; }, 0, 1e6,
+                                   "which scene model to match (index into models)"));
+  f.push_back(integer<int>("headings", [](MatchOptions& o) -> int& { return o.headings; }, 1, 360,
+                           "init headings: starts every 360/headings degrees"));
+  f.push_back(integer<int>("max_evaluations", [](MatchOptions& o) -> int& { return o.max_evaluations; }, 1, 1e7,
+                           "match-error evaluations allowed per local search"));
+  f.push_back(boolean("parallel", [](MatchOptions& o) -> bool& { return o.parallel; }, "evaluate candidate steps on every core"));
+  // The perturbed start (init perturb): uniform in [-x, x].
+  f.push_back(real("perturbation.across_m", [](MatchOptions& o) -> double& { return o.perturbation.across_m; }, 0, 100,
+                   "object X and Y in the platform frame, metres"));
+  f.push_back(real("perturbation.depth_m", [](MatchOptions& o) -> double& { return o.perturbation.depth_m; }, 0, 100,
+                   "object Z (depth), metres"));
+  f.push_back(real("perturbation.heading_deg", [](MatchOptions& o) -> double& { return o.perturbation.heading_deg; }, 0, 180,
+                   "heading, degrees"));
+  f.push_back(real("perturbation.pitch_roll_deg", [](MatchOptions& o) -> double& { return o.perturbation.pitch_roll_deg; }, 0, 90,
+                   "pitch and roll, degrees"));
+  f.push_back(real("perturbation.flir_px", [](MatchOptions& o) -> double& { return o.perturbation.flir_px; }, 0, 100,
+                   "FLIR offset, each axis, FLIR pixels at the object's depth"));
+  f.push_back(real("perturbation.ladar_px", [](MatchOptions& o) -> double& { return o.perturbation.ladar_px; }, 0, 100,
+                   "LADAR offset, each axis, LADAR pixels at the object's depth"));
+  // Range stage.
+  f.push_back(boolean("range_stage.enabled", [](MatchOptions& o) -> bool& { return o.range_stage; },
+                      "first a search on the range term alone (position, depth, heading)"));
+  f.push_back(integer<int>("range_stage.restarts", [](MatchOptions& o) -> int& { return o.range_stage_restarts; }, 0, 10,
+                           "the range stage also runs from the start turned by +-k restart_deg, k = 1..restarts"));
+  f.push_back(real("range_stage.restart_deg", [](MatchOptions& o) -> double& { return o.range_stage_restart_deg; }, 0, 180,
+                   "heading step of the range stage's restarts, degrees"));
+  // Colour scan.
+  f.push_back(real("colour_scan.px", [](MatchOptions& o) -> double& { return o.colour_scan_px; }, 0, 50,
+                   "colour-only lateral scan over +-px colour pixels after the range stage (0: off)"));
+  f.push_back(real("colour_scan.step_px", [](MatchOptions& o) -> double& { return o.colour_scan_step_px; }, 0.01, 10,
+                   "the colour scan's step, colour pixels"));
+  f.push_back(real("colour_scan.blur_px", [](MatchOptions& o) -> double& { return o.colour_scan_blur_px; }, 0, 20,
+                   "Gaussian sigma of the colour scan's gradients, pixels"));
+  // Coarse passes and restarts.
+  f.push_back(real("coarse.blur_px", [](MatchOptions& o) -> double& { return o.coarse_blur_px; }, 0, 20,
+                   "Gaussian sigma of the coarse pass's gradients, pixels (0: no coarse pass)"));
+  f.push_back(real("coarse.flir_blur_px", [](MatchOptions& o) -> double& { return o.coarse_flir_blur_px; }, -1, 20,
+                   "the coarse pass's FLIR sigma, pixels (< 0: coarse.blur_px)"));
+  f.push_back(real("coarse.flir_polarity", [](MatchOptions& o) -> double& { return o.coarse_flir_polarity; }, -1, 1,
+                   "FLIR polarity of the coarse pass: +1 object hotter, 0 unsigned"));
+  f.push_back(real("coarse.floor_factor", [](MatchOptions& o) -> double& { return o.coarse_floor_factor; }, 1, 1000,
+                   "the coarse pass stops at this multiple of the floor steps"));
+  f.push_back(boolean("coarse.holds_ladar_offset", [](MatchOptions& o) -> bool& { return o.coarse_holds_ladar_offset; },
+                      "the coarse passes hold the LADAR offset the range stage and colour scan placed"));
+  f.push_back(integer<int>("restarts.count", [](MatchOptions& o) -> int& { return o.restarts; }, 0, 10,
+                           "the coarse pass also runs from the start turned by +-k heading_deg, k = 1..count"));
+  f.push_back(real("restarts.heading_deg", [](MatchOptions& o) -> double& { return o.restart_heading_deg; }, 0, 180,
+                   "heading step of the restarts, degrees"));
+  f.push_back(real("restarts.floor_factor", [](MatchOptions& o) -> double& { return o.restart_floor_factor; }, 1, 1000,
+                   "restarts other than the winner stop at this multiple of the coarse floors"));
+  // Fine pass.
+  f.push_back(real("fine.start_factor", [](MatchOptions& o) -> double& { return o.fine_start_factor; }, 0.001, 10,
+                   "the fine pass starts with the initial steps times this"));
+  f.push_back(boolean("fine.from_range_stage", [](MatchOptions& o) -> bool& { return o.fine_from_range_stage; },
+                      "also run the fine pass from the range stage's result and keep the better"));
+  // Offset scans.
+  f.push_back(boolean("offset_scan.enabled", [](MatchOptions& o) -> bool& { return o.offset_scan; },
+                      "after the search, scan the FLIR offset over its box and the LADAR offset over +-1 px"));
+  f.push_back(boolean("offset_scan.flir_region", [](MatchOptions& o) -> bool& { return o.flir_region_scan; },
+                      "the FLIR offset scans also score the silhouette's region contrast"));
+  f.push_back(real("offset_scan.flir_region_band_px", [](MatchOptions& o) -> double& { return o.flir_region_band_px; }, 0.5, 50,
+                   "width of the band around the silhouette the region contrast compares with, FLIR pixels"));
+  f.push_back(real("offset_scan.flir_region_scale", [](MatchOptions& o) -> double& { return o.flir_region_scale; }, 0.001, 1e6,
+                   "grey levels of region contrast worth one unit of FLIR term"));
+  f.push_back(boolean("polish.enabled", [](MatchOptions& o) -> bool& { return o.polish; },
+                      "finish with a Ceres least-squares polish"));
+  // The match error.
+  f.push_back(real("error.weights.range", [](MatchOptions& o) -> double& { return o.error.weights.range; }, 0, 100,
+                   "weight of the range term (0: range data not used)"));
+  f.push_back(real("error.weights.color", [](MatchOptions& o) -> double& { return o.error.weights.color; }, 0, 100,
+                   "weight of the colour term (0: colour not used)"));
+  f.push_back(real("error.weights.flir", [](MatchOptions& o) -> double& { return o.error.weights.flir; }, 0, 100,
+                   "weight of the FLIR term (0: FLIR not used)"));
+  f.push_back(real("error.range.tau_m", [](MatchOptions& o) -> double& { return o.error.range.tau_m; }, 0.001, 100,
+                   "scale of the robust range residual, metres"));
+  f.push_back(real("error.range.occluded_cost", [](MatchOptions& o) -> double& { return o.error.range.occluded_cost; }, 0, 10,
+                   "cost cap where the data is in front of the model"));
+  f.push_back(real("error.range.occluded_slope", [](MatchOptions& o) -> double& { return o.error.range.occluded_slope; }, 0, 10,
+                   "beyond the cap, rise per tau the model lies behind the data"));
+  f.push_back(real("error.range.occluded_max", [](MatchOptions& o) -> double& { return o.error.range.occluded_max; }, 0, 10,
+                   "the most a pixel with the data in front costs"));
+  f.push_back(real("error.range.unexplained_cost", [](MatchOptions& o) -> double& { return o.error.range.unexplained_cost; }, 0, 10,
+                   "cost of a return at model range that no model sample explains"));
+  f.push_back(integer<int>("error.range.window_px", [](MatchOptions& o) -> int& { return o.error.range.window_px; }, 0, 50,
+                           "how far around the model's pixels unexplained returns count, LADAR pixels"));
+  f.push_back(integer<int>("error.range.footprint_samples", [](MatchOptions& o) -> int& { return o.error.range.footprint_samples; },
+                           1, 16, "n x n rays per LADAR pixel"));
+  f.push_back(boolean("error.range.ground_plane", [](MatchOptions& o) -> bool& { return o.error.range.ground_plane; },
+                      "footprint rays also hit the ground plane the object rests on"));
+  f.push_back(real("error.optical.blur_px", [](MatchOptions& o) -> double& { return o.error.optical.blur_px; }, 0, 20,
+                   "Gaussian sigma before the gradient, pixels"));
+  f.push_back(integer<int>("error.optical.gradient_upsample", [](MatchOptions& o) -> int& { return o.error.optical.gradient_upsample; },
+                           1, 8, "near the object the gradient is computed on the image upsampled by this factor"));
+  f.push_back(real("error.optical.fine_window_margin_m", [](MatchOptions& o) -> double& { return o.error.optical.fine_window_margin_m; },
+                   0, 100, "the upsampled window covers the model's motion across, metres"));
+  f.push_back(real("error.optical.flir_blur_px", [](MatchOptions& o) -> double& { return o.error.optical.flir_blur_px; }, -1, 20,
+                   "the FLIR image's sigma, pixels (< 0: blur_px)"));
+  f.push_back(real("error.optical.sample_spacing_px", [](MatchOptions& o) -> double& { return o.error.optical.sample_spacing_px; },
+                   0.1, 100, "edge sample spacing along each edge, pixels"));
+  f.push_back(real("error.optical.saturation_quantile", [](MatchOptions& o) -> double& { return o.error.optical.saturation_quantile; },
+                   0.5, 1, "quantile of |g| over the image that sets the tanh scale"));
+  f.push_back(real("error.optical.match_search_px", [](MatchOptions& o) -> double& { return o.error.optical.match_search_px; }, 0, 100,
+                   "(trace only) how far along the normal to look for the matched image edge, pixels"));
+  f.push_back(real("error.optical.tangential_weight", [](MatchOptions& o) -> double& { return o.error.optical.tangential_weight; }, 0, 10,
+                   "score max(0, |g.n| - k |g.t|): k"));
+  f.push_back(boolean("error.optical.color_internal_edges", [](MatchOptions& o) -> bool& { return o.error.optical.color_internal_edges; },
+                      "the colour term scores internal edges too"));
+  f.push_back(boolean("error.optical.flir_internal_edges", [](MatchOptions& o) -> bool& { return o.error.optical.flir_internal_edges; },
+                      "the FLIR term scores internal edges too"));
+  f.push_back(real("error.optical.flir_polarity", [](MatchOptions& o) -> double& { return o.error.optical.flir_polarity; }, -1, 1,
+                   "FLIR polarity of the fine term: +1 object hotter, 0 unsigned"));
+  f.push_back(real("error.optical.flir_reverse_weight", [](MatchOptions& o) -> double& { return o.error.optical.flir_reverse_weight; },
+                   0, 1, "with a polarity, the weight of a reversed-polarity gradient"));
+  f.push_back(real("error.optical.flir_signed_share", [](MatchOptions& o) -> double& { return o.error.optical.flir_signed_share; }, 0, 1,
+                   "with polarity 0, the share of each FLIR sample's score from the hot-object score"));
+  f.push_back(real("error.edges.shading_threshold", [](MatchOptions& o) -> double& { return o.error.edges.shading_threshold; }, 0, 2,
+                   "an internal crease is kept when the Lambertian shading across it differs by more"));
+  f.push_back(real("error.edges.visibility_samples_per_10px",
+                   [](MatchOptions& o) -> double& { return o.error.edges.visibility_samples_per_10px; }, 0.1, 100,
+                   "visibility samples per 10 image pixels of edge"));
+  f.push_back(real("error.edges.visibility_tolerance_m", [](MatchOptions& o) -> double& { return o.error.edges.visibility_tolerance_m; },
+                   0, 10, "a sample is hidden when something lies this much closer, metres"));
+  f.push_back(real("error.edges.visibility_nudge_m", [](MatchOptions& o) -> double& { return o.error.edges.visibility_nudge_m; }, 0, 1,
+                   "visibility samples are moved this far off the edge before the ray is cast, metres"));
+  f.push_back(real("error.edges.boundary_precision_px", [](MatchOptions& o) -> double& { return o.error.edges.boundary_precision_px; },
+                   0.01, 100, "visibility boundaries are bisected to this precision, pixels"));
+  f.push_back(integer<int>("error.edges.max_samples_per_edge", [](MatchOptions& o) -> int& { return o.error.edges.max_samples_per_edge; },
+                           2, 1e6, "cap on visibility samples per edge"));
+  return f;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+const std::vector<MatchOptionField>& match_option_fields() {
+  static const std::vector<MatchOptionField> fields = make_fields();
+  return fields;
+}
+
+void set_match_option(MatchOptions& options, std::string_view key, std::string_view value, const std::string& source) {
+  const auto& fields = match_option_fields();
+  const auto it = std::find_if(fields.begin(), fields.end(), [&](const MatchOptionField& f) { return f.key == key; });
+  if (it == fields.end()) {
+    std::vector<std::pair<std::size_t, std::string>> near;
+    for (const auto& f : fields) near.emplace_back(edit_distance(key, f.key), f.key);
+    std::sort(near.begin(), near.end());
+    std::string suggestions;
+    for (std::size_t i = 0; i < 3 && i < near.size(); ++i) suggestions += (i ? ", " : "") + near[i].second;
+    throw InputError(source, std::string(key), "unknown match option (nearest: " + suggestions + "; all are in docs/matching.md)");
+  }
+  try {
+    it->set(options, value);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, std::string(key), e.what());
+  }
+}
+
+void validate(const MatchOptions& options, const std::string& source) {
+  for (const MatchOptionField& f : match_option_fields()) {
+    if (f.kind != Kind::integer && f.kind != Kind::real) continue;
+    MatchOptions copy;
+    try {
+      f.set(copy, f.get(options));  // the same range check the setter makes
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source, f.key, e.what());
+    }
+  }
+  if (options.error.range.occluded_max < options.error.range.occluded_cost)
+    throw InputError(source, "error.range.occluded_max", "must be at least error.range.occluded_cost");
+  if (options.error.weights.range + options.error.weights.color + options.error.weights.flir <= 0)
+    throw InputError(source, "error.weights", "at least one weight must be positive");
+}
+
+std::string match_options_text(const MatchOptions& options) {
+  std::string out = "# ModelView match options (docs/matching.md): every key with its value.\n";
+  for (const MatchOptionField& f : match_option_fields()) {
+    out += f.key + ": " + f.get(options) + "  # " + f.doc;
+    if (f.kind == Kind::integer || f.kind == Kind::real) out += " [" + number_text(f.min) + ", " + number_text(f.max) + "]";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace mv
