@@ -1,6 +1,6 @@
 find_package(assimp REQUIRED)
 
-add_library(mv_model STATIC model.cc brep.cc builtin.cc import.cc mesh_preflight.cc)
+add_library(mv_model STATIC model.cc brep.cc builtin.cc import.cc mesh_preflight.cc ply_structure.cc)
 target_include_directories(mv_model PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_model PUBLIC mv_geometry PRIVATE assimp::assimp)
 

@@ -1,6 +1,7 @@
 #include "model/mesh_preflight.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "model/ply_structure.h"
 
 namespace mv {
 namespace {
@@ -242,8 +244,9 @@ std::uint64_t count_token(const std::string& path, Tokens& t, const char* what) 
 void check_off(const std::string& path, std::string_view data) {
   Tokens t{data};
   std::string_view magic;
-  if (!t.next(magic) || magic.find("OFF") == std::string_view::npos) throw InputError(path, "line 1", "OFF file must start with OFF");
-  if (magic != "OFF") return;  // COFF, NOFF, 4OFF...: assimp's own checks
+  // The header word on its own: assimp reads "OFF6666 7" as a count of 6666.
+  if (!t.next(magic) || (magic != "OFF" && magic != "COFF" && magic != "NOFF" && magic != "CNOFF"))
+    throw InputError(path, "line 1", "OFF file must start with the word OFF, COFF, NOFF or CNOFF");
   const std::uint64_t nv = count_token(path, t, "vertex count"), nf = count_token(path, t, "face count");
   count_token(path, t, "edge count");
   // Each vertex needs at least 3 numbers of 2 bytes, each face at least 4.
@@ -275,29 +278,50 @@ void check_off(const std::string& path, std::string_view data) {
   }
 }
 
-void check_ply(const std::string& path, std::string_view data) {
-  constexpr std::size_t kHeaderWindow = 64 << 10;
-  const std::string_view window = data.substr(0, std::min(data.size(), kHeaderWindow));
-  std::size_t end = window.find("\nend_header");
-  if (!window.starts_with("ply") || end == std::string_view::npos)
-    throw InputError(path, "PLY header must start with 'ply' and end with an end_header line within the first 64 KB");
-  const std::size_t body = data.size() - std::min(data.size(), end + 12);
-  std::istringstream header{std::string(window.substr(0, end))};
-  std::string line;
-  int number = 0;
-  while (std::getline(header, line)) {
-    ++number;
-    std::istringstream words(line);
-    std::string word, name;
-    words >> word;
-    if (word != "element") continue;
-    std::uint64_t count = 0;
-    if (!(words >> name >> count))
-      throw InputError(path, "line " + std::to_string(number), "element line must read 'element <name> <count>'");
-    if (count > body)
-      throw InputError(path, "line " + std::to_string(number), "element " + name + " declares " + std::to_string(count) +
-                                                               " items, more than the " + size_text(body) + " after the header can hold");
+// ASCII STL: solid <name> (facet normal n n n / outer loop / vertex x y z x3 / endloop /
+// endfacet)* endsolid, repeated. assimp throws on a cut facet, and leaks as it does.
+void check_ascii_stl(const std::string& path, std::string_view data) {
+  Tokens t{data};
+  std::string_view w;
+  auto got = [&](bool read) { return read ? "'" + std::string(w.substr(0, 20)) + "'" : std::string("the end of the file"); };
+  auto expect = [&](std::string_view word) {
+    const bool read = t.next(w);
+    if (!read || w != word)
+      throw InputError(path, "line " + std::to_string(t.line), "ASCII STL: expected '" + std::string(word) + "', got " + got(read));
+  };
+  auto number = [&] {
+    double v = 0;
+    const bool read = t.next(w);
+    if (!read || std::from_chars(w.data(), w.data() + w.size(), v).ptr != w.data() + w.size())
+      throw InputError(path, "line " + std::to_string(t.line), "ASCII STL: expected a number, got " + got(read));
+  };
+  bool any = false;
+  while (t.next(w)) {
+    if (w != "solid") throw InputError(path, "line " + std::to_string(t.line), "ASCII STL: expected 'solid', got '" + std::string(w.substr(0, 20)) + "'");
+    const std::size_t end = data.find('\n', t.at);  // the solid's name
+    t.at = end == std::string_view::npos ? data.size() : end;
+    for (;;) {
+      if (!t.next(w)) throw InputError(path, "line " + std::to_string(t.line), "ASCII STL: file ends before 'endsolid'");
+      if (w == "endsolid") {
+        const std::size_t name_end = data.find('\n', t.at);
+        t.at = name_end == std::string_view::npos ? data.size() : name_end;
+        break;
+      }
+      if (w != "facet") throw InputError(path, "line " + std::to_string(t.line), "ASCII STL: expected 'facet' or 'endsolid', got '" + std::string(w.substr(0, 20)) + "'");
+      expect("normal");
+      for (int i = 0; i < 3; ++i) number();
+      expect("outer");
+      expect("loop");
+      for (int v = 0; v < 3; ++v) {
+        expect("vertex");
+        for (int i = 0; i < 3; ++i) number();
+      }
+      expect("endloop");
+      expect("endfacet");
+      any = true;
+    }
   }
+  if (!any) throw InputError(path, "ASCII STL holds no facets");
 }
 
 void check_binary_stl(const std::string& path, std::string_view data) {
@@ -324,8 +348,13 @@ MeshPreflight preflight_mesh_file(const std::string& path, const MeshLimits& lim
   if (ext == ".gltf") return check_gltf_json(path, data, limits);
   if (ext == ".glb") return check_glb(path, data, limits);
   if (ext == ".off") check_off(path, data);
-  else if (ext == ".ply") check_ply(path, data);
-  else if (ext == ".stl" && !std::string_view(data).starts_with("solid")) check_binary_stl(path, data);
+  else if (ext == ".ply") check_ply_structure(path, data);
+  else if (ext == ".stl") {
+    // assimp's own test: "solid" at the start and the size not that of a binary file.
+    const bool binary = data.size() >= 84 && 84 + std::uint64_t{le32(data, 80)} * 50 == data.size();
+    if (std::string_view(data).starts_with("solid") && !binary) check_ascii_stl(path, data);
+    else check_binary_stl(path, data);
+  }
   return {};
 }
 

@@ -102,8 +102,49 @@ TEST_F(Preflight, JsonNestingIsBoundedOutsideStrings) {
 TEST_F(Preflight, PlyHeadersMustEndAndFitTheFile) {
   EXPECT_NE(problem("h.ply", "ply\nformat ascii 1.0\n").find("end_header"), std::string::npos);
   EXPECT_EQ(problem("big.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nend_header\n"),
-            "line 3: element vertex declares 1000000000 items, more than the 0 bytes after the header can hold");
-  EXPECT_EQ(problem("ok.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n"), "");
+            "the header declares 1000000000 elements, more than the 0 bytes after it can hold");
+  EXPECT_EQ(problem("typo.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n"),
+            "line 4: unknown property type 'flaot'");
+  EXPECT_EQ(problem("junk.ply", "ply\nformat ascii 1.0\npropertredchar green\nend_header\n"),
+            "line 3: unknown PLY header line 'propertredchar green'");
+}
+
+// A tetrahedron: 4 vertices, 4 triangles, ASCII and binary.
+const char* kTetraHeader = "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+const char* kTetraVertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+
+TEST_F(Preflight, PlyBodiesMustHoldWhatTheHeaderDeclares) {
+  const std::string head = std::string("ply\nformat ascii 1.0\n") + kTetraHeader + kTetraVertices;
+  EXPECT_EQ(problem("ok.ply", head + "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"), "");
+  EXPECT_EQ(problem("idx.ply", head + "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n"),
+            "line 17: face 3: vertex index 9 is out of range (the file has 4 vertices)");
+  EXPECT_EQ(problem("two.ply", head + "3 0 2 1\n2 0 1\n3 0 3 2\n3 1 2 3\n"), "line 15: face 1 has 2 vertices; a face needs 3 or more");
+  EXPECT_EQ(problem("short.ply", head + "3 0 2 1\n"), "line 14: file ends before face 1");
+  EXPECT_EQ(problem("nan.ply", std::string("ply\nformat ascii 1.0\n") + kTetraHeader + "0 0 0\n1 x 0\n"),
+            "line 11: 'x' is not a number of type real");
+  // Binary: 4 x 12 bytes of vertices, 4 x 13 bytes of faces; one byte short is refused.
+  std::string bin = std::string("ply\nformat binary_little_endian 1.0\n") + kTetraHeader;
+  const float xyz[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  bin.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& f : faces) {
+    bin += '\3';
+    bin.append(reinterpret_cast<const char*>(f), sizeof f);
+  }
+  EXPECT_EQ(problem("ok_bin.ply", bin), "");
+  EXPECT_EQ(problem("cut_bin.ply", bin.substr(0, bin.size() - 1)), "face 3: a list of 3 values runs past the end of the file");
+  std::string bad = bin;
+  bad[bad.size() - 4] = 7;  // the last index: 3 -> 7
+  EXPECT_EQ(problem("idx_bin.ply", bad), "face 3: vertex index 7 is out of range (the file has 4 vertices)");
+}
+
+TEST_F(Preflight, AsciiStlMustHoldWholeFacets) {
+  const std::string facet = "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n";
+  EXPECT_EQ(problem("ok.stl", "solid x\n" + facet + "endsolid x\n"), "");
+  EXPECT_EQ(problem("cut.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"),
+            "line 6: ASCII STL: expected 'vertex', got the end of the file");
+  EXPECT_EQ(problem("none.stl", "solid x\nendsolid x\n"), "ASCII STL holds no facets");
 }
 
 TEST_F(Preflight, OffFacesMustNameVerticesTheFileHas) {
@@ -111,6 +152,7 @@ TEST_F(Preflight, OffFacesMustNameVerticesTheFileHas) {
   EXPECT_EQ(problem("ok.off", head + "3 0 1 2\n"), "");
   EXPECT_EQ(problem("bad.off", head + "3 0 1 3\n"), "line 7: face 0: vertex index 3 is out of range (the file has 3 vertices)");
   EXPECT_EQ(problem("short.off", "OFF\n5 0 0\n0 0 0\n"), "line 2: declares 5 vertices and 0 faces, more than a file of 16 bytes can hold");
+  EXPECT_EQ(problem("glued.off", "OFF6666666666669 7\n"), "line 1: OFF file must start with the word OFF, COFF, NOFF or CNOFF");
 }
 
 TEST_F(Preflight, FormatsOutsideTheListAndOversizedFilesAreRefused) {

@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <initializer_list>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
@@ -384,17 +386,43 @@ GroundTruth parse_truth(const Reader& rd, const Scene& scene, const YAML::Node& 
   return t;
 }
 
+// Counts the documents of a YAML text, stopping at two: yaml-cpp 0.7's LoadAll never
+// returns on a stray top-level ',' (its parser reports an endless run of empty
+// documents), so the documents are counted with the event parser, bounded.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int documents = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents == 2) second = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 Scene parse(const std::string& text, const std::string& path, bool check_files) {
   const Reader rd(path);
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    for (int i = 0; i < 2 && parser.HandleNextDocument(counter); ++i) {
+    }
+    if (counter.documents > 1)
+      throw InputError(path, "line " + std::to_string(counter.second.line + 1),
+                       "holds more than one YAML document ('---', or a stray ',' at the top level); a scene file holds one");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
-  if (docs.empty() || docs[0].IsNull()) throw InputError(path, "is empty (no YAML content)");
-  if (docs.size() > 1) rd.fail("", docs[1], "holds more than one YAML document ('---'); a scene file holds one");
-  const YAML::Node& root = docs[0];
+  if (!root.IsDefined() || root.IsNull()) throw InputError(path, "is empty (no YAML content)");
   rd.expect_map(root, "");
 
   // The version first: a newer file may use keys this reader does not know.
