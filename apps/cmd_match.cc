@@ -89,7 +89,7 @@ int run(const MatchArgs& a) {
   if (result.errors) {
     const PoseErrors& e = *result.errors;
     std::cout << std::setprecision(3) << "against the truth: position " << e.position_m << " m, heading " << e.heading_deg
-              << " deg, FLIR " << e.flir_px << " px, LADAR " << e.ladar_px << " px\n";
+              << " deg, tilt " << e.tilt_deg << " deg, FLIR " << e.flir_px << " px, LADAR " << e.ladar_px << " px\n";
   }
   std::cout << "accepted steps " << steps.accepted_steps << ", evaluations " << steps.evaluations << ", " << std::setprecision(2)
             << result.seconds << " s\n";

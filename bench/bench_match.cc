@@ -105,8 +105,12 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
 }
 
-bool success(const PoseErrors& e, bool flir, bool ladar) {
-  return e.position_m <= 0.25 && e.heading_deg <= 2.0 && (!flir || e.flir_px <= 1.0) && (!ladar || e.ladar_px <= 0.5);
+// The success rule: position, heading, tilt (the up axis: pitch and roll together) and,
+// where the variant estimates them, the offsets. `judge_tilt` false gives the rule of
+// issue 5 (before tilt was judged), for comparison with earlier tables.
+bool success(const PoseErrors& e, bool flir, bool ladar, bool judge_tilt = true) {
+  return e.position_m <= 0.25 && e.heading_deg <= 2.0 && (!judge_tilt || e.tilt_deg <= 1.0) && (!flir || e.flir_px <= 1.0) &&
+         (!ladar || e.ladar_px <= 0.5);
 }
 
 #ifdef MV_HAVE_OPEN3D
@@ -543,16 +547,19 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
   std::printf("\nCoregistration accuracy: %d simulated frames (apc, tank, truck; 80-150 m; 08/12/16 h), seed %llu\n", frames,
               static_cast<unsigned long long>(seed));
   std::printf("start: ±1 m across/down, ±3 m depth, ±15° heading, ±2° pitch/roll, ±4 px FLIR, ±1 px LADAR\n");
-  std::printf("success: ≤ 0.25 m, ≤ 2° heading, ≤ 1 px FLIR, ≤ 0.5 px LADAR (offsets only where the variant estimates them)\n\n");
-  std::printf("| variant | success | position m (median / p90) | heading ° (median / p90) | FLIR px (median / p90) | LADAR px (median / p90) | time / frame (median) |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("success: ≤ 0.25 m, ≤ 2° heading, ≤ 1° tilt, ≤ 1 px FLIR, ≤ 0.5 px LADAR (offsets only where the variant estimates them);\n"
+              "without tilt: the same but the tilt (issue 5's rule)\n\n");
+  std::printf("| variant | success | without tilt | position m (median / p90) | heading ° (median / p90) | tilt ° (median / p90) | FLIR px (median / p90) | LADAR px (median / p90) | time / frame (median) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Variant& v : variants) {
-    std::vector<double> p, h, fl, la, t;
-    int ok = 0;
+    std::vector<double> p, h, ti, fl, la, t;
+    int ok = 0, ok_no_tilt = 0;
     for (const Outcome& o : v.runs) {
-      p.push_back(o.e.position_m), h.push_back(o.e.heading_deg), fl.push_back(o.e.flir_px), la.push_back(o.e.ladar_px);
+      p.push_back(o.e.position_m), h.push_back(o.e.heading_deg), ti.push_back(o.e.tilt_deg), fl.push_back(o.e.flir_px),
+          la.push_back(o.e.ladar_px);
       t.push_back(o.seconds);
       ok += o.success;
+      ok_no_tilt += success(o.e, v.judges_flir, v.judges_ladar, false);
     }
     auto cell = [](const std::vector<double>& x, bool used) {
       char b[64];
@@ -560,9 +567,11 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
       std::snprintf(b, sizeof b, "%.3f / %.3f", quantile(x, 0.5), quantile(x, 0.9));
       return std::string(b);
     };
-    std::printf("| %s | %d/%d = %.0f%% | %s | %s | %s | %s | %.3f s |\n", v.name.c_str(), ok, static_cast<int>(v.runs.size()),
-                100.0 * ok / std::max<std::size_t>(1, v.runs.size()), cell(p, true).c_str(), cell(h, true).c_str(),
-                cell(fl, v.judges_flir).c_str(), cell(la, v.judges_ladar).c_str(), quantile(t, 0.5));
+    const double n = static_cast<double>(std::max<std::size_t>(1, v.runs.size()));
+    std::printf("| %s | %d/%d = %.0f%% | %.0f%% | %s | %s | %s | %s | %s | %.3f s |\n", v.name.c_str(), ok,
+                static_cast<int>(v.runs.size()), 100.0 * ok / n, 100.0 * ok_no_tilt / n, cell(p, true).c_str(),
+                cell(h, true).c_str(), cell(ti, true).c_str(), cell(fl, v.judges_flir).c_str(), cell(la, v.judges_ladar).c_str(),
+                quantile(t, 0.5));
   }
   return 0;
 }

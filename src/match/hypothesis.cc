@@ -92,6 +92,8 @@ PoseErrors pose_errors(const Hypothesis& truth, const Rig& estimate) {
   const Eigen::Quaterniond rel = t.rotation.conjugate() * s.rotation;
   e.heading_deg = std::abs(heading_pitch_roll_from_rotation(rel).x()) * 180.0 / std::numbers::pi;
   e.rotation_deg = rotation_angle_between(t.rotation, s.rotation) * 180.0 / std::numbers::pi;
+  const Eigen::Vector3d up_true = t.rotation * Eigen::Vector3d::UnitY(), up_est = s.rotation * Eigen::Vector3d::UnitY();
+  e.tilt_deg = std::atan2(up_true.cross(up_est).norm(), up_true.dot(up_est)) * 180.0 / std::numbers::pi;
   const double depth = t.translation.z();
   auto err_px = [&](std::size_t i) {
     const Pinhole& k = truth.rig.sensor(i).intrinsics;

@@ -96,6 +96,7 @@ struct PoseErrors {
   double position_m = 0;     // |t_est - t_true| of platform_from_model, metres
   double heading_deg = 0;    // |heading of R_true^-1 R_est| (model frame), degrees, wrapped to [0, 180]
   double rotation_deg = 0;   // full rotation angle between the two, degrees
+  double tilt_deg = 0;       // angle between the true and estimated model up axes (+y): pitch and roll together, degrees
   double flir_px = 0;        // |FLIR offset error| in FLIR pixels at the true depth (0 when absent)
   double ladar_px = 0;       // |LADAR offset error| in LADAR pixels at the true depth (0 when absent)
 };

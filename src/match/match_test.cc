@@ -122,6 +122,24 @@ TEST(Hypothesis, OffsetChangeOfZOverSuMetresIsOnePixel) {
   EXPECT_NEAR((*u1 - *u0).x(), 1.0, 1e-9);
 }
 
+// Tilt: the angle between the model's true and estimated up axes. With R = Ry(h) Rz(p)
+// Rx(r) applied in the model frame, the up axis's y component is cos p cos r whatever
+// the heading, so the tilt is acos(cos p cos r): about 1 deg for p = 0.6, r = 0.8 deg.
+TEST(Hypothesis, TiltIsTheAngleOfTheUpAxisWhateverTheHeading) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  constexpr double kD = M_PI / 180;
+  MatchParams p{};
+  p[kDheading] = 5 * kD;
+  EXPECT_NEAR(pose_errors(h, h.rig_at(p)).tilt_deg, 0, 1e-9);
+  EXPECT_NEAR(pose_errors(h, h.rig_at(p)).heading_deg, 5, 1e-9);
+  p[kDpitch] = 0.6 * kD;
+  p[kDroll] = 0.8 * kD;
+  const PoseErrors e = pose_errors(h, h.rig_at(p));
+  EXPECT_NEAR(e.tilt_deg, std::acos(std::cos(0.6 * kD) * std::cos(0.8 * kD)) / kD, 1e-9);
+  EXPECT_NEAR(e.tilt_deg, 1.0, 1e-4);
+}
+
 TEST(Perturbation, IsDeterministicPerSeedAndWithinItsRanges) {
   const Frame& f = apc_frame();
   const Hypothesis h = truth_hypothesis(f);
