@@ -30,5 +30,10 @@ modelview_fuzzer(trace fuzz_trace.cc LIBS mv_match mv_scene)
 # rather than linking mv_viewer (OpenGL, GLFW, Dear ImGui; not built in this mode).
 modelview_fuzzer(script fuzz_script.cc SOURCES ${PROJECT_SOURCE_DIR}/apps/viewer/script.cc LIBS mv_geometry)
 
+# The match options file reader is the front end's (apps/), compiled in the same way.
+find_package(yaml-cpp REQUIRED)
+modelview_fuzzer(match_options fuzz_match_options.cc SOURCES ${PROJECT_SOURCE_DIR}/apps/match_options_file.cc
+                 LIBS mv_match yaml-cpp)
+
 # `cmake --build build-fuzz --target fuzzers` builds every harness and nothing else.
 add_custom_target(fuzzers DEPENDS ${MODELVIEW_FUZZERS})

@@ -1,7 +1,8 @@
 // fuzz/fuzz_support.h
 // What the harnesses share: a per-process temporary folder for readers that take a
-// path, and an optional note of each rejected input (MV_FUZZ_VERBOSE=1), so a seed
-// corpus can be checked for inputs the reader accepts.
+// path, and an optional note of each rejected input (the harness's own flag
+// -mv_verbose=1, taken out of argv before libFuzzer reads it), so a seed corpus can be
+// checked for inputs the reader accepts.
 //
 // A harness catches mv::InputError only, the reader's documented way to refuse an
 // input; any other exception, a crash, a sanitizer report, a leak, a hang (-timeout)
@@ -51,10 +52,13 @@ inline const char* temp_dir() {
   return detail::g_dir;
 }
 
-// Writes the input to <temp_dir>/<name> (overwriting it) and returns the path. The
+// Writes the input to <temp_dir>/<name> (replacing it) and returns the path. The
 // name carries the extension the reader dispatches on ("input.ply").
 inline std::string write_input(const uint8_t* data, size_t size, const std::string& name) {
   const std::string path = std::string(temp_dir()) + "/" + name;
+  // Removed first rather than truncated: ext4 flushes a file truncated and rewritten at
+  // close (auto_da_alloc), which made every run wait on the disk (30x slower in /tmp).
+  ::unlink(path.c_str());
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) {
     std::perror("fuzz: cannot write the input file");
@@ -65,19 +69,32 @@ inline std::string write_input(const uint8_t* data, size_t size, const std::stri
   return path;
 }
 
-// With MV_FUZZ_VERBOSE=1 in the environment, prints why an input was refused.
-inline void rejected(const mv::InputError& e) {
-  static const bool verbose = [] {
-    const char* v = std::getenv("MV_FUZZ_VERBOSE");
-    return v != nullptr && *v != '\0' && *v != '0';
-  }();
-  if (verbose) std::fprintf(stderr, "fuzz: InputError: %s\n", e.what());
+inline bool& verbose() {
+  static bool on = false;
+  return on;
 }
 
-// With MV_FUZZ_VERBOSE=1, says that an input was accepted (seed checking).
+// With -mv_verbose=1, prints why an input was refused.
+inline void rejected(const mv::InputError& e) {
+  if (verbose()) std::fprintf(stderr, "fuzz: InputError: %s\n", e.what());
+}
+
+// With -mv_verbose=1, says that an input was accepted (seed checking).
 inline void accepted(const char* what) {
-  const char* v = std::getenv("MV_FUZZ_VERBOSE");
-  if (v != nullptr && *v != '\0' && *v != '0') std::fprintf(stderr, "fuzz: accepted: %s\n", what);
+  if (verbose()) std::fprintf(stderr, "fuzz: accepted: %s\n", what);
 }
 
 }  // namespace mv_fuzz
+
+// libFuzzer calls this once with the command line: -mv_verbose=1 is the harness's own
+// flag, removed so that libFuzzer does not warn about it. (One harness source per binary
+// includes this header.)
+extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
+  int kept = 0;
+  for (int i = 0; i < *argc; ++i) {
+    if (std::strcmp((*argv)[i], "-mv_verbose=1") == 0) mv_fuzz::verbose() = true;
+    else (*argv)[kept++] = (*argv)[i];
+  }
+  *argc = kept;
+  return 0;
+}

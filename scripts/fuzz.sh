@@ -5,7 +5,7 @@
 #     --seconds N  fuzzing time per harness (default 20; CI uses 20)
 #     --jobs J     harnesses fuzzed at the same time (default 1)
 #     HARNESS      only these (scene, image, model_ply, ...; default: all)
-# MODELVIEW_BUILD_JOBS sets the build's parallelism (default: nproc).
+#     --build-jobs B  the build's parallelism (default: nproc)
 #
 # The seeds of fuzz/corpus/<harness>/ are copied into build-fuzz/work/<harness>/corpus
 # (where libFuzzer adds what it finds; the repository's corpus is never written), with
@@ -19,6 +19,7 @@ root=$PWD
 
 seconds=20
 jobs=1
+build_jobs=$(nproc)
 only=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -26,6 +27,7 @@ while [[ $# -gt 0 ]]; do
     --seconds=*) seconds=${1#*=}; shift ;;
     --jobs) jobs=${2:?--jobs needs a number}; shift 2 ;;
     --jobs=*) jobs=${1#*=}; shift ;;
+    --build-jobs) build_jobs=${2:?--build-jobs needs a number}; shift 2 ;;
     -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "error: fuzz.sh: unknown option '$1'" >&2; exit 2 ;;
     *) only+=("$1"); shift ;;
@@ -48,6 +50,7 @@ harnesses=(
   "model_glb 65536"
   "brep 4096"
   "palette 4096"
+  "match_options 4096"
   "trace 16384"
   "script 4096"
 )
@@ -69,9 +72,12 @@ if [[ ! -f "$build/CMakeCache.txt" ]]; then
 else
   cmake -S . -B "$build" -DMODELVIEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi
-targets=()
-for h in "${harnesses[@]}"; do targets+=(--target "fuzz_${h%% *}"); done
-cmake --build "$build" -j"${MODELVIEW_BUILD_JOBS:-$(nproc)}" "${targets[@]}"
+targets=(--target fuzzers)  # every harness (fuzz/CMakeLists.txt)
+if [[ ${#only[@]} -gt 0 ]]; then
+  targets=()
+  for h in "${harnesses[@]}"; do targets+=(--target "fuzz_${h%% *}"); done
+fi
+cmake --build "$build" -j"$build_jobs" "${targets[@]}"
 
 # Halt on the first report; leaks in system libraries we do not own are suppressed
 # (scripts/lsan.supp, as scripts/test.sh --sanitize does).
@@ -122,20 +128,24 @@ run_one() {
   longest=$(find "$corpus" -type f -printf '%s\n' | sort -n | tail -1)
   [[ -n "$longest" && "$longest" -gt "$max_len" ]] && max_len=$longest
   start=$(date +%s)
-  "$exe" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" \
-    -print_final_stats=1 -artifact_prefix="$art/" "$corpus" > "$log" 2>&1 &
+  # In a process group of its own (setsid), so that the harness and anything it forked
+  # (the sanitizers' symbolizer and heap-profile threads) can be stopped together.
+  setsid "$exe" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" \
+    -print_final_stats=1 -artifact_prefix="$art/" "$corpus" > "$log" 2>&1 < /dev/null &
   pid=$!
-  # A harness that does not stop by itself (a hang libFuzzer cannot interrupt) is killed.
+  # A harness that does not stop by itself (stuck printing a report, or a hang libFuzzer
+  # cannot interrupt) is killed.
   (
     trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
     sleep $((seconds + 120)) & sleeper=$!
-    wait "$sleeper" && kill -9 "$pid" 2>/dev/null
+    wait "$sleeper" && kill -9 -- "-$pid" 2>/dev/null
   ) > /dev/null 2>&1 &
   watchdog=$!
   rc=0
   wait "$pid" || rc=$?
   kill "$watchdog" 2>/dev/null
   wait "$watchdog" 2>/dev/null
+  kill -9 -- "-$pid" 2>/dev/null  # whatever the harness left running
   end=$(date +%s)
   # libFuzzer leaves through _exit after a finding, past the harness's own cleanup.
   rm -rf /tmp/mv-fuzz."$pid".* "${TMPDIR:-/tmp}"/mv-fuzz."$pid".*
@@ -150,7 +160,7 @@ run_one() {
     result=ok
   else
     if grep -q 'ERROR: libFuzzer: out-of-memory' "$log"; then
-      what="OOM $(grep -o 'out-of-memory ([^)]*)' "$log" | head -1 | sed 's/out-of-memory //')"
+      what="OOM $(grep -oE 'out-of-memory \((malloc\([0-9]+\)|[^)]*)\)' "$log" | head -1 | sed 's/out-of-memory //')"
     elif grep -q 'ERROR: libFuzzer: timeout' "$log"; then
       what=TIMEOUT
     elif grep -q 'ERROR: LeakSanitizer' "$log"; then

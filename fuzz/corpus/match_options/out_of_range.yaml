@@ -1,0 +1,1 @@
+restarts: {count: 12}

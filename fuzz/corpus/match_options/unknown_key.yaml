@@ -1,0 +1,1 @@
+coarse.blurpx: 2
