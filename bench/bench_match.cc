@@ -32,7 +32,7 @@
 #include "geometry/error.h"
 #include "geometry/range_projection.h"
 #include "match/silhouette_region.h"
-#include "match/sim_inputs.h"
+#include "testing/sim_match_inputs.h"
 #include "model/builtin.h"
 
 #ifdef MV_HAVE_OPEN3D

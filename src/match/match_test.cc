@@ -16,7 +16,7 @@
 #include "match/run_match.h"
 #include "match/search.h"
 #include "match/silhouette_region.h"
-#include "match/sim_inputs.h"
+#include "testing/sim_match_inputs.h"
 #include "match/trace.h"
 #include "model/builtin.h"
 #include "sensor/image.h"

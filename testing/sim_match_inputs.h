@@ -1,7 +1,7 @@
-// match/sim_inputs.h
+// testing/sim_match_inputs.h (tests and benchmarks only)
 // A simulated frame (sim/simulate.h) as matcher inputs: the true rig is both the
-// "pose" start and the truth. Header-only so that mv_match itself does not link the
-// simulator; tests and the benchmark (which do) include it.
+// "pose" start and the truth. Outside src/ because it spans layers: match/ takes
+// loaded data and knows no simulator; the tests and the benchmark join the two.
 #pragma once
 
 #include "match/run_match.h"

@@ -1,0 +1,109 @@
+// match/match_stages.h (internal to match/)
+// The stages of one coregistration search, composed by match_frame (run_match.cc) in
+// this pipeline; each stage's options are its group of match/match_options.h's keys.
+//
+//   start (MatchInit)                       the hypothesis the search is relative to
+//   1. range stage       range_stage.*      range term alone: position, depth, heading,
+//                                           from the start and +-k restart_deg
+//   2. colour scan       colour_scan.*      colour term alone: the lateral shift over a
+//                                           grid, the FLIR and LADAR offsets compensating;
+//                                           then the FLIR offset over its box
+//   3. coarse + restarts coarse.*,          blurred gradients, from the result and turned
+//                        restarts.*         by +-k heading_deg; the lowest coarse error wins
+//   4. fine              fine.*             sharp gradients from the coarse winner (and,
+//                                           fine.from_range_stage, from stage 2's result)
+//   5. offset scan       offset_scan.*      the FLIR offset over its box and the LADAR
+//                                           offset over +-1 px, the pose held; the fine
+//                                           search re-run from there, kept if better
+//   6. polish            polish.enabled     Ceres least squares (in local_search)
+// init headings instead runs stages 3-4 from every start heading (search_headings).
+//
+// A MatchStages holds the frame's shared work (predictor, match errors, search
+// options) for one start; its stages may be called in any order, but the pipeline above
+// is the one that is measured (docs/matching.md).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "match/run_match.h"
+#include "match/silhouette_region.h"
+
+namespace mv {
+
+class MatchStages {
+ public:
+  // Throws InputError(inputs.source, ...) as match_frame documents.
+  MatchStages(const Model& model, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start,
+              const std::atomic<bool>* cancel);
+  MatchStages(const MatchStages&) = delete;
+  MatchStages& operator=(const MatchStages&) = delete;
+
+  const MatchError& match_error() const { return error; }
+
+  using Score = std::function<double(const MatchParams&)>;
+  struct FlirRegions {
+    SilhouetteRegions regions;
+    Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
+  };
+
+  SearchResult coarse_pass(const MatchParams& s0, const TraceSink& trace, double extra_floor = 1.0, double start_factor = 0.0);
+  // The fine pass from a coarse result; counts and time of `before` are added.
+  SearchResult fine_pass(const SearchResult& before, const MatchParams& s0, const TraceSink& trace);
+  // One search from parameters s: the coarse pass, then the fine one.
+  SearchResult search(const MatchParams& s0, const TraceSink& trace);
+  int take_best(const Score& score, const std::vector<MatchParams>& cand, MatchParams& p);
+  // Grid scan of parameters ix, iy of p: +-range at step around p (inside the search
+  // box), p moved to the best score; returns the evaluations made.
+  int grid_scan(const Score& score, MatchParams& p, int ix, int iy, double range_x, double range_y, double step_x, double step_y);
+  std::optional<Eigen::Vector2d> flir_centre_px(const MatchParams& q);
+  FlirRegions regions_at(const MatchParams& p);
+  double region_score(const FlirRegions& fr, const MatchParams& q);
+  // The FLIR offset of p, the pose held. Without the region scan: the whole box at 1 px
+  // on the coarse FLIR edge term, then +-1 px at 0.25 px on the fine FLIR term. With it,
+  // both grids minimise the fine FLIR term minus the region score (see MatchOptions).
+  int flir_offset_scan(MatchParams& p);
+  // The match error with the region score (weighted as the FLIR term is): what the
+  // offset scan compares its re-run against the search's result by.
+  double total_with_region(const MatchParams& q, double total);
+  // A search with restarts: the coarse pass from the start and from the start turned by
+  // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
+  // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
+  SearchResult range_stage();
+  int colour_scan(MatchParams& base);
+  SearchResult search_with_restarts(const TraceSink& trace);
+  // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
+  // LADAR offset only the range term, so each is scanned over a grid on its own term
+  // (FLIR: flir_offset_scan over the whole box; LADAR: +-1 px at 0.25 px), and the fine
+  // search continues from there.
+  // This catches an offset left in a wrong local minimum of a weak term (the FLIR's).
+  void offset_scan(SearchResult& rs, const TraceSink& trace);
+  // init headings: stages 3-4 from every start heading; the lowest error wins and only
+  // its trace reaches `sink`.
+  SearchResult search_headings(const TraceSink& sink, const ErrorTerms& at_start);
+
+ private:
+  static Score total_of(const MatchError& e) {
+    return [&e](const MatchParams& q) { return e.evaluate(q).total; };
+  }
+
+  const Model& model;
+  const MatchInputs& in;
+  const MatchOptions& o;
+  const Hypothesis& start;
+  const std::atomic<bool>* cancel;
+  const FeaturePredictor predictor;
+  const MatchError error;  // the fine match error (error.*)
+  const SearchOptions so;
+  std::optional<MatchError> coarse;  // blurred gradients (coarse.*); none without optical terms or at blur 0
+  bool hold_ladar_in_coarse = false;  // set once the range stage and the colour scan have placed the LADAR offset
+  cv::Mat flir_grey;  // made on first use
+  const Eigen::Vector3d centre_in_model;
+  const bool use_flir_region;
+};
+
+}  // namespace mv
