@@ -190,7 +190,7 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
   } catch (const InputError& e) {
     throw InputError(path, e.key(), e.problem());  // name the file the user gave
   }
-  recentre(model);
+  if (options.recentre) recentre(model);
   return model;
 }
 

@@ -1,7 +1,7 @@
 // model/import.h
 // Loading CAD meshes (OBJ, PLY, STL, OFF, glTF, ... through assimp) into the BREP
 // of model/model.h, converting units and axes into the model frame (+y up, +x
-// forward, origin at the model centre, metres) and merging adjacent coplanar
+// forward, metres; the origin the file's own unless ImportOptions::recentre) and merging adjacent coplanar
 // triangles into single faces so internal triangle edges are not model edges.
 #pragma once
 
@@ -22,7 +22,8 @@ std::optional<Axis> axis_from_string(std::string_view s);
 // Axis conversion: the source axis `forward` becomes the model's +x, `up` its +y,
 // and forward x up its +z (right-handed, so a rotation, never a mirror):
 //   p_in_model = metres_per_unit * R * (node transform * p_in_source),
-//   R = [forward; up; forward x up] (rows, as source unit vectors); then recentre().
+//   R = [forward; up; forward x up] (rows, as source unit vectors); then, with
+//   `recentre`, the origin moved to the bounding box centre.
 // Chrono meshes (x forward, y left, z up): up = +z, forward = +x -> model z = -y = right.
 struct ImportOptions {
   Axis up = Axis::pos_y;       // the source's up axis (Chrono meshes: +z)
@@ -38,6 +39,10 @@ struct ImportOptions {
   // before building edges; triangles whose twice-area is below its square, or
   // that are collinear to rounding, are degenerate and dropped.
   double weld_tolerance_m = 1e-5;
+  // Whether the model frame is the file's own (false: a pose refers to the frame the
+  // user's file has, only axes and units converted) or has its origin moved to the
+  // bounding box centre (true: recentre()).
+  bool recentre = false;
   bool operator==(const ImportOptions&) const = default;
 };
 

@@ -55,7 +55,6 @@ void expect_unit_cube_brep(const Model& m, double size) {
   EXPECT_EQ(m.faces.size(), 6u);
   EXPECT_EQ(m.edges.size(), 12u);
   EXPECT_TRUE(m.size().isApprox(V3::Constant(size), 1e-6)) << m.size().transpose();
-  EXPECT_TRUE((m.bbox_min() + m.bbox_max()).isZero(1e-6)) << "recentred";
   EXPECT_NEAR(test::signed_volume(m.vertices, test::all_triangles(m)), size * size * size, 1e-6) << "outward";
 }
 
@@ -191,20 +190,31 @@ TEST_F(ImportTest, ZUpXForwardSourceBecomesYUpModel) {
   // Source x (4) -> model x; source z (1) -> model y (up); source y (2) -> model z.
   EXPECT_TRUE(m.size().isApprox(V3(4, 1, 2), 1e-9)) << m.size().transpose();
   // z = x cross y: source +y (left) becomes model -z. The marker corner at source
-  // (3.5, 1.5, 0.5) minus the centre (2, 1, 0.5) -> model (1.5, 0, -0.5).
-  EXPECT_TRUE(has_vertex(m, V3(1.5, 0.0, -0.5)));
+  // (3.5, 1.5, 0.5) -> model (3.5, 0.5, -1.5) (the file's own origin is kept).
+  EXPECT_TRUE(has_vertex(m, V3(3.5, 0.5, -1.5)));
   // A rotation, not a mirror: triangles still face outward.
   EXPECT_GT(test::signed_volume(m.vertices, test::all_triangles(m)), 0.0);
 
   o.forward = Axis::pos_y;  // forward = source +y, right = +y cross +z = source +x
   const Model m2 = import_model(write("box2.obj", box_with_marker_obj()), o);
   EXPECT_TRUE(m2.size().isApprox(V3(2, 1, 4), 1e-9)) << m2.size().transpose();
-  // Marker corner (3.5, 1.5, 0.5) - centre -> (x, y, z) = (0.5, 0.0, 1.5).
-  EXPECT_TRUE(has_vertex(m2, V3(0.5, 0.0, 1.5)));
+  // Marker corner (3.5, 1.5, 0.5) -> (x, y, z) = (source y, source z, source x).
+  EXPECT_TRUE(has_vertex(m2, V3(1.5, 0.5, 3.5)));
+}
+
+// By default a pose refers to the frame the user's file has: only units and axes
+// change. The box spans (0, 0, 0) to (4000, 2000, 1000) mm in the file.
+TEST_F(ImportTest, TheFilesOwnFrameIsKeptByDefault) {
+  ImportOptions o;
+  o.metres_per_unit = 0.001;
+  const Model m = import_model(write("mm.obj", box_with_marker_obj(1000.0)), o);
+  EXPECT_TRUE(m.bbox_min().isApprox(V3(0, 0, 0), 1e-9)) << m.bbox_min().transpose();
+  EXPECT_TRUE(m.bbox_max().isApprox(V3(4, 2, 1), 1e-9)) << m.bbox_max().transpose();
 }
 
 TEST_F(ImportTest, UnitScaleAndRecentring) {
   ImportOptions o;
+  o.recentre = true;
   o.metres_per_unit = 0.001;  // millimetres
   const Model m = import_model(write("mm.obj", box_with_marker_obj(1000.0)), o);
   EXPECT_TRUE(m.size().isApprox(V3(4, 2, 1), 1e-9)) << m.size().transpose();
@@ -343,7 +353,8 @@ TEST(ChronoMeshes, M113ChassisLoadsYUpAtTrueSize) {
   EXPECT_NEAR(m.size().y(), 2.43, 0.03);  // height (source z)
   EXPECT_NEAR(m.size().z(), 2.68, 0.03);  // width (source y)
   EXPECT_LT(m.size().y(), m.size().x());
-  EXPECT_TRUE((m.bbox_min() + m.bbox_max()).isZero(1e-9));
+  // The file's frame, axes converted: model x = source x, y = source z, z = -source y.
+  EXPECT_TRUE(m.bbox_min().isApprox(V3(-4.90, -0.18, -1.34), 0.01)) << m.bbox_min().transpose();
   EXPECT_GT(r.source_triangles, 5000u);
   EXPECT_LT(r.merged_faces, r.source_triangles * 3 / 4) << "flat armour plates merge";
   EXPECT_GT(r.edges, r.merged_faces);

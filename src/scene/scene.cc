@@ -313,9 +313,9 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
 }
 
 ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
-                       bool check_files) {
+                       bool check_files, int version) {
   rd.check_keys(n, key, {"name", "source", "up", "forward", "metres_per_unit", "merge_angle_deg",
-                         "coplanar_tolerance_m", "weld_tolerance_m", "world_from_model"});
+                         "coplanar_tolerance_m", "weld_tolerance_m", "origin", "world_from_model"});
   ModelEntry m;
   m.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   const YAML::Node src = rd.required(n, key, "source");
@@ -352,6 +352,14 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
   if (const YAML::Node v = n["coplanar_tolerance_m"])
     m.import.coplanar_tolerance_m = rd.non_negative(v, child(key, "coplanar_tolerance_m"));
   if (const YAML::Node v = n["weld_tolerance_m"]) m.import.weld_tolerance_m = rd.non_negative(v, child(key, "weld_tolerance_m"));
+  // Version 1 files were written when every mesh was moved to its bounding box centre.
+  m.import.recentre = version < 2;
+  if (const YAML::Node v = n["origin"]) {
+    const std::string s = rd.string(v, child(key, "origin"));
+    if (s == "file") m.import.recentre = false;
+    else if (s == "bbox_centre") m.import.recentre = true;
+    else rd.fail(child(key, "origin"), v, "unknown value '" + s + "' (allowed: file, bbox_centre)");
+  }
   if (const YAML::Node p = n["world_from_model"]) m.world_from_model = rd.pose(p, child(key, "world_from_model"));
   return m;
 }
@@ -432,9 +440,9 @@ Scene parse(const std::string& text, const std::string& path, bool check_files) 
             "missing required key 'modelview_scene' (the format version; this program reads version " +
                 std::to_string(kSceneFormatVersion) + ")");
   const int v = rd.integer(version, "modelview_scene");
-  if (v != kSceneFormatVersion)
+  if (v < 1 || v > kSceneFormatVersion)
     rd.fail("modelview_scene", version,
-            "unsupported version " + std::to_string(v) + " (this program reads version " +
+            "unsupported version " + std::to_string(v) + " (this program reads versions 1 to " +
                 std::to_string(kSceneFormatVersion) + ")");
   rd.check_keys(root, "", {"modelview_scene", "rig", "sensors", "models", "truth"});
 
@@ -461,7 +469,7 @@ Scene parse(const std::string& text, const std::string& path, bool check_files) 
     if (!models.IsNull()) {
       rd.expect_sequence(models, "models");
       for (std::size_t i = 0; i < models.size(); ++i) {
-        ModelEntry m = parse_model(rd, scene, models[i], index("models", i), check_files);
+        ModelEntry m = parse_model(rd, scene, models[i], index("models", i), check_files, v);
         for (std::size_t j = 0; j < scene.models.size(); ++j)
           if (scene.models[j].name == m.name)
             rd.fail(index("models", i) + ".name", models[i]["name"],
@@ -599,6 +607,8 @@ void write_model(std::string& out, const ModelEntry& m) {
     out += "    coplanar_tolerance_m: " + number_text(m.import.coplanar_tolerance_m) + "\n";
   if (m.import.weld_tolerance_m != defaults.weld_tolerance_m)
     out += "    weld_tolerance_m: " + number_text(m.import.weld_tolerance_m) + "\n";
+  // Always said for files: which model frame world_from_model refers to.
+  if (file) out += std::string("    origin: ") + (m.import.recentre ? "bbox_centre" : "file") + "\n";
   write_pose(out, "    ", "world_from_model", m.world_from_model);
 }
 

@@ -30,8 +30,10 @@
 
 namespace mv {
 
-// The scene format version this program reads and writes (`modelview_scene: 1`).
-inline constexpr int kSceneFormatVersion = 1;
+// The scene format version this program writes (`modelview_scene: 2`); it reads 1 and 2.
+// Version 2: a mesh's model frame is the file's own unless `origin: bbox_centre`;
+// version 1 files (every mesh moved to its bounding box centre) are read as they meant.
+inline constexpr int kSceneFormatVersion = 2;
 
 struct SensorEntry {
   RigSensor sensor;       // name, kind, intrinsics (pixels), sensor_from_platform (metres)

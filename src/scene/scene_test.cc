@@ -419,8 +419,24 @@ TEST(SceneValidation, DuplicateNamesAndKeys) {
 
 TEST(SceneValidation, VersionMissingOrUnsupported) {
   expect_error(replaced(kValid, "modelview_scene: 1\n", ""), "modelview_scene", "missing required key 'modelview_scene'");
-  expect_error(replaced(kValid, "modelview_scene: 1", "modelview_scene: 2"), "modelview_scene",
-               "unsupported version 2 (this program reads version 1)");
+  expect_error(replaced(kValid, "modelview_scene: 1", "modelview_scene: 3"), "modelview_scene",
+               "unsupported version 3 (this program reads versions 1 to 2)");
+}
+
+// Version 2: a mesh keeps its file's frame unless `origin: bbox_centre`; version 1 files
+// meant the centred frame and are read so; the writer always says which.
+TEST(Scene, MeshOriginFollowsTheKeyAndTheVersion) {
+  const std::string mesh = replaced(kValid, "source: builtin:apc", "source: truck.obj");
+  EXPECT_TRUE(parse_scene(mesh, "a.yaml").models[0].import.recentre) << "version 1: centred";
+  const std::string v2 = replaced(mesh, "modelview_scene: 1", "modelview_scene: 2");
+  EXPECT_FALSE(parse_scene(v2, "a.yaml").models[0].import.recentre) << "version 2: the file's frame";
+  const Scene centred = parse_scene(replaced(v2, "source: truck.obj", "source: truck.obj\n    origin: bbox_centre"), "a.yaml");
+  EXPECT_TRUE(centred.models[0].import.recentre);
+  EXPECT_NE(to_yaml(centred).find("    origin: bbox_centre\n"), std::string::npos);
+  EXPECT_TRUE(parse_scene(to_yaml(centred), "a.yaml").models[0].import.recentre);
+  EXPECT_NE(to_yaml(parse_scene(v2, "a.yaml")).find("    origin: file\n"), std::string::npos);
+  expect_error(replaced(v2, "source: truck.obj", "source: truck.obj\n    origin: middle"), "models[0].origin",
+               "unknown value 'middle' (allowed: file, bbox_centre)");
 }
 
 TEST(SceneValidation, YamlSyntaxErrorGivesTheLine) {

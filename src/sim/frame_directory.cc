@@ -86,6 +86,7 @@ Scene frame_scene(const SimFrame& frame, const std::string& scene_path) {
     if (i > 0) m.name = cat({m.name, "_", std::to_string(i)});
     m.source = model_source(v);
     m.import = v.import;
+    m.import.recentre = true;  // the simulator stands each mesh by its bounding box centre (sim/options.cc)
     m.world_from_model = frame.world_from_model[i];
     scene.models.push_back(m);
     truth.world_from_model.push_back(frame.world_from_model[i]);
