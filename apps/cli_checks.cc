@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <regex>
 
 #include "geometry/error.h"
@@ -41,6 +42,18 @@ std::string cli_problem(const CLI::ParseError& e) {
   if (std::regex_match(what, m, flagged)) return m[1].str() + ": " + m[2].str();
   // CLI11 words a few errors from the option's inside ("Value 0 not in range 1 to 16").
   return what;
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are ParseErrors too, with status 0: app.exit prints them.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "error: <command line>: " << cli_problem(e) << "\n";
+    return 2;
+  }
+  return std::nullopt;
 }
 
 bool has_subcommand(const CLI::App& app, const std::string& name) {

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ CLI::Validator whole_number_check();
 // `extensions` (lower-case, with the dot), so no writer is asked for a format it
 // cannot honour (a PNG written under .jpg).
 void require_output_extension(const std::string& path, std::initializer_list<const char*> extensions, const char* flag);
+
+// Parses the command line. Returns the exit status when the run ends here: 0 after
+// --help, 2 after a parse error printed as `error: <command line>: --flag: ...`; empty
+// when the command should run.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 // The problem a CLI11 parse error describes, rewritten to start with the flag it is
 // about ("--step: expected a number, got 'abc'").

@@ -33,14 +33,7 @@ int main(int argc, char** argv) {
                 << "' (known: " << mv::app::subcommand_names(app) << ")\n";
       return 2;
     }
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      // --help and --version are ParseErrors too, with status 0: app.exit prints them.
-      if (e.get_exit_code() == 0) return app.exit(e);
-      std::cerr << "error: <command line>: " << mv::app::cli_problem(e) << "\n";
-      return 2;
-    }
+    if (const auto status = mv::app::parse_command_line(app, argc, argv)) return *status;
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();
     std::cerr << "error: no subcommand given (run with --help)\n";

@@ -676,13 +676,7 @@ int accuracy_main(int argc, char** argv) {
   app.add_option("--only-frames", settings.only_frames, "--accuracy: only these frames (0,6,11)")->delimiter(',');
   app.add_flag("--icp-debug", settings.icp_debug, "the ICP baseline's details per frame");
   app.add_flag("--icp-from-truth", settings.icp_from_truth, "start the ICP baseline at the truth");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "error: <command line>: " << mv::app::cli_problem(e) << "\n";
-    return 2;
-  }
+  if (const auto status = mv::app::parse_command_line(app, argc, argv)) return *status;
   try {
     if (!options_file.empty()) mv::app::apply_match_options_file(settings.base, options_file);
     mv::app::apply_match_option_assignments(settings.base, assignments);
