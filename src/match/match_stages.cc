@@ -30,8 +30,7 @@ SearchOptions search_options(const Hypothesis& h, const MatchOptions& o) {
 
 MatchStages::MatchStages(const Model& model_, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start_,
                          const std::atomic<bool>* cancel_)
-    : model(model_),
-      in(inputs),
+    : in(inputs),
       o(options),
       start(start_),
       cancel(cancel_),

@@ -91,7 +91,6 @@ class MatchStages {
     return [&e](const MatchParams& q) { return e.evaluate(q).total; };
   }
 
-  const Model& model;
   const MatchInputs& in;
   const MatchOptions& o;
   const Hypothesis& start;
