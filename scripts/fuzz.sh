@@ -6,6 +6,8 @@
 #     --jobs J     harnesses fuzzed at the same time (default 1)
 #     HARNESS      only these (scene, image, model_ply, ...; default: all)
 #     --build-jobs B  the build's parallelism (default: nproc)
+#     --seed S     libFuzzer's random seed (default 1, so a CI run is repeatable on one
+#                  machine; 0 = a new seed each run, for campaigns)
 #
 # The seeds of fuzz/corpus/<harness>/ are copied into build-fuzz/work/<harness>/corpus
 # (where libFuzzer adds what it finds; the repository's corpus is never written), with
@@ -20,6 +22,7 @@ root=$PWD
 seconds=20
 jobs=1
 build_jobs=$(nproc)
+seed=1
 only=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -28,6 +31,7 @@ while [[ $# -gt 0 ]]; do
     --jobs) jobs=${2:?--jobs needs a number}; shift 2 ;;
     --jobs=*) jobs=${1#*=}; shift ;;
     --build-jobs) build_jobs=${2:?--build-jobs needs a number}; shift 2 ;;
+    --seed) seed=${2:?--seed needs a number}; shift 2 ;;
     -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "error: fuzz.sh: unknown option '$1'" >&2; exit 2 ;;
     *) only+=("$1"); shift ;;
@@ -130,7 +134,7 @@ run_one() {
   start=$(date +%s)
   # In a process group of its own (setsid), so that the harness and anything it forked
   # (the sanitizers' symbolizer and heap-profile threads) can be stopped together.
-  setsid "$exe" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" \
+  setsid "$exe" -seed="$seed" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -max_len="$max_len" \
     -print_final_stats=1 -artifact_prefix="$art/" "$corpus" > "$log" 2>&1 < /dev/null &
   pid=$!
   # A harness that does not stop by itself (stuck printing a report, or a hang libFuzzer

@@ -169,3 +169,22 @@ TEST_F(Preflight, FormatsOutsideTheListAndOversizedFilesAreRefused) {
 
 }  // namespace
 }  // namespace mv
+
+namespace mv {
+namespace {
+
+// Found by fuzz/: a binary PLY whose face list had another name crashed assimp.
+TEST_F(Preflight, PlyElementsAndListsOutsideVerticesAndFacesAreRefused) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_EQ(problem("list.ply", head + "element face 1\nproperty list uchar int verambient_indices\nend_header\n" + vertices + "3 0 1 2\n"),
+            "PLY list property 'verambient_indices' of face is not one ModelView reads (face vertex_indices or vertex_index)");
+  EXPECT_EQ(problem("material.ply", head + "element material 1\nproperty float ambient\nend_header\n" + vertices + "0.5\n"),
+            "PLY element 'material' is not one ModelView reads (vertex, face)");
+  EXPECT_EQ(problem("ok.ply", head + "element face 1\nproperty list uchar int vertex_index\nproperty uchar red\nend_header\n" + vertices +
+                                   "3 0 1 2 200\n"),
+            "");
+}
+
+}  // namespace
+}  // namespace mv

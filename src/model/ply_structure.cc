@@ -69,6 +69,21 @@ class Checker {
     for (const char* axis : {"x", "y", "z"})
       if (std::none_of(vertex->properties.begin(), vertex->properties.end(), [&](const Property& p) { return p.name == axis && !p.count; }))
         fail("", std::string("the vertex element has no scalar property ") + axis);
+    // Elements other than vertex and face, and face lists other than the vertex indices,
+    // are refused: assimp reads them by name and crashed on a face list it did not know.
+    for (const Element& e : elements_) {
+      if (e.name != "vertex" && e.name != "face")
+        fail("", "PLY element '" + e.name.substr(0, 40) + "' is not one ModelView reads (vertex, face)");
+      for (const Property& p : e.properties) {
+        if (!p.count) continue;
+        if (e.name != "face" || !is_index_list(p))
+          fail("", "PLY list property '" + p.name.substr(0, 40) + "' of " + e.name +
+                       " is not one ModelView reads (face vertex_indices or vertex_index)");
+      }
+    }
+    if (const Element* face = find("face");
+        face && std::count_if(face->properties.begin(), face->properties.end(), [](const Property& p) { return p.count.has_value(); }) != 1)
+      fail("", "the face element must have exactly one list property (vertex_indices)");
     vertices_ = vertex->count;
     if (format_ == Format::ascii) ascii_body();
     else binary_body();

@@ -14,8 +14,9 @@ namespace mv {
 //     end_header) within the first 64 KB, with known types;
 //   - body holds exactly the elements the header declares: for ASCII one element per
 //     line, every value a number of its type; for binary exactly the bytes they need;
-//   - vertex element has x, y and z; face lists (vertex_indices / vertex_index) have
-//     at least 3 entries, each a vertex index the file has.
+//   - elements are vertex and face only; the vertex element has x, y and z; the face
+//     element has one list, vertex_indices (or vertex_index), of at least 3 entries,
+//     each a vertex index the file has.
 // Bytes after the last element are allowed.
 void check_ply_structure(const std::string& path, std::string_view data);
 
