@@ -241,6 +241,7 @@ TEST(HostileInput, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   expect_clear_error(run(d, "match F/scene.yaml --out F/scene.yaml"), "is also an input of this run");
   expect_clear_error(run(d, "match F/scene.yaml --out F/../F/scene.yaml"), "is also an input of this run");
   expect_clear_error(run(d, "render F/scene.yaml --view color --out F/color.png"), "is also an input of this run");
+  expect_clear_error(run(d, "render F/scene.yaml --view model --out F/scene.yaml"), "this output is written as .png");
   expect_clear_error(run(d, "render F/scene.yaml --all F"), "is also an input of this run");
   d.write("pal.png", "0 0 0\n255 255 255\n");
   const std::string palette = slurp(d.file("pal.png"));
