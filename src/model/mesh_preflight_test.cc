@@ -107,6 +107,11 @@ TEST_F(Preflight, PlyHeadersMustEndAndFitTheFile) {
             "line 4: unknown property type 'flaot'");
   EXPECT_EQ(problem("junk.ply", "ply\nformat ascii 1.0\npropertredchar green\nend_header\n"),
             "line 3: unknown PLY header line 'propertredchar green'");
+  // Found by fuzz/: "end_headere 12" is not the end of the header, nor is a blank line allowed.
+  EXPECT_EQ(problem("glued.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\nend_headere 1\n0\n"),
+            "PLY header must start with 'ply' and end with an end_header line within the first 64 KB");
+  EXPECT_EQ(problem("blank.ply", "ply\nformat ascii 1.0\n\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n"),
+            "line 3: blank line in the PLY header");
 }
 
 // A tetrahedron: 4 vertices, 4 triangles, ASCII and binary.

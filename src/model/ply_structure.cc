@@ -101,7 +101,16 @@ class Checker {
   void header() {
     constexpr std::size_t kHeaderWindow = 64 << 10;
     const std::string_view window = data_.substr(0, std::min(data_.size(), kHeaderWindow));
-    const std::size_t end = window.find("\nend_header");
+    // The line must be exactly "end_header" ("end_headere 12" is not it): assimp and
+    // this check must agree on where the body starts.
+    std::size_t end = std::string_view::npos;
+    for (std::size_t at = window.find("\nend_header"); at != std::string_view::npos; at = window.find("\nend_header", at + 1)) {
+      const std::string_view rest = window.substr(at + 11);
+      if (rest.empty() || rest.starts_with("\n") || rest.starts_with("\r\n")) {
+        end = at;
+        break;
+      }
+    }
     if (!window.starts_with("ply") || end == std::string_view::npos)
       fail("", "PLY header must start with 'ply' and end with an end_header line within the first 64 KB");
     std::size_t at = 0;
@@ -116,7 +125,8 @@ class Checker {
         if (w.size() != 1 || w[0] != "ply") fail(line_key(line_), "the first line must be 'ply'");
         continue;
       }
-      if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+      if (w.empty()) fail(line_key(line_), "blank line in the PLY header");
+      if (w[0] == "comment" || w[0] == "obj_info") continue;
       if (w[0] == "format") {
         if (w.size() != 3 || w[2] != "1.0") fail(line_key(line_), "format line must read 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
         if (w[1] == "ascii") format_ = Format::ascii;
