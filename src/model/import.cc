@@ -15,6 +15,7 @@
 #include "geometry/error.h"
 #include "geometry/file_io.h"
 #include "model/mesh_preflight.h"
+#include "model/ply_structure.h"
 
 namespace mv {
 namespace {
@@ -49,6 +50,40 @@ Material material_from(const aiMaterial* m) {
   if (m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == aiReturn_SUCCESS || m->Get(AI_MATKEY_BASE_COLOR, c) == aiReturn_SUCCESS)
     out.albedo = Eigen::Vector3d(c.r, c.g, c.b).cwiseMax(0.0).cwiseMin(1.0);
   return out;
+}
+
+// The BREP of a triangle soup in the model frame, named after the file; recentred when asked.
+Model model_from_soup(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
+                      const std::vector<std::array<int, 3>>& triangles, const std::vector<int>& triangle_surface,
+                      std::vector<Surface> surfaces, const ImportOptions& options, ImportReport* report) {
+  Model model;
+  try {
+    model = build_brep(std::filesystem::path(path).stem().string(), positions, triangles, triangle_surface,
+                       std::move(surfaces), options, report);
+  } catch (const InputError& e) {
+    throw InputError(path, e.key(), e.problem());  // name the file the user gave
+  }
+  if (options.recentre) recentre(model);
+  return model;
+}
+
+// A PLY file read by model/ply_structure.h: one surface, polygons split into fans.
+Model model_from_ply(const std::string& path, const PlyMesh& ply, const Eigen::Matrix3d& model_from_source,
+                     const MeshLimits& limits, const ImportOptions& options, ImportReport* report) {
+  std::vector<Eigen::Vector3d> positions;
+  positions.reserve(ply.positions.size());
+  for (const Eigen::Vector3d& p : ply.positions) positions.push_back(model_from_source * p);
+  std::vector<std::array<int, 3>> triangles;
+  std::size_t begin = 0;
+  for (const std::size_t end : ply.face_ends) {
+    for (std::size_t k = begin + 1; k + 1 < end; ++k)
+      triangles.push_back({static_cast<int>(ply.indices[begin]), static_cast<int>(ply.indices[k]), static_cast<int>(ply.indices[k + 1])});
+    if (triangles.size() > limits.max_triangles)
+      throw InputError(path, "the model holds more than " + std::to_string(limits.max_triangles) + " triangles");
+    begin = end;
+  }
+  const std::vector<int> triangle_surface(triangles.size(), 0);
+  return model_from_soup(path, positions, triangles, triangle_surface, {{"mesh_0", Material{}}}, options, report);
 }
 
 }  // namespace
@@ -98,6 +133,8 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
   model_from_source.row(1) = up.transpose();
   model_from_source.row(2) = forward.cross(up).transpose();
   model_from_source *= options.metres_per_unit;
+
+  if (preflight.ply) return model_from_ply(path, *preflight.ply, model_from_source, limits, options, report);
 
   Assimp::Importer importer;
   // Points and lines are not surfaces; drop them rather than fail on mixed files.
@@ -183,15 +220,7 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
                                std::to_string(*preflight.declared_triangles) +
                                " triangles have vertex indices out of range (or an index buffer shorter than declared)");
 
-  Model model;
-  try {
-    model = build_brep(std::filesystem::path(path).stem().string(), positions, triangles, triangle_surface,
-                       std::move(surfaces), options, report);
-  } catch (const InputError& e) {
-    throw InputError(path, e.key(), e.problem());  // name the file the user gave
-  }
-  if (options.recentre) recentre(model);
-  return model;
+  return model_from_soup(path, positions, triangles, triangle_surface, std::move(surfaces), options, report);
 }
 
 }  // namespace mv

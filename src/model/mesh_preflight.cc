@@ -347,8 +347,12 @@ MeshPreflight preflight_mesh_file(const std::string& path, const MeshLimits& lim
   const std::string data = read_file(path, limits.max_file_bytes);
   if (ext == ".gltf") return check_gltf_json(path, data, limits);
   if (ext == ".glb") return check_glb(path, data, limits);
+  if (ext == ".ply") {
+    MeshPreflight out;
+    out.ply = read_ply(path, data);
+    return out;
+  }
   if (ext == ".off") check_off(path, data);
-  else if (ext == ".ply") check_ply_structure(path, data);
   else if (ext == ".stl") {
     // assimp's own test: "solid" at the start and the size not that of a binary file.
     const bool binary = data.size() >= 84 && 84 + std::uint64_t{le32(data, 80)} * 50 == data.size();

@@ -6,7 +6,7 @@
 //   - glTF (and GLB's JSON chunk): JSON nesting at most kMaxJsonDepth; the node graph
 //     acyclic, at most kMaxNodeDepth deep, expanding to at most kMaxNodeInstances
 //     node instances and kMaxTriangles triangles; node, mesh and accessor indices in range;
-//   - PLY: an end_header line within the first 64 KB, element counts the file can hold;
+//   - PLY: read whole by ModelView itself (model/ply_structure.h), not by assimp;
 //   - OFF: counts the file can hold, every face's vertex indices in range;
 //   - STL (binary): the triangle count the file can hold.
 #pragma once
@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+
+#include "model/ply_structure.h"
 
 namespace mv {
 
@@ -31,6 +33,8 @@ struct MeshPreflight {
   // declares after instancing. assimp drops triangles whose vertex indices are out of
   // range without a word, so fewer triangles after the import means bad indices.
   std::optional<std::uint64_t> declared_triangles;
+  // PLY: the file read whole (model/ply_structure.h); the import takes it from here.
+  std::optional<PlyMesh> ply;
 };
 
 // Throws InputError(path, [key,] problem) when the file breaks one of the limits or

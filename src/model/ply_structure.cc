@@ -81,6 +81,9 @@ class Checker {
                        " is not one ModelView reads (face vertex_indices or vertex_index)");
       }
     }
+    if (vertex->count > kMaxPlyVertices) fail("", "the file declares " + std::to_string(vertex->count) + " vertices (limit " + std::to_string(kMaxPlyVertices) + ")");
+    if (const Element* face = find("face"); face && face->count > kMaxPlyFaces)
+      fail("", "the file declares " + std::to_string(face->count) + " faces (limit " + std::to_string(kMaxPlyFaces) + ")");
     if (const Element* face = find("face");
         face && std::count_if(face->properties.begin(), face->properties.end(), [](const Property& p) { return p.count.has_value(); }) != 1)
       fail("", "the face element must have exactly one list property (vertex_indices)");
@@ -181,6 +184,28 @@ class Checker {
                       " is out of range (the file has " + std::to_string(vertices_) + " vertices)");
   }
 
+  // The values ModelView keeps: vertex x, y, z and the face index lists.
+  void keep_scalar(const Element& e, const Property& p, double v) {
+    if (e.name != "vertex") return;
+    const int axis = p.name == "x" ? 0 : p.name == "y" ? 1 : p.name == "z" ? 2 : -1;
+    if (axis < 0) return;
+    if (axis == 0) mesh_.positions.emplace_back(0, 0, 0);
+    if (mesh_.positions.empty()) fail("", "the vertex element must list x before y and z");
+    mesh_.positions.back()[axis] = v;
+  }
+  void keep_index(const Element& e, std::uint64_t item, const Property& p, double index, std::uint64_t list_size,
+                  const std::string& where) {
+    check_index(e, item, p, index, list_size, where);
+    if (e.name == "face" && is_index_list(p)) mesh_.indices.push_back(static_cast<std::uint32_t>(index));
+  }
+  void end_list(const Element& e, const Property& p) {
+    if (e.name == "face" && is_index_list(p)) mesh_.face_ends.push_back(mesh_.indices.size());
+  }
+
+ public:
+  PlyMesh take_mesh() { return std::move(mesh_); }
+
+ private:
   void ascii_body() {
     std::size_t at = body_;
     for (const Element& e : elements_)
@@ -215,13 +240,14 @@ class Checker {
         };
         for (const Property& p : e.properties) {
           if (!p.count) {
-            value(p.type);
+            keep_scalar(e, p, value(p.type));
             continue;
           }
           const double n = value(*p.count);
           if (n < 0 || n > static_cast<double>(w.size())) fail(where, "list of " + std::to_string(static_cast<long long>(n)) + " values on a line of " + std::to_string(w.size()));
-          for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(n); ++j) check_index(e, item, p, value(p.type), static_cast<std::uint64_t>(n), where);
+          for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(n); ++j) keep_index(e, item, p, value(p.type), static_cast<std::uint64_t>(n), where);
           if (n == 0) check_index(e, item, p, 0, 0, where);
+          end_list(e, p);
         }
         if (k != w.size()) fail(where, e.name + " " + std::to_string(item) + " has " + std::to_string(w.size()) + " values, the header says " + std::to_string(k));
       }
@@ -256,13 +282,14 @@ class Checker {
         const std::string what = e.name + " " + std::to_string(item);
         for (const Property& p : e.properties) {
           if (!p.count) {
-            read_binary(at, p.type, what);
+            keep_scalar(e, p, read_binary(at, p.type, what));
             continue;
           }
           const double n = read_binary(at, *p.count, what);
           if (n < 0 || n * p.type.bytes > static_cast<double>(data_.size() - at)) fail("", what + ": a list of " + std::to_string(static_cast<long long>(n)) + " values runs past the end of the file");
-          for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(n); ++j) check_index(e, item, p, read_binary(at, p.type, what), static_cast<std::uint64_t>(n), "");
+          for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(n); ++j) keep_index(e, item, p, read_binary(at, p.type, what), static_cast<std::uint64_t>(n), "");
           if (n == 0) check_index(e, item, p, 0, 0, "");
+          end_list(e, p);
         }
       }
   }
@@ -273,10 +300,19 @@ class Checker {
   std::vector<Element> elements_;
   std::size_t body_ = 0;
   std::uint64_t line_ = 0, vertices_ = 0;
+  PlyMesh mesh_;
 };
+
+[[noreturn]] void fail_no_faces(const std::string& path) { throw InputError(path, "the PLY file has no faces"); }
 
 }  // namespace
 
-void check_ply_structure(const std::string& path, std::string_view data) { Checker(path, data).run(); }
+PlyMesh read_ply(const std::string& path, std::string_view data) {
+  Checker checker(path, data);
+  checker.run();
+  PlyMesh mesh = checker.take_mesh();
+  if (mesh.face_ends.empty()) fail_no_faces(path);
+  return mesh;
+}
 
 }  // namespace mv
