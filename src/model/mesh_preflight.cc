@@ -344,6 +344,10 @@ MeshPreflight preflight_mesh_file(const std::string& path, const MeshLimits& lim
   static constexpr std::string_view kFormats[] = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb"};
   if (std::find(std::begin(kFormats), std::end(kFormats), ext) == std::end(kFormats))
     throw InputError(path, "unsupported mesh format '" + ext + "' (ModelView reads .obj, .ply, .stl, .off, .gltf and .glb)");
+  if (ext == ".obj") {  // nothing of its structure is checked here: only its size
+    require_readable_file(path, limits.max_file_bytes);
+    return {};
+  }
   const std::string data = read_file(path, limits.max_file_bytes);
   if (ext == ".gltf") return check_gltf_json(path, data, limits);
   if (ext == ".glb") return check_glb(path, data, limits);
