@@ -120,7 +120,11 @@ TEST(KilledRuns, SimulateLeavesTheOldFrameOrTheNewNeverAMix) {
 TEST(KilledRuns, MatchResultAlwaysHasItsOwnTraceBesideIt) {
   TempDir dir;
   timed_run(dir, "simulate --out F --seed 3");
-  const auto full = timed_run(dir, "match F/scene.yaml --init perturb --seed 1 --out probe.yaml --trace probe.jsonl");
+  // A short search (one start, no offset scan): the property is the order of the writes,
+  // not the search, and the sanitizer build runs it 20 times.
+  const std::string quick = " --set restarts.count=0 --set range_stage.restarts=0 --set offset_scan.enabled=false"
+                            " --set fine.from_range_stage=false";
+  const auto full = timed_run(dir, "match F/scene.yaml --init perturb --seed 1 --out probe.yaml --trace probe.jsonl" + quick);
   std::mt19937 rng(12);
   std::uniform_int_distribution<long> when(0, full.count() * 3);  // runs vary: the machine may be busy
   int killed = 0, results = 0;
@@ -129,7 +133,8 @@ TEST(KilledRuns, MatchResultAlwaysHasItsOwnTraceBesideIt) {
     fs::remove(dir.file("R.yaml"));
     fs::remove(dir.file("T.jsonl"));
     killed += run_and_kill(dir, {"match", "F/scene.yaml", "--init", "perturb", "--seed", std::to_string(trial + 1), "--out", "R.yaml",
-                                 "--trace", "T.jsonl"},
+                                 "--trace", "T.jsonl", "--set", "restarts.count=0", "--set", "range_stage.restarts=0", "--set",
+                                 "offset_scan.enabled=false", "--set", "fine.from_range_stage=false"},
                            std::chrono::microseconds(when(rng)));
     if (!fs::exists(dir.file("R.yaml"))) continue;
     ++results;
@@ -144,7 +149,7 @@ TEST(KilledRuns, MatchResultAlwaysHasItsOwnTraceBesideIt) {
   std::cout << "match: " << killed << " of " << kTrials << " runs killed, " << results << " trials left a result\n";
   EXPECT_GE(killed, kTrials / 4);
   EXPECT_GE(results, 1) << "some runs should finish";
-  timed_run(dir, "match F/scene.yaml --init perturb --seed 1 --out R.yaml --trace T.jsonl");
+  timed_run(dir, "match F/scene.yaml --init perturb --seed 1 --out R.yaml --trace T.jsonl" + quick);
   EXPECT_TRUE(temporaries_in(dir.file("")).empty());
 }
 
