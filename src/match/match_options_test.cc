@@ -7,19 +7,12 @@
 #include <sstream>
 
 #include "geometry/error.h"
+#include "sensor/test_files.h"
 
 namespace mv {
 namespace {
 
-InputError error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("", "");
-}
+using testing_files::catch_input_error;
 
 TEST(MatchOptions, DefaultsAreValidAndEveryKeyIsUnique) {
   validate(MatchOptions{});
@@ -66,21 +59,21 @@ TEST(MatchOptions, KeysReachTheFieldsTheyName) {
 
 TEST(MatchOptions, BadKeysAndValuesAreNamed) {
   MatchOptions o;
-  const InputError unknown = error_of([&] { set_match_option(o, "coarse.blurpx", "2", "opts.yaml"); });
+  const InputError unknown = catch_input_error([&] { set_match_option(o, "coarse.blurpx", "2", "opts.yaml"); });
   EXPECT_EQ(unknown.file(), "opts.yaml");
   EXPECT_EQ(unknown.key(), "coarse.blurpx");
   EXPECT_NE(unknown.problem().find("nearest: coarse.blur_px"), std::string::npos) << unknown.problem();
-  EXPECT_EQ(error_of([&] { set_match_option(o, "restarts.count", "11", "o"); }).problem(), "must be within [0, 10], got 11");
-  EXPECT_EQ(error_of([&] { set_match_option(o, "restarts.count", "1.5", "o"); }).problem(), "expected a whole number, got '1.5'");
-  EXPECT_EQ(error_of([&] { set_match_option(o, "coarse.blur_px", "nan", "o"); }).problem(), "expected a finite number, got 'nan'");
-  EXPECT_EQ(error_of([&] { set_match_option(o, "range_stage.enabled", "maybe", "o"); }).problem(), "expected true or false, got 'maybe'");
-  EXPECT_EQ(error_of([&] { set_match_option(o, "seed", "-1", "o"); }).problem(), "expected a whole number, got '-1'");
+  EXPECT_EQ(catch_input_error([&] { set_match_option(o, "restarts.count", "11", "o"); }).problem(), "must be within [0, 10], got 11");
+  EXPECT_EQ(catch_input_error([&] { set_match_option(o, "restarts.count", "1.5", "o"); }).problem(), "expected a whole number, got '1.5'");
+  EXPECT_EQ(catch_input_error([&] { set_match_option(o, "coarse.blur_px", "nan", "o"); }).problem(), "expected a finite number, got 'nan'");
+  EXPECT_EQ(catch_input_error([&] { set_match_option(o, "range_stage.enabled", "maybe", "o"); }).problem(), "expected true or false, got 'maybe'");
+  EXPECT_EQ(catch_input_error([&] { set_match_option(o, "seed", "-1", "o"); }).problem(), "expected a whole number, got '-1'");
   MatchOptions bad;
   bad.error.range.footprint_samples = 0;
-  EXPECT_EQ(error_of([&] { validate(bad, "v"); }).key(), "error.range.footprint_samples");
+  EXPECT_EQ(catch_input_error([&] { validate(bad, "v"); }).key(), "error.range.footprint_samples");
   MatchOptions none;
   none.error.weights = {0, 0, 0};
-  EXPECT_EQ(error_of([&] { validate(none, "v"); }).key(), "error.weights");
+  EXPECT_EQ(catch_input_error([&] { validate(none, "v"); }).key(), "error.weights");
 }
 
 }  // namespace
