@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.gl.txt)
 include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.sim.txt)
+include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.import.txt)
 include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.predict.txt)
 include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.render.txt)
 include(${CMAKE_CURRENT_LIST_DIR}/CMakeLists.match.txt)

@@ -22,6 +22,7 @@
 #include <iostream>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -645,6 +646,44 @@ void BM_WholeSearchFromPerturbation(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WholeSearchFromPerturbation)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// How long cancel() takes to end a running MatchJob (the viewer's Cancel button; target
+// 100 ms). Each iteration starts a 36-heading search, lets it run 150 ms (untimed), then
+// times cancel() + wait(). The baseline is joining a thread that is already done.
+void BM_CancelLatency(benchmark::State& state) {
+  const SpeedFixture& f = fixture();
+  Scene scene = default_scene();
+  scene.platform_from_world = f.frame.rig.platform_from_world();
+  SceneData data;
+  data.models.push_back(f.model);
+  data.images["color"] = f.inputs.data.color;
+  data.images["flir"] = f.inputs.data.thermal;
+  data.ranges["ladar"] = *f.inputs.data.range;
+  MatchOptions o;
+  o.init = MatchInit::headings;
+  o.headings = 36;
+  for (auto _ : state) {
+    MatchJob job(scene, data, o);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    const auto t0 = std::chrono::steady_clock::now();
+    job.cancel();
+    const MatchResult r = job.wait();
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!r.search.cancelled) state.SkipWithError("the search ended before it was cancelled");
+  }
+}
+BENCHMARK(BM_CancelLatency)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
+
+void BM_JoinFinishedThreadBaseline(benchmark::State& state) {
+  for (auto _ : state) {
+    std::thread t([] {});
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto t0 = std::chrono::steady_clock::now();
+    t.join();
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+}
+BENCHMARK(BM_JoinFinishedThreadBaseline)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace mv

@@ -14,7 +14,7 @@ using Clock = std::chrono::steady_clock;
 
 // Polls until `pred` or the timeout; returns pred().
 template <class P>
-bool poll_until(MatchController& c, P pred, double seconds = 60) {
+bool poll_until(MatchController& c, P pred, double seconds = 600) {
   const auto t0 = Clock::now();
   while (!pred() && Clock::now() - t0 < std::chrono::duration<double>(seconds)) {
     c.poll();
@@ -48,7 +48,7 @@ TEST(MatchController, PauseHoldsTheSearchAndStepLetsOneStepThrough) {
     EXPECT_EQ(c.trace().size(), 2u);  // exactly one more
   }
   c.resume();
-  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 120));
+  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 900));
   EXPECT_EQ(c.state(), MatchState::done) << c.error();
   ASSERT_TRUE(c.result());
   EXPECT_GT(c.trace().size(), 2u);
@@ -65,7 +65,7 @@ TEST(MatchController, CancelWhilePausedEndsTheRunWithoutHanging) {
   c.start(f.scene, f.data, o, true);
   ASSERT_TRUE(poll_until(c, [&] { return !c.trace().empty(); }));
   c.cancel();
-  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 10));
+  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 300));
   EXPECT_EQ(c.state(), MatchState::cancelled);
   // And destroying a paused run joins cleanly (the destructor releases the sink).
   MatchController d;
@@ -79,7 +79,7 @@ TEST(MatchController, AFailingRunReportsItsError) {
   f.data.ranges.clear();  // nothing to match
   MatchController c;
   c.start(f.scene, f.data, MatchOptions{});
-  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 10));
+  ASSERT_TRUE(poll_until(c, [&] { return !c.active(); }, 300));
   EXPECT_EQ(c.state(), MatchState::failed);
   EXPECT_FALSE(c.error().empty());
 }

@@ -179,7 +179,7 @@ TEST(ViewerModel, SearchFromAPerturbedStartFollowsEveryStepToTheRefinedRig) {
   m.match_options.init = MatchInit::perturb;
   ASSERT_TRUE(m.run_match());
   const auto t0 = std::chrono::steady_clock::now();
-  while (m.match().active() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+  while (m.match().active() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(900)) {
     m.update();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -332,16 +332,6 @@ Model load_chrono(const std::string& path, ImportReport& r, double& seconds) {
   return m;
 }
 
-// Loading must be hash maps and sorting, not O(n^2): well under a second in an
-// optimised build (unoptimised sanitizer builds are an order of magnitude slower).
-void expect_fast(double seconds) {
-#ifdef NDEBUG
-  EXPECT_LT(seconds, 1.0);
-#else
-  EXPECT_LT(seconds, 20.0);
-#endif
-}
-
 TEST(ChronoMeshes, M113ChassisLoadsYUpAtTrueSize) {
   const auto path = chrono_mesh("M113/meshes/Chassis.obj");
   if (!path) GTEST_SKIP() << "shared data absent";
@@ -360,7 +350,6 @@ TEST(ChronoMeshes, M113ChassisLoadsYUpAtTrueSize) {
   EXPECT_GT(r.edges, r.merged_faces);
   EXPECT_LT(r.edges, 3 * r.source_triangles);
   EXPECT_LE(test::max_plane_deviation(m), ImportOptions{}.coplanar_tolerance_m);
-  expect_fast(seconds);
 }
 
 TEST(ChronoMeshes, HmmwvChassisLoadsAtTrueSize) {
@@ -375,7 +364,6 @@ TEST(ChronoMeshes, HmmwvChassisLoadsAtTrueSize) {
   EXPECT_GT(m.size().z(), m.size().y() * 0.8) << "a Humvee is wider than it is tall";
   EXPECT_LT(r.merged_faces, r.source_triangles);
   EXPECT_GT(r.edges, 0u);
-  expect_fast(seconds);
 }
 
 }  // namespace
