@@ -53,6 +53,21 @@ void print_terms(const char* label, const ErrorTerms& t) {
             << "  flir " << term(t.flir) << "\n";
 }
 
+// The verdict and the 1-sigma uncertainties (match/confidence.h), in the success rule's units.
+void print_confidence(const MatchConfidence& c) {
+  const auto v = [&](int i) {
+    std::ostringstream s;
+    if (std::isnan(c.sigma[i])) s << "-";
+    else if (std::isinf(c.sigma[i])) s << "flat";
+    else s << std::setprecision(2) << std::fixed << c.sigma[i];
+    return s.str();
+  };
+  std::cout << "verdict: " << to_string(c.verdict) << " (" << c.reason << ")\n";
+  std::cout << "uncertainty (1 sigma): position " << v(kDx) << ", " << v(kDy) << ", " << v(kDz) << " m; heading " << v(kDheading)
+            << ", pitch " << v(kDpitch) << ", roll " << v(kDroll) << " deg; FLIR " << v(kFlirDx) << ", " << v(kFlirDy)
+            << " px; LADAR " << v(kLadarDx) << ", " << v(kLadarDy) << " px\n";
+}
+
 int run(const MatchArgs& a) {
   const MatchOptions options = match_options(a);
   if (a.print_options) {
@@ -91,6 +106,7 @@ int run(const MatchArgs& a) {
     std::cout << std::setprecision(3) << "against the truth: position " << e.position_m << " m, heading " << e.heading_deg
               << " deg, tilt " << e.tilt_deg << " deg, FLIR " << e.flir_px << " px, LADAR " << e.ladar_px << " px\n";
   }
+  print_confidence(result.confidence);
   std::cout << "accepted steps " << steps.accepted_steps << ", evaluations " << steps.evaluations << ", " << std::setprecision(2)
             << result.seconds << " s\n";
   std::cout << "wrote " << a.out << (trace ? " and " + a.trace : std::string()) << "\n";

@@ -19,7 +19,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <random>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <string>
 #include <thread>
@@ -33,6 +36,7 @@
 #include "geometry/error.h"
 #include "geometry/range_projection.h"
 #include "match/silhouette_region.h"
+#include "testing/shared_meshes.h"
 #include "testing/sim_match_inputs.h"
 #include "model/builtin.h"
 
@@ -46,7 +50,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kLadarSigmaM = 0.3048;  // 1 ft (geometry/fort_carson.h)
 
-SimOptions frame_options(int i, std::uint64_t seed) {
+SimOptions builtin_frame_options(int i, std::uint64_t seed) {
   SimOptions base;
   base.seed = seed;
   SimOptions o = dataset_frame_options(base, i);  // seed, heading, range 80-150 m, bearing vary per frame
@@ -58,6 +62,47 @@ SimOptions frame_options(int i, std::uint64_t seed) {
   return o;
 }
 
+// The models of `--frames-from users`: every shared mesh present, then the built-ins.
+std::vector<SimVehicle> user_vehicles() {
+  std::vector<SimVehicle> v;
+  for (const testing_meshes::SharedMesh& m : testing_meshes::shared_vehicle_meshes(MODELVIEW_SHARED_DIR)) {
+    SimVehicle s;
+    s.model_path = m.path;
+    s.import = m.import;
+    v.push_back(s);
+  }
+  for (const char* b : {"apc", "tank", "truck"}) {
+    SimVehicle s;
+    s.builtin = b;
+    v.push_back(s);
+  }
+  return v;
+}
+
+// Frame i of the users' set: model i mod N; heading all around, range 60-200 m and
+// bearing drawn per frame; the three times of day in turn per pass over the models.
+SimOptions user_frame_options(int i, std::uint64_t seed) {
+  static const std::vector<SimVehicle> vehicles = user_vehicles();
+  SimOptions base;
+  base.seed = seed;
+  SimOptions o = dataset_frame_options(base, i);  // heading 0-360, bearing, the frame's seed
+  const int n = static_cast<int>(vehicles.size());
+  o.vehicles[0] = vehicles[static_cast<std::size_t>(i % n)];
+  std::mt19937_64 rng(o.seed ^ 0x5eed5eedULL);
+  o.range_m = std::uniform_real_distribution<double>(60, 200)(rng);
+  const double hours[3] = {8.0, 12.0, 16.0};
+  o.time_hours = hours[(i / n) % 3];
+  return o;
+}
+
+SimOptions frame_options(const std::string& set, int i, std::uint64_t seed) {
+  return set == "users" ? user_frame_options(i, seed) : builtin_frame_options(i, seed);
+}
+
+std::string vehicle_name(const SimVehicle& v) {
+  return v.model_path.empty() ? v.builtin : std::filesystem::path(v.model_path).stem().string();
+}
+
 // Benchmark frame i: its options, the simulated frame, the vehicle's model and the
 // frame as matcher inputs.
 struct BenchFrame {
@@ -66,9 +111,9 @@ struct BenchFrame {
   Model model;
   MatchInputs inputs;
 };
-BenchFrame load_bench_frame(int i, std::uint64_t seed) {
+BenchFrame load_bench_frame(const std::string& set, int i, std::uint64_t seed) {
   BenchFrame b;
-  b.options = frame_options(i, seed);
+  b.options = frame_options(set, i, seed);
   b.sim = simulate_frame(b.options);
   b.model = load_vehicle_models(b.options)[0];
   b.inputs = match_inputs_from_sim(b.sim);
@@ -79,6 +124,9 @@ struct Outcome {
   PoseErrors e;
   double seconds = 0;
   bool success = false;
+  std::string model;  // the frame's vehicle (vehicle_name)
+  MatchVerdict verdict = MatchVerdict::matched;
+  double range_m = 0; // the frame's range
 };
 
 struct Variant {
@@ -92,6 +140,7 @@ struct Variant {
 // match/match_options.h) and the diagnostics' switches.
 struct BenchSettings {
   MatchOptions base;
+  std::string frames_from = "builtin";  // "builtin": apc, tank, truck, 80-150 m; "users": the shared meshes too, 60-200 m
   bool diag_truth_only = false;   // --diag: only the search from the truth (the objective's bias)
   std::string grid_png;           // --range-grid: colour and FLIR crops, 4x, predicted edges drawn, into this folder
   bool full_only = false;         // --accuracy: the full match only
@@ -202,7 +251,7 @@ Outcome icp_baseline(const BenchSettings& settings, const Model& model, const Ma
 // trapped; final total < truth total = the objective prefers a wrong pose.
 int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -262,7 +311,7 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
     }
     const bool ok = success(*r.errors, true, true);
     std::printf("frame %2d %-5s %3.0f m %02.0f h %s\n  start %s\n  final %s  %s  evals %d %.2fs\n  truth %s\n  from-truth %s  %s\n  -> %s\n", i,
-                so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, ok ? "ok" : "FAIL", pe(*r.start_errors).c_str(),
+                vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, ok ? "ok" : "FAIL", pe(*r.start_errors).c_str(),
                 pe(*r.errors).c_str(), te(r.search.terms).c_str(), r.search.evaluations, r.seconds, te(at_truth).c_str(),
                 pe(*rt.errors).c_str(), te(rt.search.terms).c_str(),
                 ok ? "" : (r.search.terms.total > rt.search.terms.total ? "SEARCH (final above truth basin)" : "OBJECTIVE (final below truth basin)"));
@@ -275,7 +324,7 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
 // search from the truth ends (f fit, F fit with cost >= 0.3, o omission, c occluded,
 // u unexplained, . not counted, # data return not counted), for looking at the bias.
 int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
-  const BenchFrame bf = load_bench_frame(i, seed);
+  const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
   const Model& model = bf.model;
   const MatchInputs& in = bf.inputs;
   MatchOptions mt = settings.base;
@@ -360,7 +409,7 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
 int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
   double sum[3] = {0, 0, 0}, sum_h[3] = {0, 0, 0};
   for (int i = 0; i < frames; ++i) {
-    const BenchFrame bf = load_bench_frame(i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -396,7 +445,7 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
     }
     for (int k = 0; k < 3; ++k) sum[k] += d[k], sum_h[k] += dh[k];
     std::printf("frame %2d %-5s %3.0f m %02.0f h  per px: range %.4f colour %.4f FLIR %.4f | heading 2 deg: range %.4f colour %.4f FLIR %.4f\n",
-                i, so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, d[0], d[1], d[2], dh[0], dh[1], dh[2]);
+                i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, d[0], d[1], d[2], dh[0], dh[1], dh[2]);
     std::fflush(stdout);
   }
   std::printf("mean per px: range %.4f colour %.4f FLIR %.4f | heading 2 deg: range %.4f colour %.4f FLIR %.4f\n", sum[0] / frames,
@@ -410,7 +459,7 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
 // One line "frame du dv unsigned signed contrast" per offset, for offline analysis.
 int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
   for (int i = 0; i < frames; ++i) {
-    const BenchFrame bf = load_bench_frame(i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const MatchInputs& in = bf.inputs;
     const FeaturePredictor pred(bf.model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
@@ -453,7 +502,7 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
 int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -461,7 +510,7 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
-    std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours);
+    std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours);
     for (double pol : {0.0, 1.0})
       for (double blur : {0.7, 1.5, 3.0}) {
         MatchErrorOptions eo;
@@ -492,6 +541,45 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
   return 0;
 }
 
+// The confidence's calibration (match/confidence.h) on the full match: how often each
+// verdict is right, and what share of the failures it flags (not "matched").
+void print_verdicts(const Variant& v) {
+  std::printf("\n| verdict (%s) | frames | succeeded |\n|---|---|---|\n", v.name.c_str());
+  int failures = 0, flagged = 0;
+  for (MatchVerdict verdict : {MatchVerdict::matched, MatchVerdict::ambiguous, MatchVerdict::no_match}) {
+    int n = 0, ok = 0;
+    for (const Outcome& o : v.runs)
+      if (o.verdict == verdict) ++n, ok += o.success;
+    std::printf("| %s | %d | %d = %.0f%% |\n", to_string(verdict), n, ok, n ? 100.0 * ok / n : 0.0);
+  }
+  for (const Outcome& o : v.runs)
+    if (!o.success) ++failures, flagged += o.verdict != MatchVerdict::matched;
+  std::printf("failures flagged (not \"matched\"): %d of %d\n", flagged, failures);
+}
+
+// Success per group (model, range band) for every variant, and the full match's time.
+template <class GroupOf>
+void print_breakdown(const std::vector<Variant>& variants, const char* what, GroupOf group_of) {
+  std::map<std::string, std::vector<std::size_t>> groups;  // group -> frame indices
+  for (std::size_t k = 0; k < variants[0].runs.size(); ++k) groups[group_of(variants[0].runs[k])].push_back(k);
+  std::printf("\n| %s | frames |", what);
+  for (const Variant& v : variants) std::printf(" %s |", v.name.c_str());
+  std::printf(" full: time median / p90 | full: tilt ° median |\n|---|---|");
+  for (std::size_t v = 0; v < variants.size(); ++v) std::printf("---|");
+  std::printf("---|---|\n");
+  for (const auto& [name, ks] : groups) {
+    std::printf("| %s | %zu |", name.c_str(), ks.size());
+    for (const Variant& v : variants) {
+      int ok = 0;
+      for (std::size_t k : ks) ok += v.runs[k].success;
+      std::printf(" %.0f%% |", 100.0 * ok / static_cast<double>(ks.size()));
+    }
+    std::vector<double> t, ti;
+    for (std::size_t k : ks) t.push_back(variants[0].runs[k].seconds), ti.push_back(variants[0].runs[k].e.tilt_deg);
+    std::printf(" %.2f / %.2f s | %.2f |\n", quantile(t, 0.5), quantile(t, 0.9), quantile(ti, 0.5));
+  }
+}
+
 int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
   std::vector<Variant> variants = {{"full (color+FLIR+LADAR)", {}, true, true},
                                    {"range only", {}, false, false},
@@ -503,7 +591,7 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
   const std::vector<int>& only = settings.only_frames;
   for (int i = 0; i < frames; ++i) {
     if (!only.empty() && std::find(only.begin(), only.end(), i) == only.end()) continue;
-    const BenchFrame bf = load_bench_frame(i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -533,7 +621,10 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
         o.e = *r.errors;
         o.seconds = r.seconds;
         o.success = success(o.e, variants[v].judges_flir, variants[v].judges_ladar);
+        o.verdict = r.confidence.verdict;
       }
+      o.model = vehicle_name(so.vehicles[0]);
+      o.range_m = so.range_m;
       variants[v].runs.push_back(o);
     }
     const Outcome& full = variants[0].runs.back();
@@ -542,11 +633,15 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
       std::fprintf(stderr, "          ICP: pos %.3f m hdg %.2f deg rot %.2f deg %.3f s\n", icp.e.position_m, icp.e.heading_deg, icp.e.rotation_deg, icp.seconds);
     }
     std::fprintf(stderr, "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg flir %.2f px ladar %.2f px %s %.2f s\n", i,
-                 so.vehicles[0].builtin.c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
+                 vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
                  full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds);
   }
-  std::printf("\nCoregistration accuracy: %d simulated frames (apc, tank, truck; 80-150 m; 08/12/16 h), seed %llu\n", frames,
-              static_cast<unsigned long long>(seed));
+  if (settings.frames_from == "users")
+    std::printf("\nCoregistration accuracy: %d simulated frames (the shared meshes and the built-ins; headings 0-360°; 60-200 m; "
+                "08/12/16 h), seed %llu\n", frames, static_cast<unsigned long long>(seed));
+  else
+    std::printf("\nCoregistration accuracy: %d simulated frames (apc, tank, truck; 80-150 m; 08/12/16 h), seed %llu\n", frames,
+                static_cast<unsigned long long>(seed));
   std::printf("start: ±1 m across/down, ±3 m depth, ±15° heading, ±2° pitch/roll, ±4 px FLIR, ±1 px LADAR\n");
   std::printf("success: ≤ 0.25 m, ≤ 2° heading, ≤ 1° tilt, ≤ 1 px FLIR, ≤ 0.5 px LADAR (offsets only where the variant estimates them);\n"
               "without tilt: the same but the tilt (issue 5's rule)\n\n");
@@ -574,6 +669,12 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
                 cell(h, true).c_str(), cell(ti, true).c_str(), cell(fl, v.judges_flir).c_str(), cell(la, v.judges_ladar).c_str(),
                 quantile(t, 0.5));
   }
+  print_verdicts(variants[0]);
+  print_breakdown(variants, "model", [](const Outcome& o) { return o.model; });
+  print_breakdown(variants, "range band", [](const Outcome& o) {
+    const int lo = static_cast<int>(std::floor(o.range_m / 50.0)) * 50;
+    return std::to_string(lo) + "-" + std::to_string(lo + 50) + " m";
+  });
   return 0;
 }
 
@@ -711,6 +812,8 @@ int accuracy_main(int argc, char** argv) {
   app.add_option("--set", assignments, "one match option, key=value (repeatable; after --options)");
   app.add_flag("--diag-truth-only", settings.diag_truth_only, "--diag: only the search from the truth");
   app.add_option("--grid-png", settings.grid_png, "--range-grid: write colour and FLIR crops with predicted edges here");
+  app.add_option("--frames-from", settings.frames_from, "builtin: apc, tank, truck at 80-150 m; users: every shared mesh and the built-ins, headings 0-360, 60-200 m")
+      ->check(CLI::IsMember({"builtin", "users"}));
   app.add_flag("--full-only", settings.full_only, "--accuracy: the full match only");
   app.add_option("--only-frames", settings.only_frames, "--accuracy: only these frames (0,6,11)")->delimiter(',');
   app.add_flag("--icp-debug", settings.icp_debug, "the ICP baseline's details per frame");

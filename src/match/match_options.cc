@@ -156,6 +156,17 @@ std::vector<MatchOptionField> make_fields() {
                    "width of the band around the silhouette the region contrast compares with, FLIR pixels"));
   f.push_back(real("offset_scan.flir_region_scale", [](MatchOptions& o) -> double& { return o.flir_region_scale; }, 0.001, 1e6,
                    "grey levels of region contrast worth one unit of FLIR term"));
+  // Model reduction (model/reduce.h), lengths in footprints: the colour pixel at the start's depth.
+  f.push_back(boolean("reduction.enabled", [](MatchOptions& o) -> bool& { return o.reduce_model; },
+                      "match a model reduced to the colour camera's footprint at the start's depth"));
+  f.push_back(real("reduction.tolerance_footprints", [](MatchOptions& o) -> double& { return o.reduction.tolerance_footprints; },
+                   0, 100, "surface deviation the simplification may add, footprints"));
+  f.push_back(real("reduction.min_part_footprints", [](MatchOptions& o) -> double& { return o.reduction.min_part_footprints; },
+                   0, 1000, "parts whose bounding-box diagonal is below this are dropped, footprints"));
+  f.push_back(real("reduction.coplanar_footprints", [](MatchOptions& o) -> double& { return o.reduction.coplanar_footprints; },
+                   0, 100, "face merge: the largest distance from the face's plane, footprints"));
+  f.push_back(real("reduction.merge_angle_deg", [](MatchOptions& o) -> double& { return o.reduction.merge_angle_deg; }, 0, 89.9,
+                   "face merge: the largest angle between neighbouring normals, degrees"));
   f.push_back(boolean("polish.enabled", [](MatchOptions& o) -> bool& { return o.polish; },
                       "finish with a Ceres least-squares polish"));
   // The match error.

@@ -36,7 +36,7 @@ MatchStages::MatchStages(const Model& model_, const MatchInputs& inputs, const M
       cancel(cancel_),
       predictor(model_),
       error(predictor, start_, inputs.data, options.error),
-      so(search_options(start_, options)),
+      so(mv::search_options(start_, options)),
       centre_in_model(model_.bbox_min() + 0.5 * model_.size()),
       use_flir_region(options.flir_region_scan && error.uses_flir() && so.free[kFlirDx] && so.free[kFlirDy]) {
   if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {
@@ -293,6 +293,7 @@ SearchResult MatchStages::search_with_restarts(const TraceSink& trace) {
     if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
     const SearchResult rc = coarse_pass(starts[i], collect, o.restart_floor_factor);
     evaluations += rc.evaluations, seconds += rc.seconds;
+    if (!rc.cancelled) rivals_.push_back({rc.params, error.evaluate(rc.params).total});  // where each restart ends, on the fine error
     if (i == 0 || rc.terms.total < best.terms.total) best = rc, best_trace = std::move(steps);
     if (rc.cancelled) break;
   }
@@ -333,6 +334,7 @@ SearchResult MatchStages::search_with_restarts(const TraceSink& trace) {
     from_range.params = base;
     b = fine_pass(from_range, MatchParams{}, collect_b);
     take_b = !b.cancelled && b.terms.total < a.terms.total;
+    if (!b.cancelled) rivals_.push_back({take_b ? a.params : b.params, take_b ? a.terms.total : b.terms.total});
   }
   if (take_b) {
     for (const TraceStep& t : steps_b) trace(t);
@@ -413,6 +415,7 @@ SearchResult MatchStages::search_headings(const TraceSink& sink, const ErrorTerm
     TraceSink collect;
     if (sink) collect = [&trace](const TraceStep& t) { trace.push_back(t); };
     SearchResult sr = search(s, collect);
+    if (!sr.cancelled) rivals_.push_back({sr.params, sr.terms.total});
     const int evaluations_before = have ? best.evaluations : 0;
     if (!have || sr.terms.total < best.terms.total) {
       sr.evaluations += evaluations_before;

@@ -23,6 +23,8 @@
 // is the one that is measured (docs/matching.md).
 #pragma once
 
+#include "match/confidence.h"
+
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -86,6 +88,11 @@ class MatchStages {
   // its trace reaches `sink`.
   SearchResult search_headings(const TraceSink& sink, const ErrorTerms& at_start);
 
+  // Other basins the stages found (restart ends on the fine error, the losing fine
+  // candidate, every heading's result), for the result's confidence (match/confidence.h).
+  const std::vector<RivalBasin>& rivals() const { return rivals_; }
+  const SearchOptions& search_options() const { return so; }
+
  private:
   static Score total_of(const MatchError& e) {
     return [&e](const MatchParams& q) { return e.evaluate(q).total; };
@@ -103,6 +110,7 @@ class MatchStages {
   cv::Mat flir_grey;  // made on first use
   const Eigen::Vector3d centre_in_model;
   const bool use_flir_region;
+  std::vector<RivalBasin> rivals_;
 };
 
 }  // namespace mv

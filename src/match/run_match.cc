@@ -61,6 +61,19 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
   return p;
 }
 
+namespace {
+
+// The reduction for a match from `start`: the footprint is one pixel of the finest
+// optical sensor with intrinsics (colour, else FLIR, else LADAR) at the model's depth.
+ReductionOptions reduction_at(const Hypothesis& start, ReductionOptions o) {
+  const double depth = std::max(1.0, start.platform_from_model0().translation.z());
+  const std::optional<std::size_t> sensor = start.color ? start.color : start.thermal ? start.thermal : start.range;
+  const Pinhole& k = start.rig.sensor(*sensor).intrinsics;
+  o.footprint_m = depth / std::max(k.su, k.sv);
+  return o;
+}
+
+}  // namespace
 
 MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOptions& o, const TraceSink& sink,
                         const std::atomic<bool>* cancel) {
@@ -88,7 +101,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   }
   if (!start.color && !start.thermal && !start.range) throw InputError(src, "sensors", "the rig has no sensor");
 
-  MatchStages stages(model, in, o, start, cancel);
+  const Model matched = o.reduce_model ? reduce_model(model, reduction_at(start, o.reduction)) : model;
+  MatchStages stages(matched, in, o, start, cancel);
   const MatchError& error = stages.match_error();
   if (!error.uses_range() && !error.uses_color() && !error.uses_flir())
     throw InputError(src, "weights", "every sensor with data has weight 0");
@@ -105,6 +119,9 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   } else {
     r.search = stages.search_headings(sink, at_start);
   }
+  if (!r.search.cancelled)
+    r.confidence = assess_match(error, r.search, stages.search_options().free, stages.search_options().floor_steps,
+                                stages.rivals(), o.confidence);
   r.rig = start.rig_at(r.search.params);
   const double depth = (r.rig.platform_from_world() * start.world_from_model).translation.z();
   r.offsets_px = offsets_in_pixels(start, r.rig, depth);

@@ -27,6 +27,8 @@
 #include "match/match_error.h"
 #include "match/search.h"
 #include "model/model.h"
+#include "match/confidence.h"
+#include "model/reduce.h"
 #include "scene/scene.h"
 
 namespace mv {
@@ -59,6 +61,11 @@ struct MatchOptions {
   std::optional<MatchParamMask> free;
   bool polish = false;
   bool parallel = true;
+  // Match a model reduced to the colour camera's footprint (model/reduce.h) at the
+  // start's depth: reduction.footprint_m is set from the start pose, the rest here.
+  bool reduce_model = true;
+  ReductionOptions reduction;
+  ConfidenceOptions confidence;  // the verdict's thresholds (match/confidence.h)
   // Coarse-to-fine: first a search on gradients blurred by coarse_blur_px (a wide
   // capture range for starts several pixels off) down to coarse_floor_factor x the
   // floor steps, then the fine search (error.optical.blur_px) from there with the
@@ -168,6 +175,7 @@ struct MatchResult {
   SearchResult search;              // params relative to `start`, terms, counts, time
   OffsetsPx offsets_px;             // refined FLIR / LADAR offsets relative to colour, pixels at the object's depth
   std::optional<PoseErrors> start_errors, errors;  // against the truth, when known
+  MatchConfidence confidence;       // per-parameter uncertainty and the verdict (match/confidence.h)
   double seconds = 0;               // wall time of the whole call
 };
 

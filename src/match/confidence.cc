@@ -1,0 +1,120 @@
+#include "match/confidence.h"
+
+#include <cmath>
+#include <limits>
+
+#include "geometry/error.h"
+
+namespace mv {
+
+const char* to_string(MatchVerdict v) {
+  switch (v) {
+    case MatchVerdict::matched: return "matched";
+    case MatchVerdict::ambiguous: return "ambiguous";
+    case MatchVerdict::no_match: return "no match";
+  }
+  return "?";
+}
+
+void ConfidenceOptions::validate() const {
+  const auto positive = [](const char* key, double v) {
+    if (!(v > 0 && std::isfinite(v))) throw InputError("<confidence>", key, "must be a finite value > 0");
+  };
+  positive("noise_total", noise_total), positive("probe_floors", probe_floors), positive("max_total", max_total);
+  positive("max_range_term", max_range_term), positive("rival_margin", rival_margin);
+  positive("position_m", position_m), positive("heading_deg", heading_deg), positive("tilt_deg", tilt_deg);
+  positive("flir_px", flir_px), positive("ladar_px", ladar_px);
+}
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// The factor from parameter i's own units to the success rule's (see the header).
+double display_scale(const Hypothesis& h, int i, double depth) {
+  switch (i) {
+    case kDheading:
+    case kDpitch:
+    case kDroll: return kRadToDeg;
+    case kFlirDx: return h.thermal ? h.rig.sensor(*h.thermal).intrinsics.su / depth : 0;
+    case kFlirDy: return h.thermal ? h.rig.sensor(*h.thermal).intrinsics.sv / depth : 0;
+    case kLadarDx: return h.range ? h.rig.sensor(*h.range).intrinsics.su / depth : 0;
+    case kLadarDy: return h.range ? h.rig.sensor(*h.range).intrinsics.sv / depth : 0;
+    default: return 1.0;
+  }
+}
+
+double hypot3(const MatchParams& s, int a, int b, int c = -1) {
+  const auto sq = [&](int i) { return i < 0 || std::isnan(s[i]) ? 0.0 : s[i] * s[i]; };
+  return std::sqrt(sq(a) + sq(b) + sq(c));
+}
+
+}  // namespace
+
+MatchConfidence assess_match(const MatchError& error, const SearchResult& best, const MatchParamMask& free,
+                             const MatchParams& floor_steps, const std::vector<RivalBasin>& rivals,
+                             const ConfidenceOptions& o) {
+  o.validate();
+  MatchConfidence c;
+  const Hypothesis& h = error.hypothesis();
+  const double depth = std::max(1.0, (h.rig_at(best.params).platform_from_world() * h.world_from_model).translation.z());
+  const double e0 = best.terms.total;
+  for (int i = 0; i < kMatchParamCount; ++i) {
+    c.sigma[i] = std::numeric_limits<double>::quiet_NaN();
+    if (!free[i]) continue;
+    const double step = o.probe_floors * floor_steps[i];
+    if (!(step > 0)) continue;
+    MatchParams plus = best.params, minus = best.params;
+    plus[i] += step, minus[i] -= step;
+    const double curvature = (error.evaluate(plus).total + error.evaluate(minus).total - 2 * e0) / (step * step);
+    c.evaluations += 2;
+    const double sigma = curvature > 0 ? std::sqrt(2 * o.noise_total / curvature) : std::numeric_limits<double>::infinity();
+    c.sigma[i] = sigma * display_scale(h, i, depth);
+  }
+
+  const bool range_used = !std::isnan(best.terms.range);
+  if (e0 > o.max_total || (range_used && best.terms.range > o.max_range_term)) {
+    c.verdict = MatchVerdict::no_match;
+    char b[160];
+    std::snprintf(b, sizeof b, "the model explains too little: total %.3f (at most %.3f), range term %.3f (at most %.3f)", e0,
+                  o.max_total, range_used ? best.terms.range : 0.0, o.max_range_term);
+    c.reason = b;
+    return c;
+  }
+  // Flat directions: a sigma beyond the success rule's tolerance.
+  const auto flat = [&](const char* name, double s, double tol) {
+    if (s > tol) c.ambiguous_in.push_back(name);
+  };
+  flat("position", hypot3(c.sigma, kDx, kDy, kDz), o.position_m);
+  flat("heading", std::isnan(c.sigma[kDheading]) ? 0 : c.sigma[kDheading], o.heading_deg);
+  flat("tilt", hypot3(c.sigma, kDpitch, kDroll), o.tilt_deg);
+  flat("flir_offset", hypot3(c.sigma, kFlirDx, kFlirDy), o.flir_px);
+  flat("ladar_offset", hypot3(c.sigma, kLadarDx, kLadarDy), o.ladar_px);
+  const std::size_t flat_count = c.ambiguous_in.size();
+  // Rival basins: nearly as good, but elsewhere.
+  const Hypothesis at_best = h.moved_to(best.params);
+  for (const RivalBasin& r : rivals) {
+    if (r.total > e0 + o.rival_margin) continue;
+    const PoseErrors d = pose_errors(at_best, h.rig_at(r.params));
+    const auto differs = [&](const char* name, double v, double tol) {
+      if (v > tol && std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), name) == c.ambiguous_in.end())
+        c.ambiguous_in.push_back(name);
+    };
+    differs("position", d.position_m, o.position_m);
+    differs("heading", d.heading_deg, o.heading_deg);
+    differs("tilt", d.tilt_deg, o.tilt_deg);
+    differs("flir_offset", d.flir_px, o.flir_px);
+    differs("ladar_offset", d.ladar_px, o.ladar_px);
+  }
+  if (c.ambiguous_in.empty()) {
+    c.reason = "one basin, curved in every parameter";
+    return c;
+  }
+  c.verdict = MatchVerdict::ambiguous;
+  std::string names;
+  for (const std::string& n : c.ambiguous_in) names += (names.empty() ? "" : ", ") + n;
+  c.reason = (flat_count == c.ambiguous_in.size() ? "the error is flat in: " : "another basin nearly as good, or flat, in: ") + names;
+  return c;
+}
+
+}  // namespace mv

@@ -1,0 +1,65 @@
+// match/confidence.h
+// How far a match result can be trusted: per-parameter uncertainty from the match
+// error's curvature at the minimum, and a verdict.
+//
+// Uncertainty. For each free parameter i, the error is probed at p* +- h_i e_i (h_i =
+// probe_floors x the search's floor step) and its curvature c_i = (E+ + E- - 2 E0) / h_i^2
+// taken; sigma_i = sqrt(2 noise_total / c_i), the move that raises the error by the
+// objective's noise level (a flat or falling direction: infinity). Reported in the
+// units of the success rule: metres (position), degrees (heading, pitch, roll), pixels
+// at the object's depth (FLIR and LADAR offsets, in their own pixels).
+//
+// Verdict.
+//   no match:  the total error exceeds max_total, or the model explains almost nothing
+//              in the range data (range term > max_range_term);
+//   ambiguous: a rival (another basin the search found: a restart's end or the other
+//              fine candidate) lies within rival_margin of the best total but differs
+//              beyond the tolerances, or a sigma exceeds its tolerance (the error is
+//              flat there); `ambiguous_in` names the parameters;
+//   matched:   otherwise.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "match/match_error.h"
+#include "match/search.h"
+
+namespace mv {
+
+enum class MatchVerdict { matched, ambiguous, no_match };
+const char* to_string(MatchVerdict v);
+
+struct ConfidenceOptions {
+  double noise_total = 0.002;    // the match error's noise level (total units): what a sigma raises it by
+  double probe_floors = 5.0;     // probe step, in floor steps of the search (default_search_options)
+  double max_total = 0.6;        // above: no match
+  double max_range_term = 0.7;   // above (when range is used): no match
+  double rival_margin = 0.003;   // a rival this close to the best total is a rival basin
+  // Tolerances (the benchmark's success rule).
+  double position_m = 0.25, heading_deg = 2.0, tilt_deg = 1.0, flir_px = 1.0, ladar_px = 0.5;
+  void validate() const;  // throws InputError("<confidence>", key, ...) for non-positive values
+};
+
+// A basin the search also found: its parameters (relative to the start) and total.
+struct RivalBasin {
+  MatchParams params{};
+  double total = 0;
+};
+
+struct MatchConfidence {
+  MatchVerdict verdict = MatchVerdict::matched;
+  // sigma per parameter in the success rule's units (see above); NaN for held ones.
+  MatchParams sigma{};
+  std::vector<std::string> ambiguous_in;  // parameter names (match_param_name), or "position", "heading", ...
+  std::string reason;                     // one line for people
+  int evaluations = 0;
+};
+
+// `best`: the search's result (relative to error.hypothesis()); `free`, `floor_steps`:
+// the search's (SearchOptions). Costs 2 evaluations per free parameter.
+MatchConfidence assess_match(const MatchError& error, const SearchResult& best, const MatchParamMask& free,
+                             const MatchParams& floor_steps, const std::vector<RivalBasin>& rivals,
+                             const ConfidenceOptions& options = {});
+
+}  // namespace mv

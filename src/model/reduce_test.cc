@@ -1,0 +1,111 @@
+#include "model/reduce.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "geometry/error.h"
+#include "model/import.h"
+#include "model/test_support.h"
+
+namespace mv {
+namespace {
+
+using test::Soup;
+
+Model model_of(const Soup& s) {
+  return build_brep("soup", s.positions, s.triangles, std::vector<int>(s.triangles.size(), 0), {Surface{"hull", Material{}}});
+}
+
+// A UV sphere of radius r about the origin, counter-clockwise seen from outside.
+Soup sphere(double r, int rings, int segments) {
+  Soup s;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
+      s.positions.emplace_back(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph));
+    }
+  const auto at = [&](int i, int j) { return i * segments + (j % segments); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = at(i, j), b = at(i, j + 1), c = at(i + 1, j), d = at(i + 1, j + 1);
+      if (i > 0) s.triangles.push_back({a, b, c});
+      if (i < rings - 1) s.triangles.push_back({b, d, c});
+    }
+  // Wind outward (checked against the centre: the fixture must not depend on the table).
+  for (auto& t : s.triangles) {
+    const Eigen::Vector3d n = (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]);
+    if (n.dot(s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]) < 0) std::swap(t[1], t[2]);
+  }
+  return s;
+}
+
+TEST(ReduceModel, AFineSphereLosesMostTrianglesButStaysWithinTheTolerance) {
+  const Model fine = model_of(sphere(1.0, 48, 96));
+  ReductionOptions o;
+  o.footprint_m = 0.1;  // tolerance 0.25 footprints = 2.5 cm
+  ReductionReport r;
+  const Model coarse = reduce_model(fine, o, &r);
+  EXPECT_EQ(r.triangles_before, fine.triangle_count());
+  EXPECT_EQ(r.triangles_after, coarse.triangle_count());
+  EXPECT_LT(r.triangles_after * 4, r.triangles_before) << r.triangles_before << " -> " << r.triangles_after;
+  EXPECT_LT(r.edges_after, r.edges_before);
+  // Collapses keep original vertices, so the surface lies inside the sphere; how deep is
+  // bounded by meshoptimizer's quadric error (distances to the original faces' planes),
+  // an estimate rather than a strict bound: triangle centres may lie up to 1.5x deeper.
+  for (const Face& f : coarse.faces)
+    for (const auto& t : f.triangles) {
+      const Eigen::Vector3d c = (coarse.vertices[t[0]] + coarse.vertices[t[1]] + coarse.vertices[t[2]]) / 3.0;
+      EXPECT_GT(c.norm(), 1.0 - 1.5 * 0.025);
+    }
+  // Still closed and outward: the enclosed volume is the sphere's within a few percent.
+  const double v = test::signed_volume(coarse.vertices, test::all_triangles(coarse));
+  EXPECT_NEAR(v, 4.0 / 3.0 * std::numbers::pi, 0.05 * 4.0 / 3.0 * std::numbers::pi);
+}
+
+TEST(ReduceModel, APartBelowTwoFootprintsIsDroppedAndTheBodyKept) {
+  Soup s = test::box_soup({-2, 0, -1}, {2, 2, 1});
+  const Soup tiny = test::box_soup({2.2, 1, 0}, {2.25, 1.05, 0.05});  // a 5 cm mirror, 8.7 cm diagonal
+  const int base = static_cast<int>(s.positions.size());
+  s.positions.insert(s.positions.end(), tiny.positions.begin(), tiny.positions.end());
+  for (auto t : tiny.triangles) s.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  ReductionOptions o;
+  o.footprint_m = 0.1;  // parts below 0.2 m go
+  ReductionReport r;
+  const Model m = reduce_model(model_of(s), o, &r);
+  EXPECT_EQ(r.parts_dropped, 1u);
+  EXPECT_EQ(m.faces.size(), 6u);
+  EXPECT_EQ(m.edges.size(), 12u);
+  EXPECT_TRUE(m.bbox_max().isApprox(Eigen::Vector3d(2, 2, 1), 1e-12)) << m.bbox_max().transpose();
+  EXPECT_NEAR(test::signed_volume(m.vertices, test::all_triangles(m)), 16.0, 1e-9);
+}
+
+TEST(ReduceModel, AModelSmallerThanItsFootprintIsKeptAsItWas) {
+  const Model small = model_of(test::box_soup({0, 0, 0}, {0.05, 0.05, 0.05}));
+  ReductionOptions o;
+  o.footprint_m = 1.0;
+  ReductionReport r;
+  const Model m = reduce_model(small, o, &r);
+  EXPECT_EQ(r.parts_dropped, 1u);
+  EXPECT_EQ(m.triangle_count(), small.triangle_count());
+  EXPECT_EQ(m.faces.size(), 6u);
+}
+
+TEST(ReduceModel, BadOptionsAreNamed) {
+  const Model box = model_of(test::box_soup({0, 0, 0}, {1, 1, 1}));
+  ReductionOptions o;
+  o.footprint_m = 0;
+  EXPECT_THROW(reduce_model(box, o), InputError);
+  o.footprint_m = 0.1;
+  o.merge_angle_deg = 90;
+  try {
+    reduce_model(box, o);
+    FAIL() << "a 90 degree merge angle was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("merge_angle_deg"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mv
