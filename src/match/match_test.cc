@@ -10,6 +10,7 @@
 
 #include "geometry/error.h"
 #include "geometry/fort_carson.h"
+#include "match/confidence.h"
 #include "match/hypothesis.h"
 #include "match/image_alignment.h"
 #include "match/match_error.h"
@@ -684,6 +685,82 @@ TEST(MatchJob, CancellingEndsTheRunEarlyWithACancelledResult) {
   job.cancel();
   const MatchResult r = job.wait();
   EXPECT_TRUE(r.search.cancelled);
+}
+
+// ---------------------------------------------------------------- confidence
+
+// The search started at the truth of the APC frame, and its match error.
+struct AtTruth {
+  MatchError error;
+  SearchResult result;
+  SearchOptions search;
+};
+const AtTruth& at_truth() {
+  static const AtTruth a = [] {
+    const Frame& f = apc_frame();
+    const Hypothesis h = truth_hypothesis(f);
+    static const FeaturePredictor pred(f.model);
+    MatchError e(pred, h, f.inputs.data, MatchErrorOptions{});
+    SearchOptions so = default_search_options(h);
+    SearchResult r = local_search(e, so);
+    return AtTruth{std::move(e), r, so};
+  }();
+  return a;
+}
+
+TEST(Confidence, AMatchAtTheTruthIsMatchedWithSigmasInsideTheSuccessRule) {
+  const AtTruth& a = at_truth();
+  const MatchConfidence c = assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {});
+  EXPECT_EQ(c.verdict, MatchVerdict::matched) << c.reason;
+  EXPECT_LT(std::hypot(c.sigma[kDx], c.sigma[kDy], c.sigma[kDz]), 0.25);
+  EXPECT_LT(c.sigma[kDheading], 2.0);  // degrees
+  EXPECT_GT(c.sigma[kDx], 0);
+  // The colour scales are held by default: no sigma.
+  EXPECT_FALSE(a.search.free[kColorSuScale]);
+  EXPECT_TRUE(std::isnan(c.sigma[kColorSuScale]));
+  int free = 0;
+  for (bool b : a.search.free) free += b;
+  EXPECT_EQ(c.evaluations, 2 * free);
+}
+
+TEST(Confidence, ARivalBasinAsGoodButAMetreAwayMakesItAmbiguousInPosition) {
+  const AtTruth& a = at_truth();
+  RivalBasin rival{a.result.params, a.result.terms.total};
+  rival.params[kDx] += 1.0;
+  const MatchConfidence c = assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {rival});
+  EXPECT_EQ(c.verdict, MatchVerdict::ambiguous);
+  EXPECT_NE(std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "position"), c.ambiguous_in.end()) << c.reason;
+  // A rival clearly worse than the best is no rival.
+  rival.total += 0.05;
+  EXPECT_EQ(assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {rival}).verdict, MatchVerdict::matched);
+}
+
+TEST(Confidence, AParameterNoTermSeesIsFlatAndNamed) {
+  const Frame& f = apc_frame();
+  const Hypothesis h = truth_hypothesis(f);
+  const FeaturePredictor pred(f.model);
+  MatchErrorOptions eo;
+  eo.weights.flir = 0;  // the FLIR offset then changes nothing
+  const MatchError e(pred, h, f.inputs.data, eo);
+  const SearchOptions so = default_search_options(h);
+  SearchResult r;
+  r.terms = e.evaluate(MatchParams{});
+  MatchParamMask mask = so.free;
+  mask[kFlirDx] = mask[kFlirDy] = true;
+  const MatchConfidence c = assess_match(e, r, mask, so.floor_steps, {});
+  EXPECT_TRUE(std::isinf(c.sigma[kFlirDx]));
+  EXPECT_EQ(c.verdict, MatchVerdict::ambiguous);
+  EXPECT_NE(std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "flir_offset"), c.ambiguous_in.end()) << c.reason;
+}
+
+TEST(Confidence, TheModelFiveMetresOffItsDataIsNoMatch) {
+  const AtTruth& a = at_truth();
+  SearchResult off = a.result;
+  off.params[kDx] += 5.0;
+  off.terms = a.error.evaluate(off.params);
+  ASSERT_GT(off.terms.range, 0.7) << "the model five metres off should leave the LADAR data unexplained";
+  const MatchConfidence c = assess_match(a.error, off, a.search.free, a.search.floor_steps, {});
+  EXPECT_EQ(c.verdict, MatchVerdict::no_match) << c.reason;
 }
 
 // ---------------------------------------------------------------- trace
