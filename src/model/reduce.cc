@@ -20,6 +20,8 @@ void ReductionOptions::validate() const {
   if (!(min_part_footprints >= 0 && std::isfinite(min_part_footprints))) bad("min_part_footprints", "must be >= 0");
   if (!(coplanar_footprints >= 0 && std::isfinite(coplanar_footprints))) bad("coplanar_footprints", "must be >= 0");
   if (!(merge_angle_deg >= 0 && merge_angle_deg < 90)) bad("merge_angle_deg", "must lie in [0, 90) degrees");
+  if (!(coarse_median_edge_footprints >= 0 && std::isfinite(coarse_median_edge_footprints)))
+    bad("coarse_median_edge_footprints", "must be >= 0");
 }
 
 namespace {
@@ -99,6 +101,18 @@ Model reduce_model(const Model& model, const ReductionOptions& options, Reductio
   r.faces_before = model.faces.size();
   r.edges_before = model.edges.size();
   const double fp = options.footprint_m;
+  std::vector<double> lengths;
+  lengths.reserve(model.edges.size());
+  for (const Edge& e : model.edges) lengths.push_back((model.vertices[e.v1] - model.vertices[e.v0]).norm());
+  if (!lengths.empty()) {
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    r.median_edge_m = lengths[lengths.size() / 2];
+  }
+  if (options.coarse_median_edge_footprints > 0 && r.median_edge_m >= options.coarse_median_edge_footprints * fp) {
+    r.triangles_after = r.triangles_before, r.faces_after = r.faces_before, r.edges_after = r.edges_before;
+    if (report) *report = r;
+    return model;  // already at the sensor's granularity
+  }
 
   std::vector<std::vector<std::array<int, 3>>> by_surface(model.surfaces.size());
   for (const Face& f : model.faces)
@@ -121,6 +135,7 @@ Model reduce_model(const Model& model, const ReductionOptions& options, Reductio
     io.coplanar_tolerance_m = options.coplanar_footprints * fp;
     try {
       out = build_brep(model.name, model.vertices, triangles, triangle_surface, model.surfaces, io);
+      r.reduced = true;
     } catch (const InputError&) {
       out = model;  // every triangle degenerate after the collapse: keep the model as it was
     }

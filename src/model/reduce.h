@@ -33,6 +33,10 @@ struct ReductionOptions {
   double min_part_footprints = 2.0;    // parts with a bounding-box diagonal below this go
   double coplanar_footprints = 0.1;    // face merge: distance from the face's plane
   double merge_angle_deg = 10.0;       // face merge: normals within this angle
+  // A model whose median BREP edge is at least this many footprints long is already at
+  // the sensor's granularity (the built-in vehicles at their ranges) and is returned as
+  // it is: reducing it only perturbs what the sensor resolves. 0 = always reduce.
+  double coarse_median_edge_footprints = 1.0;
   // Throws InputError("<reduce>", key, ...) for a footprint <= 0 or non-finite, negative
   // multiples, or a merge angle outside [0, 90).
   void validate() const;
@@ -43,6 +47,8 @@ struct ReductionReport {
   std::size_t faces_before = 0, faces_after = 0;
   std::size_t edges_before = 0, edges_after = 0;
   std::size_t parts_dropped = 0;  // connected pieces below min_part_footprints
+  double median_edge_m = 0;       // of the input model's BREP edges
+  bool reduced = false;           // false: already coarse (coarse_median_edge_footprints) or nothing left
 };
 
 // The reduced model. A model with nothing left after dropping small parts (a model

@@ -47,6 +47,8 @@ TEST(ReduceModel, AFineSphereLosesMostTrianglesButStaysWithinTheTolerance) {
   o.footprint_m = 0.1;  // tolerance 0.25 footprints = 2.5 cm
   ReductionReport r;
   const Model coarse = reduce_model(fine, o, &r);
+  EXPECT_TRUE(r.reduced);
+  EXPECT_LT(r.median_edge_m, 0.1);  // 6.5 cm facets
   EXPECT_EQ(r.triangles_before, fine.triangle_count());
   EXPECT_EQ(r.triangles_after, coarse.triangle_count());
   EXPECT_LT(r.triangles_after * 4, r.triangles_before) << r.triangles_before << " -> " << r.triangles_after;
@@ -72,6 +74,7 @@ TEST(ReduceModel, APartBelowTwoFootprintsIsDroppedAndTheBodyKept) {
   for (auto t : tiny.triangles) s.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   ReductionOptions o;
   o.footprint_m = 0.1;  // parts below 0.2 m go
+  o.coarse_median_edge_footprints = 0;  // reduce even though the body's edges are long
   ReductionReport r;
   const Model m = reduce_model(model_of(s), o, &r);
   EXPECT_EQ(r.parts_dropped, 1u);
@@ -90,6 +93,20 @@ TEST(ReduceModel, AModelSmallerThanItsFootprintIsKeptAsItWas) {
   EXPECT_EQ(r.parts_dropped, 1u);
   EXPECT_EQ(m.triangle_count(), small.triangle_count());
   EXPECT_EQ(m.faces.size(), 6u);
+}
+
+TEST(ReduceModel, AModelWhoseEdgesAreLongerThanTheFootprintIsAlreadyCoarse) {
+  Soup s = test::box_soup({-2, 0, -1}, {2, 2, 1});  // 2-4 m edges (median 2 m)
+  const Model m = model_of(s);
+  ReductionOptions o;
+  o.footprint_m = 1.9;
+  ReductionReport r;
+  reduce_model(m, o, &r);
+  EXPECT_FALSE(r.reduced);
+  EXPECT_NEAR(r.median_edge_m, 2.0, 1e-12);
+  o.footprint_m = 2.1;  // now the median edge is below one footprint
+  reduce_model(m, o, &r);
+  EXPECT_TRUE(r.reduced);
 }
 
 TEST(ReduceModel, BadOptionsAreNamed) {
