@@ -1,6 +1,8 @@
 #include "match/confidence.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "geometry/error.h"

@@ -188,7 +188,7 @@ struct ErrorTerms {
 
 // What matched what, for the trace and the display (§6.2's yellow/cyan pairs).
 struct MatchedEdge {
-  int edge = 0;                  // Model::edges index
+  int edge = 0;                  // Model::edges index of the model matched (the reduced one, model/reduce.h)
   EdgeKind kind = EdgeKind::silhouette;
   Eigen::Vector2d model_a, model_b;  // predicted segment, pixels
   Eigen::Vector2d data_a, data_b;    // the image edge it matched: the model segment moved along its
