@@ -753,18 +753,12 @@ BENCHMARK(BM_WholeSearchFromPerturbation)->Unit(benchmark::kMillisecond)->Iterat
 // times cancel() + wait(). The baseline is joining a thread that is already done.
 void BM_CancelLatency(benchmark::State& state) {
   const SpeedFixture& f = fixture();
-  Scene scene = default_scene();
-  scene.platform_from_world = f.frame.rig.platform_from_world();
-  SceneData data;
-  data.models.push_back(f.model);
-  data.images["color"] = f.inputs.data.color;
-  data.images["flir"] = f.inputs.data.thermal;
-  data.ranges["ladar"] = *f.inputs.data.range;
+  const SimScene s = scene_from_sim(f.frame, f.model);
   MatchOptions o;
   o.init = MatchInit::headings;
   o.headings = 36;
   for (auto _ : state) {
-    MatchJob job(scene, data, o);
+    MatchJob job(s.scene, s.data, o);
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     const auto t0 = std::chrono::steady_clock::now();
     job.cancel();

@@ -21,4 +21,21 @@ inline MatchInputs match_inputs_from_sim(const SimFrame& f, std::size_t vehicle 
   return in;
 }
 
+// The same frame as a scene in memory: the default scene's sensors (color, flir, ladar)
+// at the frame's platform pose, no truth, and its images, range image and `model`, as
+// run_match(Scene, SceneData) and MatchJob take them.
+struct SimScene {
+  Scene scene;
+  SceneData data;
+};
+inline SimScene scene_from_sim(const SimFrame& f, const Model& model) {
+  SimScene s{default_scene(), {}};
+  s.scene.platform_from_world = f.rig.platform_from_world();
+  s.data.models.push_back(model);
+  s.data.images["color"] = f.color.rgb;
+  s.data.images["flir"] = f.thermal.image;
+  s.data.ranges["ladar"] = f.range.measured;
+  return s;
+}
+
 }  // namespace mv

@@ -59,7 +59,8 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
   o.validate();
   MatchConfidence c;
   const Hypothesis& h = error.hypothesis();
-  const double depth = std::max(1.0, (h.rig_at(best.params).platform_from_world() * h.world_from_model).translation.z());
+  const Hypothesis at_best = h.moved_to(best.params);
+  const double depth = at_best.depth_m();
   const double e0 = best.terms.total;
   for (int i = 0; i < kMatchParamCount; ++i) {
     c.sigma[i] = std::numeric_limits<double>::quiet_NaN();
@@ -94,7 +95,6 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
   flat("ladar_offset", hypot3(c.sigma, kLadarDx, kLadarDy), o.ladar_px);
   const std::size_t flat_count = c.ambiguous_in.size();
   // Rival basins: nearly as good, but elsewhere.
-  const Hypothesis at_best = h.moved_to(best.params);
   for (const RivalBasin& r : rivals) {
     if (r.total > e0 + o.rival_margin) continue;
     const PoseErrors d = pose_errors(at_best, h.rig_at(r.params));

@@ -24,6 +24,7 @@
 // su dT / Z pixels (eq 2); offsets_in_pixels reports them that way.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -74,6 +75,9 @@ struct Hypothesis {
   static Hypothesis from_rig(const Rig& rig, const Rigid3& world_from_model);
 
   Rigid3 platform_from_model0() const { return rig.platform_from_world() * world_from_model; }
+  // The object's depth in the platform (colour) frame at zero parameters, metres, at
+  // least 1 m: what pixel offsets and footprints are converted at.
+  double depth_m() const { return std::max(1.0, platform_from_model0().translation.z()); }
   // The object's pose in the platform frame for parameters p (formula above).
   Rigid3 platform_from_model(const MatchParams& p) const;
   // The whole rig for parameters p: platform, FLIR/LADAR offsets and colour intrinsics.

@@ -36,7 +36,7 @@ MatchStages::MatchStages(const Model& model_, const MatchInputs& inputs, const M
       cancel(cancel_),
       predictor(model_),
       error(predictor, start_, inputs.data, options.error),
-      so(mv::search_options(start_, options)),
+      so(search_options(start_, options)),
       centre_in_model(model_.bbox_min() + 0.5 * model_.size()),
       use_flir_region(options.flir_region_scan && error.uses_flir() && so.free[kFlirDx] && so.free[kFlirDy]) {
   if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {

@@ -91,7 +91,7 @@ class MatchStages {
   // Other basins the stages found (restart ends on the fine error, the losing fine
   // candidate, every heading's result), for the result's confidence (match/confidence.h).
   const std::vector<RivalBasin>& rivals() const { return rivals_; }
-  const SearchOptions& search_options() const { return so; }
+  const SearchOptions& local_search_options() const { return so; }
 
  private:
   static Score total_of(const MatchError& e) {

@@ -669,17 +669,11 @@ TEST(Search, RangeStageRestartsRecoverAStartFarOffInHeading) {
 // 100 ms target) is a speed figure: bench_match's BM_CancelLatency measures it.
 TEST(MatchJob, CancellingEndsTheRunEarlyWithACancelledResult) {
   const Frame& f = apc_frame();
-  Scene scene = default_scene();
-  scene.platform_from_world = f.sim.rig.platform_from_world();
-  SceneData data;
-  data.models.push_back(f.model);
-  data.images["color"] = f.inputs.data.color;
-  data.images["flir"] = f.inputs.data.thermal;
-  data.ranges["ladar"] = *f.inputs.data.range;
+  const SimScene s = scene_from_sim(f.sim, f.model);
   MatchOptions o;
   o.init = MatchInit::headings;  // many searches: long enough to be cancelled in the middle
   o.headings = 36;
-  MatchJob job(scene, data, o);
+  MatchJob job(s.scene, s.data, o);
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   ASSERT_FALSE(job.done());
   job.cancel();
@@ -878,17 +872,11 @@ TEST(BadInput, PerturbWithoutTruthIsAnInputError) {
 
 TEST(RunMatch, ResultIsASceneWithTheRefinedRigThatLoadsBack) {
   const Frame& f = apc_frame();
-  Scene scene = default_scene();
-  scene.platform_from_world = f.sim.rig.platform_from_world();
+  auto [scene, data] = scene_from_sim(f.sim, f.model);
   GroundTruth t;
   t.platform_from_world = f.sim.rig.platform_from_world();
   for (const RigSensor& s : f.sim.rig.sensors()) t.sensor_from_platform[s.name] = s.sensor_from_platform;
   scene.truth = t;
-  SceneData data;
-  data.models.push_back(f.model);
-  data.images["color"] = f.inputs.data.color;
-  data.images["flir"] = f.inputs.data.thermal;
-  data.ranges["ladar"] = *f.inputs.data.range;
   MatchOptions o;
   o.init = MatchInit::perturb;
   o.seed = 2;

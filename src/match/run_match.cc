@@ -40,7 +40,7 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
     return (2 * unit - 1) * half;
   };
   constexpr double deg = std::numbers::pi / 180.0;
-  const double z = std::max(1.0, h.platform_from_model0().translation.z());
+  const double z = h.depth_m();
   MatchParams p{};
   p[kDx] = uniform(r.across_m);
   p[kDy] = uniform(r.across_m);
@@ -66,7 +66,7 @@ namespace {
 // The reduction for a match from `start`: the footprint is one pixel of the finest
 // optical sensor with intrinsics (colour, else FLIR, else LADAR) at the model's depth.
 ReductionOptions reduction_at(const Hypothesis& start, ReductionOptions o) {
-  const double depth = std::max(1.0, start.platform_from_model0().translation.z());
+  const double depth = start.depth_m();
   const std::optional<std::size_t> sensor = start.color ? start.color : start.thermal ? start.thermal : start.range;
   const Pinhole& k = start.rig.sensor(*sensor).intrinsics;
   o.footprint_m = depth / std::max(k.su, k.sv);
@@ -120,7 +120,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     r.search = stages.search_headings(sink, at_start);
   }
   if (!r.search.cancelled)
-    r.confidence = assess_match(error, r.search, stages.search_options().free, stages.search_options().floor_steps,
+    r.confidence = assess_match(error, r.search, stages.local_search_options().free, stages.local_search_options().floor_steps,
                                 stages.rivals(), o.confidence);
   r.rig = start.rig_at(r.search.params);
   const double depth = (r.rig.platform_from_world() * start.world_from_model).translation.z();

@@ -12,7 +12,6 @@ namespace mv {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-double depth_of(const Hypothesis& h) { return std::max(1.0, h.platform_from_model0().translation.z()); }
 
 // Pixels of sensor i to metres of XY offset at depth z, per axis.
 Eigen::Vector2d px_to_m(const Hypothesis& h, const std::optional<std::size_t>& i, double px, double z) {
@@ -24,7 +23,7 @@ Eigen::Vector2d px_to_m(const Hypothesis& h, const std::optional<std::size_t>& i
 
 SearchOptions default_search_options(const Hypothesis& h) {
   SearchOptions o;
-  const double z = depth_of(h);
+  const double z = h.depth_m();
   MatchParams& s = o.initial_steps;
   s[kDx] = 0.5, s[kDy] = 0.5, s[kDz] = 1.5;
   s[kDheading] = 8 * kDeg, s[kDpitch] = 1 * kDeg, s[kDroll] = 1 * kDeg;
