@@ -263,7 +263,7 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
     const MatchResult rt = match_frame(model, in, mt);
     // --diag-truth-only: only the search from the truth (the objective's bias), twice as fast.
     const MatchResult r = settings.diag_truth_only ? rt : match_frame(model, in, mo);
-    const FeaturePredictor pred(model);
+    const FeaturePredictor pred(matched_model(model, r.start, mo));
     const MatchError err(pred, r.start, in.data, mo.error);
     const ErrorTerms at_truth = err.evaluate_rig(*in.truth);
     {  // where the colour (FLIR) term is minimal around the truth, image px
@@ -330,8 +330,8 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
   MatchOptions mt = settings.base;
   mt.init = MatchInit::truth;
   const MatchResult rt = match_frame(model, in, mt);
-  const FeaturePredictor pred(model);
   const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  const FeaturePredictor pred(matched_model(model, th, mt));
   const MatchError err(pred, th, in.data, mt.error);
   {  // the coarse pass's objective (run_match.cc) at both
     MatchErrorOptions co = mt.error;
@@ -413,8 +413,8 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
-    const FeaturePredictor pred(model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const FeaturePredictor pred(matched_model(model, th, settings.base));
     const MatchError err(pred, th, in.data, settings.base.error);
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& kc = th.rig.sensor(*th.color).intrinsics;
@@ -461,8 +461,8 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
   for (int i = 0; i < frames; ++i) {
     const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const MatchInputs& in = bf.inputs;
-    const FeaturePredictor pred(bf.model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const FeaturePredictor pred(matched_model(bf.model, th, settings.base));
     const std::size_t ti = *th.thermal;
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(ti).intrinsics;
@@ -506,8 +506,8 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
-    const FeaturePredictor pred(model);
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const FeaturePredictor pred(matched_model(model, th, settings.base));
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
     std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours);

@@ -61,19 +61,14 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
   return p;
 }
 
-namespace {
-
-// The reduction for a match from `start`: the footprint is one pixel of the finest
-// optical sensor with intrinsics (colour, else FLIR, else LADAR) at the model's depth.
-ReductionOptions reduction_at(const Hypothesis& start, ReductionOptions o) {
-  const double depth = start.depth_m();
+Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options) {
   const std::optional<std::size_t> sensor = start.color ? start.color : start.thermal ? start.thermal : start.range;
+  if (!options.reduce_model || !sensor) return model;
   const Pinhole& k = start.rig.sensor(*sensor).intrinsics;
-  o.footprint_m = depth / std::max(k.su, k.sv);
-  return o;
+  ReductionOptions r = options.reduction;
+  r.footprint_m = start.depth_m() / std::max(k.su, k.sv);
+  return reduce_model(model, r);
 }
-
-}  // namespace
 
 MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOptions& o, const TraceSink& sink,
                         const std::atomic<bool>* cancel) {
@@ -101,8 +96,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   }
   if (!start.color && !start.thermal && !start.range) throw InputError(src, "sensors", "the rig has no sensor");
 
-  const Model matched = o.reduce_model ? reduce_model(model, reduction_at(start, o.reduction)) : model;
-  MatchStages stages(matched, in, o, start, cancel);
+  MatchStages stages(matched_model(model, start, o), in, o, start, cancel);
   const MatchError& error = stages.match_error();
   if (!error.uses_range() && !error.uses_color() && !error.uses_flir())
     throw InputError(src, "weights", "every sensor with data has weight 0");

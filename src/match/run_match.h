@@ -179,6 +179,13 @@ struct MatchResult {
   double seconds = 0;               // wall time of the whole call
 };
 
+// The model match_frame predicts features from when it starts at `start`: `model`
+// reduced to one pixel of the finest optical sensor (colour, else FLIR, else LADAR) at
+// the start's depth (options.reduce_model, options.reduction; model/reduce.h), or
+// `model` itself. Diagnostics that examine the match error should build their
+// FeaturePredictor from this, so they look at the objective the search minimises.
+Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options);
+
 // The core: match `model` against `inputs`. Throws InputError(inputs.source, key, ...)
 // for: no sensor with data, a range image with no returns at all, a start that needs
 // truth when there is none, or a model outside every sensor's view at the start (no
