@@ -5,9 +5,15 @@
 #include <memory>
 #include <numbers>
 
+#include <chrono>
+#include <filesystem>
+
 #include "apps/commands.h"
+#include "cad/brlcad_model.h"
+#include "geometry/error.h"
 #include "geometry/fort_carson.h"
 #include "geometry/pinhole.h"
+#include "model/reduce.h"
 
 namespace mv::app {
 namespace {
@@ -120,6 +126,58 @@ void print_truth(std::ostream& out, const Scene& scene) {
         << " world_from_model: " << pose(t.world_from_model[i]) << "\n";
 }
 
+bool is_scene_file(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+// A model file: what the database holds (BRL-CAD), the imported model, and its
+// reduced feature models at the Fort Carson colour camera's footprint for a few ranges.
+int print_model_info(std::ostream& out, const std::string& path, const std::string& object) {
+  ImportOptions options = import_defaults_for(path);
+  options.object = object;
+  out << "model file: " << path << "\n";
+  if (is_brlcad_database(path)) {
+    const BrlcadSummary s = summarize_brlcad(path);
+    out << "BRL-CAD database (v" << s.format_version << "): \"" << s.title << "\"\n";
+    out << "  " << s.solids << " solids, " << s.combinations << " combinations of which " << s.regions << " regions\n";
+    out << "  top-level objects: " << s.tops.size() << "\n";
+    for (const BrlcadSummary::Top& t : s.tops) out << "    " << t.name << ": " << t.regions << " regions\n";
+  } else if (!object.empty()) {
+    throw InputError("<command line>", "--object", "names an object of a BRL-CAD database (.asc)");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  BrlcadImportReport report;
+  const Model model = is_brlcad_database(path) ? import_brlcad(path, options, {}, &report) : import_model(path, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Eigen::Vector3d size = model.size();
+  out << "imported" << (object.empty() ? "" : " object " + object) << " in " << fmt("%.2f", seconds) << " s: "
+      << model.surfaces.size() << " parts, " << model.triangle_count() << " triangles, " << model.faces.size()
+      << " faces, " << model.edges.size() << " edges\n";
+  out << "  size: length " << fmt("%.2f", size.x()) << " x height " << fmt("%.2f", size.y()) << " x width "
+      << fmt("%.2f", size.z()) << " m (model frame: +x forward, +y up)\n";
+  if (is_brlcad_database(path)) {
+    const brlcad::CsgReport& c = report.csg;
+    out << "  CSG: " << c.regions << " regions (" << c.empty_regions << " empty), " << c.solids_tessellated
+        << " solid instances tessellated to " << c.triangles_tessellated << " triangles; " << c.booleans
+        << " booleans by corefinement, " << c.booleans_skipped << " decided by bounds, " << c.booleans_failed
+        << " failed\n";
+    out << "  watertight: " << (c.open_regions == 0 ? "yes" : "no") << " (" << c.open_regions
+        << " regions not closed)\n";
+  }
+  out << "reduced to the colour camera (su " << fmt("%g", fort_carson::color().su) << "):\n";
+  for (const double range_m : {60.0, 100.0, 150.0, 200.0}) {
+    ReductionOptions r;
+    r.footprint_m = range_m / fort_carson::color().su;
+    ReductionReport rr;
+    const Model reduced = reduce_model(model, r, &rr);
+    out << "  at " << fmt("%.0f", range_m) << " m (footprint " << fmt("%.3f", r.footprint_m) << " m): "
+        << reduced.triangle_count() << " triangles, " << reduced.faces.size() << " faces, " << reduced.edges.size()
+        << " edges, " << rr.parts_dropped << " small parts dropped" << (rr.reduced ? "" : " (kept as it is)") << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 void print_scene_info(std::ostream& out, const std::string& label, const Scene& scene, const SceneData& data) {
@@ -132,16 +190,24 @@ void print_scene_info(std::ostream& out, const std::string& label, const Scene& 
 
 Command add_info_command(CLI::App& modelview) {
   struct Options {
-    std::string scene, preset;
+    std::string scene, preset, object;
   };
   auto options = std::make_shared<Options>();
   CLI::App* info = modelview.add_subcommand(
-      "info", "Print a scene's sensors (intrinsics, fields of view), rig, models and ground truth");
+      "info",
+      "Print a scene's sensors (intrinsics, fields of view), rig, models and ground truth; or a model file's parts, "
+      "size and reduced levels (a BRL-CAD database's top-level objects and regions too)");
   CLI::App* source = info->add_option_group("scene", "where the scene comes from: give one");
-  source->add_option("scene", options->scene, "scene file (YAML, docs/scene-format.md)");
+  source->add_option("scene", options->scene,
+                     "scene file (YAML, docs/scene-format.md), or a model file (mesh, BRL-CAD .asc)");
   source->add_option("--preset", options->preset, "a built-in scene: fort-carson");
   source->require_option(1);
+  info->add_option("--object", options->object, "with a BRL-CAD database: the object to import (default: every top)");
   return {info, [options] {
+            if (!options->scene.empty() && !is_scene_file(options->scene))
+              return print_model_info(std::cout, options->scene, options->object);
+            if (!options->object.empty())
+              throw InputError("<command line>", "--object", "is for a BRL-CAD model file, not a scene");
             const Scene scene = options->preset.empty() ? load_scene(options->scene) : preset_scene(options->preset);
             const SceneData data = load_scene_data(scene);
             print_scene_info(std::cout, options->preset.empty() ? options->scene : "preset " + options->preset, scene,

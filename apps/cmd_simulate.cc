@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <regex>
 
 #include "apps/cli_checks.h"
@@ -21,9 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SimulateArgs {
-  std::string out, vehicle = "apc", model, up = "+y", forward = "+x", time = "12:00";
+  std::string out, vehicle = "apc", model, up, forward, object, time = "12:00";  // up, forward: empty = the format's
+  std::optional<double> scale;  // unset: the format's (1; BRL-CAD 0.001)
   std::uint64_t seed = 1;
-  double range_m = 100, heading_deg = 30, scale = 1, height_m = 0;
+  double range_m = 100, heading_deg = 30, height_m = 0;
   int count = 1;
   bool vehicle_given = false;
 };
@@ -53,10 +55,13 @@ SimOptions sim_options(const SimulateArgs& a) {
   if (!a.model.empty()) {
     if (a.vehicle_given) throw InputError("<command line>", "--vehicle/--model", "give one of --vehicle or --model, not both");
     v.model_path = fs::absolute(a.model).string();
-    v.import.up = parse_axis(a.up, "--up");
-    v.import.forward = parse_axis(a.forward, "--forward");
-    v.import.metres_per_unit = a.scale;
+    v.import = import_defaults_for(v.model_path);
+    if (!a.up.empty()) v.import.up = parse_axis(a.up, "--up");
+    if (!a.forward.empty()) v.import.forward = parse_axis(a.forward, "--forward");
+    if (a.scale) v.import.metres_per_unit = *a.scale;
+    v.import.object = a.object;
   } else {
+    if (!a.object.empty()) throw InputError("<command line>", "--object", "names an object of a BRL-CAD --model");
     v.builtin = a.vehicle;
   }
   v.height_above_ground_m = a.height_m;
@@ -125,10 +130,12 @@ Command add_simulate_command(CLI::App& modelview) {
   c->add_option("--vehicle", a->vehicle, "built-in vehicle: apc, tank or truck")->capture_default_str()->each([a](const std::string&) {
     a->vehicle_given = true;
   });
-  c->add_option("--model", a->model, "a mesh file (OBJ, PLY, STL, OFF, glTF) to simulate instead of a built-in");
-  c->add_option("--up", a->up, "the mesh's up axis (--model)")->capture_default_str();
-  c->add_option("--forward", a->forward, "the mesh's forward axis (--model)")->capture_default_str();
-  c->add_option("--scale", a->scale, "metres per mesh unit (--model)")->capture_default_str();
+  c->add_option("--model", a->model,
+                "a model file to simulate instead of a built-in: a mesh (OBJ, PLY, STL, OFF, glTF) or a BRL-CAD database (.asc)");
+  c->add_option("--object", a->object, "the object of a BRL-CAD --model to import (default: all its top-level objects)");
+  c->add_option("--up", a->up, "the model's up axis (--model; default +y, BRL-CAD +z)");
+  c->add_option("--forward", a->forward, "the model's forward axis (--model; default +x)");
+  c->add_option("--scale", a->scale, "metres per model unit (--model; default 1, BRL-CAD 0.001)");
   c->add_option("--range", a->range_m, "range from the color camera to the vehicle, metres (LADAR maximum 327 m)")->capture_default_str();
   c->add_option("--heading", a->heading_deg, "vehicle heading seen from the sensor, degrees (0: right side on)")->capture_default_str();
   c->add_option("--height-above-ground", a->height_m, "vehicle's lowest point above the terrain, metres")->capture_default_str();

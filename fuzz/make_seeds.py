@@ -420,5 +420,64 @@ show range; hide flir; pick color 0.5 0.25; screenshot a.png; screenshot-panel c
     put("script", "too_many.txt", "quit now")
 
 
+# ---------------------------------------------------------------- BRL-CAD .asc databases
+def brlcad():
+    """Both g2asc formats: v4 records (numbers as g2asc writes them, %.12e) and the v5
+    Tcl script, each with every record kind the reader keeps, plus malformed ones."""
+    def e(*v):
+        return " ".join("%.12e" % x for x in v)
+    ident = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"  # short: the seeds stay under 4 KB
+    moved = "1 0 0 100 0 1 0 0 0 0 1 0 0 0 0 0.5"
+    arb8 = e(0, 0, 0, 100, 0, 0, 100, 50, 0, 0, 50, 0, 0, 0, 30, 100, 0, 30, 100, 50, 30, 0, 50, 30)
+    v4 = ("I 1 v4\nsmall v4 truck\n"
+          "S 20 body 8 " + arb8 + "\n"
+          "S 18 axle 18 " + e(10, -5, 5, 0, 60, 0, 8, 0, 0, 0, 0, 8, 8, 0, 0, 0, 0, 8, *[0] * 6) + "\n"
+          "S 16 tyre 16 " + e(10, -5, 5, 0, 4, 0, 12, 0, 0, 0, 0, 12, *[0] * 12) + "\n"
+          "S 19 lamp 19 " + e(100, 25, 20, 3, 0, 0, 0, 3, 0, 0, 0, 3, *[0] * 12) + "\n"
+          "S 24 ground 24 " + e(0, 0, 1, 0, *[0] * 20) + "\n"
+          "C Y hull 1001 0 3 0 7 100 1 120 130 80 1 1 0\nplastic\nsh=4 di=0.7 sp=0.3\n"
+          "M u body " + ident + " 0\nM - lamp " + ident + " 0\nM + body " + moved + " 0\n"
+          "M u axle " + ident + " 0\nM - tyre " + ident + " 0\n"
+          "C Y wheel 1002 0 1 0 1 100 0 0 0 0 0 0 0\nM u tyre " + ident + " 0\n"
+          "C N all 0 0 2 0 0 0 0 0 0 0\nM u hull " + ident + " 0\nM u wheel " + ident + " 0\n"
+          "m 0 1000 1999 90 100 60\n"
+          "w hose\n" + e(1, 2, 4, 0, 0, 0) + "\n" + e(1, 2, 4, 0, 0, 40) + "\n" + e(1, 2, 4, 30, 0, 40) + "\nEND_PIPE hose\n"
+          "n slab 2\nn " + e(0, 0, 1, 5) + "\nn " + e(0, 0, -1, 0) + "\n")
+    put("brlcad_asc", "v4_every_record.asc", v4)
+    put("brlcad_asc", "v5_every_kind.asc", """title {small v5 jeep}
+units {in}
+put {body.s} arb8 V1 {0 0 0} V2 {100 0 0} V3 {100 50 0} V4 {0 50 0} V5 {0 0 30} V6 {100 0 30} V7 {100 50 30} V8 {0 50 30}
+put {axle.s} tgc V {10 -5 5}  H {0 60 0}  A {8 0 0}  B {0 0 8}  C {8 0 0}  D {0 0 8}
+put {can.s} rec V {0 0 0} H {0 0 9} A {2 0 0} B {0 2 0} C {2 0 0} D {0 2 0}
+put {lamp.s} ell V {100 25 20} A {3 0 0} B {0 3 0} C {0 0 3}
+put {ball.s} sph V {50 25 40} A {4 0 0} B {0 4 0} C {0 0 4}
+put {tyre.s} tor V {10 -5 5}  H {0 1 0}  r_a 12 r_h 4
+put {hose.s} pipe V0 { 0 0 0 } O0 2 I0 1 R0 4 V1 { 0 0 40 } O1 2 I1 1 R1 4 V2 { 30 0 40 } O2 2 I2 1 R2 4
+put {slab.s} arbn N 2 P0 {0 0 1 5} P1 {0 0 -1 0}
+put {ground.s} half N {0 0 1} d 0
+put {hull.r} comb region yes tree {u {- {l body.s} {l lamp.s}} {n {l body.s {1 0 0 100  0 1 0 0  0 0 1 0  0 0 0 0.5}} {l ball.s}}}
+attr set {hull.r} {region} {R} {rgb} {120/130/80} {oshader} {plastic {re .02 sp 0.9 di .1}} {region_id} {1001} {material_id} {7} {los} {100}
+put {wheel.r} comb region yes tree {- {l tyre.s} {l axle.s}}
+attr set {wheel.r} {region} {R} {region_id} {1002}
+put {all} comb region no tree {u {u {l hull.r} {l wheel.r}} {+ {l hose.s} {l slab.s}}}; attr set {all} {color} {1/2/3}
+color 1000 1999 90 100 60
+attr set {_GLOBAL} {regionid_colortable} {{2000 2999 10 20 30}} {description} {a seed}
+put {empty.c} comb region no tree {}
+""")
+    # Malformed: each exercises one of the reader's refusals.
+    put("brlcad_asc", "v4_cycle.asc", "C N a 0 0 0 0 0 0 0 0 0 0\nM u b " + ident + " 0\n"
+                                      "C N b 0 0 0 0 0 0 0 0 0 0\nM - a " + ident + " 0\n")
+    put("brlcad_asc", "v4_bad_records.asc", "I 4 v4\nbad\nS 20 short 8 1 2 3\nS 26 rpc 0 " + e(*[0] * 24) + "\n"
+                                            "C Y r 1 0 0 0 0 0 1 300 0 0\nM u nowhere " + ident + "\nt bot 1 1 0 3 1\n")
+    # Form feed and vertical tab separate words in Tcl (a fuzzer found a hang on them).
+    put("brlcad_asc", "v5_form_feed.asc", "title\f{x}\vput {a} ell\fV {0 0 0} A {1 0 0} B {0 1 0} C {0 0 1}\n")
+    put("brlcad_asc", "v5_unbalanced.asc", "title {x}\nput {a} tor V {0 0 0 H {0 0 1} r_a 2 r_h 1\n")
+    put("brlcad_asc", "v5_bad_values.asc", "put {a} tor V {0 0 0} H {0 0 0} r_a inf r_h 1\n"
+                                           "put {b} comb region yes tree {u {l a} {l missing {1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 0}}}\n"
+                                           "put {b} foo V {1}\nattr set {zz} {rgb} {red}\n")
+    put("brlcad_asc", "v5_deep_tree.asc", "put {e} ell V {0 0 0} A {1 0 0} B {0 1 0} C {0 0 1}\n"
+                                          "put {g} comb region no tree {" + "u {l e} {" * 300 + "l e" + "}" * 301 + "\n")
+
+
 if __name__ == "__main__":
-    obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts()
+    obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()

@@ -57,6 +57,7 @@ harnesses=(
   "match_options 4096"
   "trace 16384"
   "script 4096"
+  "brlcad_asc 16384"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

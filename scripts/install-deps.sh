@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev
   libembree-dev libtbb-dev
-  libassimp-dev libmeshoptimizer-dev
+  libassimp-dev libmeshoptimizer-dev libcgal-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libceres-dev libnanoflann-dev

@@ -1,6 +1,7 @@
 # Layers, in dependency order: each may use only those listed before it.
 add_subdirectory(geometry)
 add_subdirectory(model)
+add_subdirectory(cad)  # BRL-CAD databases into models (uses model/)
 add_subdirectory(sensor)
 add_subdirectory(scene)
 add_subdirectory(raycast)

@@ -10,14 +10,13 @@
 namespace mv {
 namespace {
 
-// Materials. Albedos are linear RGB: olive drab paint is dark (about 0.2), rubber
-// and track steel darker still.
-Material paint() { return {{0.20, 0.22, 0.13}, ThermalRole::passive, 0.90, 0.75, 0.0}; }
-Material engine() { return {{0.18, 0.20, 0.12}, ThermalRole::engine, 0.90, 0.75, 30.0}; }
-Material exhaust() { return {{0.10, 0.09, 0.08}, ThermalRole::exhaust, 0.95, 0.85, 80.0}; }
-Material running_gear() { return {{0.08, 0.08, 0.08}, ThermalRole::running_gear, 0.92, 0.85, 10.0}; }
-// Glass reflects the cold sky in the thermal band, hence the low emissivity.
-Material glass() { return {{0.04, 0.06, 0.12}, ThermalRole::glass, 0.40, 0.30, 0.0}; }
+// Materials (model.h typical_material). Albedos are linear RGB: olive drab paint is
+// dark (about 0.2), rubber and track steel darker still.
+Material paint() { return typical_material(ThermalRole::passive); }
+Material engine() { return typical_material(ThermalRole::engine); }
+Material exhaust() { return typical_material(ThermalRole::exhaust); }
+Material running_gear() { return typical_material(ThermalRole::running_gear); }
+Material glass() { return typical_material(ThermalRole::glass); }
 
 // Builds vehicles from closed convex prisms in a "ground" frame: +x forward, +y up,
 // +z right, ground at y = 0; build_brep + recentre then move the origin to the

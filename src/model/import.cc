@@ -115,9 +115,23 @@ std::optional<Axis> axis_from_string(std::string_view s) {
   }
 }
 
-Model import_model(const std::string& path, const ImportOptions& options, ImportReport* report) {
-  const MeshLimits limits;
-  const MeshPreflight preflight = preflight_mesh_file(path, limits);
+bool is_brlcad_database(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".asc";
+}
+
+ImportOptions import_defaults_for(const std::string& path) {
+  ImportOptions o;
+  if (is_brlcad_database(path)) {
+    o.up = Axis::pos_z;
+    o.forward = Axis::pos_x;
+    o.metres_per_unit = 0.001;
+  }
+  return o;
+}
+
+Eigen::Matrix3d model_from_source(const std::string& path, const ImportOptions& options) {
   if (!std::isfinite(options.metres_per_unit) || options.metres_per_unit <= 0)
     throw InputError(path, "metres_per_unit", "must be a finite number > 0, got " + std::to_string(options.metres_per_unit));
   const Eigen::Vector3d forward = axis_vector(options.forward);
@@ -128,11 +142,19 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
                          ") must be different axes");
   // Rows are the source directions of the model's +x, +y, +z: p_model = R p_source.
   // The third row is forward x up, so R is a proper rotation (det +1).
-  Eigen::Matrix3d model_from_source;
-  model_from_source.row(0) = forward.transpose();
-  model_from_source.row(1) = up.transpose();
-  model_from_source.row(2) = forward.cross(up).transpose();
-  model_from_source *= options.metres_per_unit;
+  Eigen::Matrix3d m;
+  m.row(0) = forward.transpose();
+  m.row(1) = up.transpose();
+  m.row(2) = forward.cross(up).transpose();
+  return m * options.metres_per_unit;
+}
+
+Model import_model(const std::string& path, const ImportOptions& options, ImportReport* report) {
+  if (!options.object.empty())
+    throw InputError(path, "object", "names an object of a BRL-CAD database (.asc); this file is a mesh");
+  const MeshLimits limits;
+  const MeshPreflight preflight = preflight_mesh_file(path, limits);
+  const Eigen::Matrix3d model_from_source = mv::model_from_source(path, options);
 
   if (preflight.ply) return model_from_ply(path, *preflight.ply, model_from_source, limits, options, report);
 

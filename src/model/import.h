@@ -43,8 +43,22 @@ struct ImportOptions {
   // user's file has, only axes and units converted) or has its origin moved to the
   // bounding box centre (true: recentre()).
   bool recentre = false;
+  // BRL-CAD databases only (cad/brlcad_model.h): the object to import; empty for
+  // every top-level object. A mesh import refuses a non-empty one.
+  std::string object;
   bool operator==(const ImportOptions&) const = default;
 };
+
+// The options a file's format implies before the user says more: a BRL-CAD database
+// (extension .asc) is in millimetres, +z up, +x forward (BRL-CAD's convention:
+// metres_per_unit 0.001, up +z, forward +x); every other file ImportOptions{}.
+ImportOptions import_defaults_for(const std::string& path);
+// Whether the file is a BRL-CAD ASCII database (by its extension, .asc in any case).
+bool is_brlcad_database(const std::string& path);
+
+// The linear map p_model = M p_source of `options` (the axis rule above, times
+// metres_per_unit). Throws InputError(path, "metres_per_unit" | "up/forward", ...).
+Eigen::Matrix3d model_from_source(const std::string& path, const ImportOptions& options);
 
 // What an import did, for the user and for tests.
 struct ImportReport {

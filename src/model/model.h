@@ -35,6 +35,12 @@ struct Material {
   bool operator==(const Material&) const = default;
 };
 
+// The materials ModelView gives a part of each thermal role when the model file
+// says no more (the built-ins, BRL-CAD regions): linear-RGB albedo of olive paint,
+// engine +30 K, exhaust +80 K, running gear +10 K above the hull, glass of low
+// emissivity (it mirrors the cold sky in the thermal band).
+Material typical_material(ThermalRole role);
+
 // A named part of the model.
 struct Surface {
   std::string name;  // "hull", "turret", "engine_deck", "tracks", ...

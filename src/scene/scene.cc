@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "cad/brlcad_model.h"
 #include "geometry/error.h"
 #include "geometry/file_io.h"
 #include "geometry/fort_carson.h"
@@ -314,7 +315,7 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
 
 ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
                        bool check_files, int version) {
-  rd.check_keys(n, key, {"name", "source", "up", "forward", "metres_per_unit", "merge_angle_deg",
+  rd.check_keys(n, key, {"name", "source", "object", "up", "forward", "metres_per_unit", "merge_angle_deg",
                          "coplanar_tolerance_m", "weld_tolerance_m", "origin", "world_from_model"});
   ModelEntry m;
   m.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
@@ -331,6 +332,13 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
       }() + ")");
   } else if (check_files) {
     check_file(rd, scene, src, child(key, "source"), m.source);
+  }
+  // A format's own conventions first (BRL-CAD: millimetres, +z up), then what the file says.
+  if (!is_builtin(m.source)) m.import = import_defaults_for(m.source);
+  if (const YAML::Node o = n["object"]) {
+    if (!is_brlcad_database(m.source))
+      rd.fail(child(key, "object"), o, "'object' names an object of a BRL-CAD database (.asc); this source is not one");
+    m.import.object = rd.string(o, child(key, "object"));
   }
   const auto axis = [&](const char* name, Axis fallback) {
     const YAML::Node a = n[name];
@@ -595,6 +603,7 @@ void write_model(std::string& out, const ModelEntry& m) {
   const bool file = !is_builtin(m.source);
   out += "  - name: " + quoted(m.name) + "\n";
   out += "    source: " + quoted(m.source) + "\n";
+  if (!m.import.object.empty()) out += "    object: " + quoted(m.import.object) + "\n";
   // Axes and units matter for files; built-in models carry them only when changed.
   if (file || m.import.up != defaults.up) out += std::string("    up: \"") + to_string(m.import.up) + "\"\n";
   if (file || m.import.forward != defaults.forward)
@@ -732,7 +741,7 @@ SceneData load_scene_data(const Scene& scene) {
     const ModelEntry& m = scene.models[i];
     try {
       Model model = is_builtin(m.source) ? builtin_model(std::string_view(m.source).substr(kBuiltinPrefix.size()))
-                                         : import_model(scene.resolve(m.source), m.import);
+                                         : load_model_file(scene.resolve(m.source), m.import);
       model.name = m.name;
       data.models.push_back(std::move(model));
     } catch (const InputError& e) {

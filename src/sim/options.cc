@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cad/brlcad_model.h"
 #include "geometry/error.h"
 #include "geometry/fort_carson.h"
 #include "model/builtin.h"
@@ -99,7 +100,7 @@ std::vector<Model> load_vehicle_models(const SimOptions& options, const std::str
       if (v.model_path.empty()) {
         models.push_back(builtin_model(v.builtin));
       } else {
-        Model m = import_model(v.model_path, v.import);
+        Model m = load_model_file(v.model_path, v.import);
         recentre(m);  // W is the model frame with its origin at the box centre (model.h)
         models.push_back(std::move(m));
       }

@@ -1,0 +1,64 @@
+// cad/brlcad_model.h
+// BRL-CAD databases (.asc) as ModelView models: the chosen objects' regions evaluated
+// (cad/csg.h), each region one named part (Surface) with a material derived from its
+// attributes, then the same BREP as a mesh import (model/import.h build_brep): units
+// and axes converted, coplanar triangles merged into faces.
+// Region -> material (docs/brlcad.md):
+//  - albedo: the region's colour (its rgb, else the v4 colour table's entry for its
+//    region_id), sRGB to linear; none: olive paint (model.h typical_material);
+//  - thermal role, from the shader and the names on the region's path (object, groups,
+//    region; case-insensitive): shader glass or glass|window|windshield|windscreen|lens
+//    -> glass; exhaust|muffler|tailpipe -> exhaust; engine|motor|radiator|power.train
+//    -> engine; wheel|tire|tyre|track|sprocket|idler|roadwheel|suspension|axle -> running
+//    gear; else passive. The role sets emissivity and internal heat (typical_material).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "cad/brlcad_db.h"
+#include "cad/csg.h"
+#include "model/import.h"
+#include "model/model.h"
+
+namespace mv {
+
+struct BrlcadImportReport {
+  std::vector<std::string> objects;  // what was imported
+  brlcad::CsgReport csg;
+  ImportReport brep;
+  bool from_cache = false;  // the evaluated regions came from this process's cache
+};
+
+// Imports `options.object` (empty: every top-level object) of the database at `path`.
+// Axes and units as ImportOptions says (import_defaults_for(path): BRL-CAD's mm, +z
+// up); `csg` sets the tessellation. The regions' meshes are cached in the process, keyed
+// by file (path, size, modification time), object and csg options, so a second import
+// of the same file (the viewer's reload, a batch of frames) skips the booleans.
+// Throws InputError(path, ...) for a file that cannot be read or parsed, an unknown
+// object, degenerate solids, or an object that leaves no solid at all.
+Model import_brlcad(const std::string& path, const ImportOptions& options = import_defaults_for("x.asc"),
+                    const brlcad::CsgOptions& csg = {}, BrlcadImportReport* report = nullptr);
+
+// What `modelview info` shows of a database without evaluating it.
+struct BrlcadSummary {
+  std::string title;
+  int format_version = 0;
+  std::size_t solids = 0, combinations = 0, regions = 0;
+  struct Top {
+    std::string name;
+    std::size_t regions = 0;  // regions reachable from it
+  };
+  std::vector<Top> tops;
+};
+BrlcadSummary summarize_brlcad(const std::string& path);
+
+// The part material of a region (header comment), `names` its path from the object.
+Material region_material(const brlcad::Database& db, const brlcad::Combination* region, const std::string& names);
+
+// Any model file: a BRL-CAD database by its extension (import_brlcad), else a mesh
+// through assimp (import_model).
+Model load_model_file(const std::string& path, const ImportOptions& options);
+
+}  // namespace mv

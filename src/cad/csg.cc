@@ -1,0 +1,383 @@
+#include "cad/csg.h"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "cad/csg_expr.h"
+#include "geometry/error.h"
+
+namespace mv::brlcad {
+namespace {
+
+using detail::Expr;
+using detail::LeafInstance;
+using detail::RegionProgram;
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ExactMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+
+// ---------------------------------------------------------------------------------
+// Evaluation.
+
+bool disjoint(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  // A margin far below any modelled feature: a touching pair still goes through
+  // corefinement, which resolves shared faces exactly.
+  const double eps = 1e-6;
+  for (int i = 0; i < 3; ++i)
+    if (a.max()[i] + eps < b.min()[i] || b.max()[i] + eps < a.min()[i]) return true;
+  return false;
+}
+
+struct Operand {
+  ExactMesh mesh;
+  Eigen::AlignedBox3d box;  // of the mesh's vertices (mm); empty for an empty operand
+  // False when the mesh intersects itself (a solid whose description folds over
+  // itself), which corefinement must not be given: its booleans keep the operands.
+  bool valid = true;
+  bool empty() const { return box.isEmpty(); }
+};
+
+// The mesh placed by a 4x4 affine map (a mirroring one re-wound so it stays outward).
+Operand to_operand(const TriangleMesh& local, const Eigen::Matrix4d& object_from_local) {
+  Operand out;
+  const Eigen::Matrix3d linear = object_from_local.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift = object_from_local.topRightCorner<3, 1>();
+  const bool mirrored = linear.determinant() < 0;
+  std::vector<ExactMesh::Vertex_index> ids;
+  ids.reserve(local.positions.size());
+  for (const Eigen::Vector3d& p : local.positions) {
+    const Eigen::Vector3d q = linear * p + shift;
+    out.box.extend(q);
+    ids.push_back(out.mesh.add_vertex(Kernel::Point_3(q.x(), q.y(), q.z())));
+  }
+  for (const auto& t : local.triangles) {
+    const auto a = ids[t[0]], b = ids[mirrored ? t[2] : t[1]], c = ids[mirrored ? t[1] : t[2]];
+    out.mesh.add_face(a, b, c);
+  }
+  return out;
+}
+
+Eigen::AlignedBox3d box_of(const ExactMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    box.extend(Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
+  }
+  return box;
+}
+
+void append(ExactMesh& to, const ExactMesh& from) {
+  std::vector<ExactMesh::Vertex_index> map(from.vertices().size() + from.number_of_removed_vertices());
+  for (const auto v : from.vertices()) map[v.idx()] = to.add_vertex(from.point(v));
+  for (const auto f : from.faces()) {
+    std::vector<ExactMesh::Vertex_index> corners;
+    for (const auto v : CGAL::vertices_around_face(from.halfedge(f), from)) corners.push_back(map[v.idx()]);
+    to.add_face(corners);
+  }
+}
+
+struct BooleanCounts {
+  int run = 0, skipped = 0, failed = 0, self_intersecting = 0;
+};
+
+// a op b, deciding the cases disjoint bounds settle without corefinement.
+Operand apply(BoolOp op, Operand a, Operand b, BooleanCounts& counts) {
+  const bool apart = a.empty() || b.empty() || disjoint(a.box, b.box);
+  if (apart) {
+    ++counts.skipped;
+    switch (op) {
+      case BoolOp::union_op:
+        if (a.empty()) return b;
+        if (!b.empty()) {
+          append(a.mesh, b.mesh);
+          a.box.extend(b.box);
+        }
+        return a;
+      case BoolOp::subtract: return a;
+      case BoolOp::intersect: return Operand{};
+    }
+  }
+  if (!a.valid || !b.valid) {
+    ++counts.failed;
+    if (op == BoolOp::union_op) {
+      append(a.mesh, b.mesh);
+      a.box.extend(b.box);
+    }
+    a.valid = false;
+    return a;
+  }
+  ++counts.run;
+  // Corefinement refines its operands in place, and a failure (a CGAL assertion,
+  // thrown) can leave them half-refined: keep copies to fall back on.
+  const Operand a_kept = a, b_kept = b;
+  Operand out;
+  bool ok = false;
+  try {
+    switch (op) {
+      case BoolOp::union_op: ok = PMP::corefine_and_compute_union(a.mesh, b.mesh, out.mesh); break;
+      case BoolOp::subtract: ok = PMP::corefine_and_compute_difference(a.mesh, b.mesh, out.mesh); break;
+      case BoolOp::intersect: ok = PMP::corefine_and_compute_intersection(a.mesh, b.mesh, out.mesh); break;
+    }
+  } catch (const std::exception&) {
+    ok = false;  // CGAL refuses some inputs (e.g. a non-manifold result): keep the left operand
+  }
+  if (!ok) {
+    ++counts.failed;
+    Operand kept = a_kept;
+    if (op == BoolOp::union_op) {
+      append(kept.mesh, b_kept.mesh);
+      kept.box.extend(b_kept.box);
+    }
+    return kept;
+  }
+  out.box = box_of(out.mesh);
+  return out;
+}
+
+TriangleMesh to_triangle_mesh(const ExactMesh& mesh) {
+  TriangleMesh out;
+  std::vector<int> index(mesh.vertices().size() + mesh.number_of_removed_vertices(), -1);
+  for (const auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    index[v.idx()] = static_cast<int>(out.positions.size());
+    out.positions.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  for (const auto f : mesh.faces()) {
+    std::vector<int> corners;
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      corners.push_back(index[v.idx()]);
+      if (corners.size() > mesh.number_of_halfedges()) break;  // a broken face: left out (the region reads open)
+    }
+    if (corners.size() > mesh.number_of_halfedges()) continue;
+    for (std::size_t k = 1; k + 1 < corners.size(); ++k) out.triangles.push_back({corners[0], corners[k], corners[k + 1]});
+  }
+  return out;
+}
+
+struct Tessellated {
+  std::vector<TriangleMesh> local;  // per leaf, in the solid's frame
+  std::size_t triangles = 0;
+};
+
+// Tessellates every leaf; half-spaces are cut to the finite leaves' bounds, padded.
+Tessellated tessellate_leaves(const RegionProgram& p, const CsgOptions& options) {
+  Tessellated out;
+  out.local.resize(p.leaves.size());
+  Eigen::AlignedBox3d finite;
+  auto is_half = [](const LeafInstance& l) { return l.solid && std::holds_alternative<HalfSpace>(l.solid->shape); };
+  for (std::size_t i = 0; i < p.leaves.size(); ++i) {
+    const LeafInstance& l = p.leaves[i];
+    if (!l.solid || is_half(l)) continue;
+    out.local[i] = tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d());
+    for (const Eigen::Vector3d& q : out.local[i].positions)
+      finite.extend((l.object_from_solid * q.homogeneous()).head<3>());
+    out.triangles += out.local[i].triangles.size();
+  }
+  if (finite.isEmpty()) finite = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1), Eigen::Vector3d::Constant(1));
+  const Eigen::Vector3d pad = 0.1 * finite.sizes() + Eigen::Vector3d::Constant(1.0);
+  const Eigen::AlignedBox3d padded(finite.min() - pad, finite.max() + pad);
+  for (std::size_t i = 0; i < p.leaves.size(); ++i) {
+    const LeafInstance& l = p.leaves[i];
+    if (!is_half(l)) continue;
+    // The padded box in the half-space's own frame: the box around its 8 corners.
+    const Eigen::Matrix4d solid_from_object = l.object_from_solid.inverse();
+    Eigen::AlignedBox3d local;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner = padded.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      local.extend((solid_from_object * corner.homogeneous()).head<3>());
+    }
+    out.local[i] = tessellate(*l.solid, options.tolerance, local);
+    out.triangles += out.local[i].triangles.size();
+  }
+  return out;
+}
+
+// All operands united: spatially sorted along the axis they spread most, then merged
+// pairwise in rounds (balanced), so each corefinement joins two pieces of similar size
+// and apart pieces are only concatenated.
+Operand unite_all(std::vector<Operand> parts, BooleanCounts& counts) {
+  parts.erase(std::remove_if(parts.begin(), parts.end(), [](const Operand& o) { return o.empty(); }), parts.end());
+  if (parts.empty()) return Operand{};
+  Eigen::AlignedBox3d all;
+  for (const Operand& o : parts) all.extend(o.box);
+  int axis = 0;
+  all.sizes().maxCoeff(&axis);
+  std::sort(parts.begin(), parts.end(),
+            [axis](const Operand& a, const Operand& b) { return a.box.center()[axis] < b.box.center()[axis]; });
+  while (parts.size() > 1) {
+    std::vector<Operand> next;
+    next.reserve((parts.size() + 1) / 2);
+    for (std::size_t i = 0; i + 1 < parts.size(); i += 2)
+      next.push_back(apply(BoolOp::union_op, std::move(parts[i]), std::move(parts[i + 1]), counts));
+    if (parts.size() % 2) next.push_back(std::move(parts.back()));
+    parts = std::move(next);
+  }
+  return std::move(parts.front());
+}
+
+// base - (cutters that reach it, united).
+Operand subtract_all(Operand base, std::vector<Operand> cutters, BooleanCounts& counts) {
+  if (base.empty()) return base;
+  std::vector<Operand> reaching;
+  for (Operand& c : cutters) {
+    if (c.empty() || disjoint(base.box, c.box))
+      ++counts.skipped;
+    else
+      reaching.push_back(std::move(c));
+  }
+  if (reaching.empty()) return base;
+  return apply(BoolOp::subtract, std::move(base), unite_all(std::move(reaching), counts), counts);
+}
+
+Operand intersect_all(std::vector<Operand> parts, BooleanCounts& counts) {
+  if (parts.empty()) return Operand{};
+  Operand out = std::move(parts.front());
+  for (std::size_t i = 1; i < parts.size(); ++i) out = apply(BoolOp::intersect, std::move(out), std::move(parts[i]), counts);
+  return out;
+}
+
+// Evaluates the region's DAG bottom-up with an explicit stack. A node used by several
+// parents (a memoised combination) is evaluated once and copied for all but its last use.
+Operand evaluate_dag(const RegionProgram& p, const Tessellated& leaves, BooleanCounts& counts) {
+  const std::size_t n = p.nodes.size();
+  std::vector<int> uses(n, 0);
+  for (const Expr& e : p.nodes)
+    for (const std::size_t c : e.children) ++uses[c];
+  ++uses[p.root];
+  std::vector<std::optional<Operand>> value(n);
+  enum class State : unsigned char { unseen, open, done };
+  std::vector<State> state(n, State::unseen);
+  auto take = [&](std::size_t c) {
+    if (--uses[c] == 0) {
+      Operand o = std::move(*value[c]);
+      value[c].reset();
+      return o;
+    }
+    return *value[c];
+  };
+  std::vector<std::size_t> stack{p.root};
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    const Expr& e = p.nodes[i];
+    if (state[i] == State::done) {
+      stack.pop_back();
+      continue;
+    }
+    if (state[i] == State::unseen) {
+      state[i] = State::open;
+      for (const std::size_t c : e.children) {
+        if (state[c] == State::open)  // the parser rejects cycles; a defence all the same
+          throw InputError(p.name, "its tree refers to itself");
+        if (state[c] == State::unseen) stack.push_back(c);
+      }
+      continue;
+    }
+    stack.pop_back();
+    state[i] = State::done;
+    std::vector<Operand> args;
+    args.reserve(e.children.size());
+    for (const std::size_t c : e.children) args.push_back(take(c));
+    switch (e.kind) {
+      case Expr::Kind::leaf: {
+        const LeafInstance& l = p.leaves[e.leaf];
+        value[i] = l.solid ? to_operand(leaves.local[e.leaf], l.object_from_solid) : Operand{};
+      if (l.solid) {
+        value[i]->valid = !PMP::does_self_intersect(value[i]->mesh);
+        counts.self_intersecting += !value[i]->valid;
+      }
+        break;
+      }
+      case Expr::Kind::union_all: value[i] = unite_all(std::move(args), counts); break;
+      case Expr::Kind::difference: {
+        Operand base = std::move(args.front());
+        args.erase(args.begin());
+        value[i] = subtract_all(std::move(base), std::move(args), counts);
+        break;
+      }
+      case Expr::Kind::intersection: value[i] = intersect_all(std::move(args), counts); break;
+    }
+  }
+  return take(p.root);
+}
+
+// `total_triangles` is shared by the regions evaluated in parallel: the limit is on
+// the whole object.
+RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, const std::string& path,
+                           std::atomic<std::size_t>& total_triangles) {
+  Tessellated leaves;
+  try {
+    leaves = tessellate_leaves(p, options);
+  } catch (const InputError& e) {
+    throw InputError(path, "region '" + p.name + "': solid '" + e.file() + "': " + e.problem());
+  }
+  if (total_triangles.fetch_add(leaves.triangles) + leaves.triangles > options.max_triangles)
+    throw InputError(path, "the object tessellates to more than " + std::to_string(options.max_triangles) +
+                               " triangles (at region '" + p.name + "'); loosen the tessellation tolerance");
+  BooleanCounts counts;
+  Operand result = evaluate_dag(p, leaves, counts);
+  RegionMesh out;
+  out.name = p.name;
+  out.path = p.path;
+  out.region = p.region;
+  if (!result.empty()) out.mesh = to_triangle_mesh(result.mesh);
+  out.triangles_tessellated = leaves.triangles;
+  out.booleans = counts.run;
+  out.booleans_skipped = counts.skipped;
+  out.booleans_failed = counts.failed;
+  out.closed = out.mesh.triangles.empty() || is_closed_and_oriented(out.mesh);
+  return out;
+}
+
+}  // namespace
+
+void CsgOptions::validate() const {
+  tolerance.validate();
+  if (max_leaf_instances == 0) throw InputError("<options>", "csg.max_leaf_instances", "must be > 0");
+  if (max_depth == 0) throw InputError("<options>", "csg.max_depth", "must be > 0");
+  if (max_triangles == 0) throw InputError("<options>", "csg.max_triangles", "must be > 0");
+  if (threads < 0) throw InputError("<options>", "csg.threads", "must be >= 0 (0: all cores)");
+}
+
+std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& object, const CsgOptions& options,
+                                        const std::string& path, CsgReport* report) {
+  options.validate();
+  const std::vector<RegionProgram> programs = detail::region_programs(db, object, options, path);
+  std::vector<RegionMesh> out(programs.size());
+  std::optional<tbb::global_control> limit;
+  if (options.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  std::atomic<std::size_t> total_triangles{0};
+  tbb::parallel_for(std::size_t{0}, programs.size(),
+                    [&](std::size_t i) { out[i] = evaluate_region(programs[i], options, path, total_triangles); });
+  if (report) {
+    *report = CsgReport{};
+    report->regions = out.size();
+    for (const RegionMesh& r : out) {
+      report->empty_regions += r.mesh.triangles.empty();
+      report->booleans += r.booleans;
+      report->booleans_skipped += r.booleans_skipped;
+      report->booleans_failed += r.booleans_failed;
+      report->triangles += r.mesh.triangles.size();
+      report->triangles_tessellated += r.triangles_tessellated;
+      report->open_regions += !r.closed;
+    }
+    for (const RegionProgram& p : programs) report->solids_tessellated += p.leaves.size();
+  }
+  return out;
+}
+
+}  // namespace mv::brlcad

@@ -1,0 +1,61 @@
+// cad/primitives.h
+// BRL-CAD primitives (cad/brlcad_db.h) tessellated into closed triangle meshes, to a
+// stated tolerance like BRL-CAD's own facetizer (`facetize`, tol.abs / tol.rel /
+// tol.norm). Lengths in millimetres, in the primitive's own (database) frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "cad/brlcad_db.h"
+
+namespace mv::brlcad {
+
+// How finely curved surfaces are cut. Each curve (a circle or ellipse of radius r, the
+// torus's tube, a pipe's bend) gets the fewest segments that meet every tolerance that
+// is set (> 0); at least one must be set:
+//  - absolute_mm: the chord's distance from the true surface (sagitta) <= absolute_mm;
+//  - relative: sagitta <= relative * r (r: that curve's own radius, its largest for an
+//    ellipse), i.e. independent of the object's size;
+//  - normal_deg: adjacent facets' normals differ by <= normal_deg (for an ellipse,
+//    sampled at even parameter steps, this holds on the circle of its largest radius).
+// Segments per full circle are clamped to [min_segments, max_segments].
+struct TessellationTolerance {
+  double absolute_mm = 0.0;
+  double relative = 0.0005;  // default: volume of a cylinder or sphere within 0.5%
+  double normal_deg = 0.0;
+  int min_segments = 8;
+  int max_segments = 360;
+  // Throws InputError("<options>", "tolerance.<key>", ...) for a negative or non-finite
+  // value, no tolerance set, or min_segments < 3 or > max_segments.
+  void validate() const;
+  // Segments for a full turn of a circle of radius r (mm) under these tolerances.
+  int segments_for_radius(double r_mm) const;
+};
+
+// A triangle mesh, closed and consistently oriented: every triangle counter-clockwise
+// seen from outside, every edge shared by exactly two triangles in opposite directions.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> positions;  // mm
+  std::vector<std::array<int, 3>> triangles;
+};
+
+// Tessellates one primitive. A half-space (infinite) is cut to the box `bounds` (mm,
+// the finite solids it is combined with, padded) and comes out as a closed convex
+// polyhedron; other kinds ignore `bounds`. Degenerate ARB forms (repeated vertices:
+// ARB4-ARB7) come out closed, without zero-area triangles. Throws
+// InputError(name, ...) for a primitive that encloses no volume (zero-length axes, a
+// flat ARB, an arbn whose planes bound nothing, a pipe with fewer than two points or
+// an inner diameter >= the outer).
+TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& tolerance,
+                        const Eigen::AlignedBox3d& bounds);
+
+// Signed volume (mm^3; positive when oriented outward) and a check that every edge is
+// shared by exactly two triangles in opposite directions: for tests and reports.
+double mesh_volume(const TriangleMesh& mesh);
+bool is_closed_and_oriented(const TriangleMesh& mesh);
+
+}  // namespace mv::brlcad
