@@ -277,7 +277,7 @@ void V4Parser::combination(const Line& line) {
   else if (flag != "N") fail(st_.path, line.number, "combination flag " + quote(flag) + " is not Y or N");
   constexpr long long kIntMax = 2147483647;
   c.region_id = integer(st_, line.number, tok_[3], "region id", -kIntMax, kIntMax);
-  integer(st_, line.number, tok_[4], "aircode", -kIntMax, kIntMax);
+  c.aircode = integer(st_, line.number, tok_[4], "aircode", -kIntMax, kIntMax);
   c.material_id = integer(st_, line.number, tok_[7], "material id", -kIntMax, kIntMax);
   c.los = integer(st_, line.number, tok_[8], "los", -kIntMax, kIntMax);
   const int override_rgb = integer(st_, line.number, tok_[9], "colour override flag", -kIntMax, kIntMax);

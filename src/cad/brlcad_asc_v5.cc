@@ -542,7 +542,7 @@ void V5Parser::put_comb(Solid& s) {
     } else if (key == "id") c.region_id = int_value(value, "comb id");
     else if (key == "los") c.los = int_value(value, "comb los");
     else if (key == "GIFTmater") c.material_id = int_value(value, "comb GIFTmater");
-    else if (key == "air") int_value(value, "comb air");
+    else if (key == "air") c.aircode = int_value(value, "comb air");
     else if (key == "rgb") c.rgb = colour_value(value);
     else if (key == "shader") c.shader = first_word(value);
     else if (key == "material" || key == "inherit") continue;  // no geometry, no colour
@@ -685,9 +685,10 @@ void V5Parser::comb_attr(Combination& c, std::string_view key, std::string_view 
   else if (is({"material_id", "MATERIAL_ID", "GIFTmater", "GIFT_MATERIAL", "mat"}))
     c.material_id = int_value(value, "material_id");
   else if (is({"los", "LOS"})) c.los = int_value(value, "los");
+  else if (is({"aircode", "AIRCODE", "air"})) c.aircode = int_value(value, "aircode");
   else if (is({"color", "COLOR", "rgb", "RGB"})) c.rgb = colour_value(value);
   else if (is({"shader", "oshader", "SHADER"})) c.shader = first_word(value);
-  // Other attributes (aircode, inherit, user data) carry no geometry and no colour.
+  // Other attributes (inherit, user data) carry no geometry and no colour.
 }
 
 }  // namespace

@@ -97,6 +97,7 @@ struct Combination {
   std::string name;
   bool region = false;
   int region_id = 0, material_id = 0, los = 0;  // BRL-CAD's region attributes (0 when absent)
+  int aircode = 0;  // non-zero: an air region (a space, e.g. a crew compartment), not material
   std::optional<std::array<unsigned char, 3>> rgb;  // the combination's own colour, if set
   std::string shader;                               // e.g. "plastic", "glass", "mirror"
   std::unique_ptr<Tree> tree;                       // null for an empty combination

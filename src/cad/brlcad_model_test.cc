@@ -156,7 +156,10 @@ TEST(BrlcadModel, SharedDatabasesImportClosed) {
     const Eigen::Vector3d size = m.size();
     EXPECT_GT(size.maxCoeff(), 0.3);
     EXPECT_LT(size.maxCoeff(), 30.0);
-    EXPECT_EQ(report.csg.regions, std::string(name) == "ktank" ? 117u : 146u);
+    // Parts: the file's regions less the empty ones and the air regions (aircode != 0),
+    // plus the bare solids among the tops: ktank 120 - 3 - 5, truck 179 - 35 - 0 + 2
+    // (its tops s165 and s177 are solids); counted with awk over the C records.
+    EXPECT_EQ(report.csg.regions, std::string(name) == "ktank" ? 112u : 146u);
   }
 }
 

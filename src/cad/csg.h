@@ -11,6 +11,7 @@
 //    below it, with any combinations and regions nested inside it, is its solid.
 //  - Above region level, a union keeps both sides' regions; `A - B` and `A + B`
 //    subtract B from (intersect B with) every region of A (B evaluated as one solid).
+//  - Air regions (aircode != 0: spaces such as a crew compartment) are skipped.
 //  - A solid reached above any region (a group holding a bare solid) is its own part.
 //  - Placement matrices compose down the tree: x_in_object = M_1 M_2 ... x_in_solid.
 //  - A half-space is cut to the region's finite solids' bounds (padded by 10%).

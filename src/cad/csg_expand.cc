@@ -190,6 +190,9 @@ std::vector<RegionProgram> Expander::regions_of(const std::string& object) {
     if (c == db_.combinations.end())
       throw InputError(path_, "'" + name + "': the database holds no object of that name");
     if (!c->second.tree) continue;  // an empty group or region: nothing to draw
+    // An air region is space (a crew compartment, an engine bay's air), not material:
+    // no sensor sees it, and drawn it would coincide with the walls around it.
+    if (c->second.region && c->second.aircode != 0) continue;
     if (c->second.region) {
       RegionProgram p{name, path, &c->second, {}, {}, 0};
       p.root = compile(c->second.tree.get(), placement, p);

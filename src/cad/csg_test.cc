@@ -148,6 +148,16 @@ TEST(Csg, SubtractionAboveRegionLevelCutsEveryRegionBelow) {
   for (const RegionMesh& r : e.regions) EXPECT_NEAR(mesh_volume(r.mesh), 500.0, 1e-6) << r.name;
 }
 
+TEST(Csg, AirRegionsAreSpaceNotMaterial) {
+  const Evaluated e = evaluate(std::string(kHeader) + box("hull.s", 0, 0, 0, 10, 10, 10) + box("air.s", 1, 1, 1, 9, 9, 9) +
+                                   "put {hull.r} comb region yes tree {l hull.s}\nput {crew.r} comb region yes tree {l air.s}\n"
+                                   "attr set {crew.r} {region} {R} {aircode} {2}\n"
+                                   "put {g} comb region no tree {u {l hull.r} {l crew.r}}\n",
+                               "g");
+  ASSERT_EQ(e.regions.size(), 1u);
+  EXPECT_EQ(e.regions[0].name, "hull.r");
+}
+
 TEST(Csg, DisjointOperandsAreDecidedWithoutCorefinement) {
   const Evaluated e = evaluate(std::string(kHeader) + box("a.s", 0, 0, 0, 10, 10, 10) + box("far.s", 50, 0, 0, 60, 10, 10) +
                                    "put {r} comb region yes tree {- {u {l a.s} {l far.s}} {l far.s}}\n",
