@@ -31,6 +31,29 @@ void expect_input_error(const Result& r, const std::string& path) {
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
 }
 
+// A BRL-CAD database: info lists its tops and their regions, imports it and reports
+// the model; a broken one is one line naming the file and the line.
+TEST(ModelviewCli, InfoOnABrlcadDatabaseListsTopsAndTheModel) {
+  TempDir dir;
+  const std::string db = dir.write("two.asc",
+                                   "title {two boxes}\nunits mm\n"
+                                   "put {a.s} arb8 V1 {0 0 0} V2 {2000 0 0} V3 {2000 1000 0} V4 {0 1000 0} V5 {0 0 500} "
+                                   "V6 {2000 0 500} V7 {2000 1000 500} V8 {0 1000 500}\n"
+                                   "put {a.r} comb region yes tree {l a.s}\nput {veh} comb region no tree {l a.r}\n");
+  const Result r = run(dir, "info " + quote(db));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("top-level objects: 1\n    veh: 1 regions"), std::string::npos) << r.out;
+  // 2000 x 1000 x 500 mm, z up: length 2 (x), height 0.5 (BRL-CAD z), width 1 m.
+  EXPECT_NE(r.out.find("size: length 2.00 x height 0.50 x width 1.00 m"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("watertight: yes"), std::string::npos) << r.out;
+  const std::string bad = dir.write("bad.asc", "title {x}\nunits mm\nput {a} comb region yes tree {l nothere}\n");
+  const Result e = run(dir, "info " + quote(bad));
+  expect_input_error(e, bad);
+  EXPECT_NE(e.err.find("line 3"), std::string::npos) << e.err;
+  const Result o = run(dir, "info " + quote(db) + " --object turret");
+  expect_input_error(o, db);
+}
+
 TEST(ModelviewCli, InfoOnPresetPrintsTable1FieldsOfView) {
   TempDir dir;
   const Result r = run(dir, "info --preset fort-carson");

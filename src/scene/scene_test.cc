@@ -284,6 +284,25 @@ TEST(Scene, DocumentedCompleteExampleParses) {
   expect_pose_near(s.platform_from_world, default_scene().platform_from_world, 1e-12, "platform_from_world");
 }
 
+// A BRL-CAD source takes the format's conventions (mm, +z up) unless the file says
+// otherwise, and an object to import; both survive a write and a read.
+TEST(Scene, BrlcadSourceDefaultsAndObjectRoundTrip) {
+  const Scene s = parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    object: cab.g\n"), "a.yaml");
+  ASSERT_EQ(s.models.size(), 1u);
+  EXPECT_EQ(s.models[0].import.object, "cab.g");
+  EXPECT_EQ(s.models[0].import.up, Axis::pos_z);
+  EXPECT_EQ(s.models[0].import.forward, Axis::pos_x);
+  EXPECT_EQ(s.models[0].import.metres_per_unit, 0.001);
+  const Scene back = parse_scene(to_yaml(s), "b.yaml");
+  EXPECT_EQ(back.models[0].import, s.models[0].import);
+  const Scene given = parse_scene(
+      replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    up: \"+y\"\n    metres_per_unit: 0.0254\n"), "c.yaml");
+  EXPECT_EQ(given.models[0].import.up, Axis::pos_y);
+  EXPECT_EQ(given.models[0].import.metres_per_unit, 0.0254);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    object: cab\n"), "d.yaml"),
+               InputError);
+}
+
 TEST(Scene, HeadingPitchRollDegreesReadAsRotation) {
   const Scene s = parse_scene(
       replaced(kValid, "{translation: [0, 0, 100]}",
