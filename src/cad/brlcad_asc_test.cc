@@ -635,7 +635,8 @@ TEST(BrlcadAsc, SampleVehicleValues) {
   expect_leaf(r1.tree.get(), "s1");
 
   // truck s30: TOR, H = (0, 152.3999938965, 0), A = (-28.84611701965, 0, 405.3749694824).
-  const Tor& s30 = std::get<Tor>(read_asc(vehicle("truck")).solids.at("s30").shape);
+  const Database truck = read_asc(vehicle("truck"));
+  const Tor& s30 = std::get<Tor>(truck.solids.at("s30").shape);
   expect_vec(s30.v, 8466.07421875, 939.799987793, 528.3200073242, 1e-9);
   expect_vec(s30.h, 0, 1, 0);
   EXPECT_NEAR(s30.r_h, 152.3999938965, 1e-9);
