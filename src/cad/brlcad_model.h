@@ -28,14 +28,12 @@ struct BrlcadImportReport {
   std::vector<std::string> objects;  // what was imported
   brlcad::CsgReport csg;
   ImportReport brep;
-  bool from_cache = false;  // the evaluated regions came from this process's cache
 };
 
 // Imports `options.object` (empty: every top-level object) of the database at `path`.
 // Axes and units as ImportOptions says (import_defaults_for(path): BRL-CAD's mm, +z
-// up); `csg` sets the tessellation. The regions' meshes are cached in the process, keyed
-// by file (path, size, modification time), object and csg options, so a second import
-// of the same file (the viewer's reload, a batch of frames) skips the booleans.
+// up); `csg` sets the tessellation. Nothing is cached yet: every import evaluates the
+// booleans again (docs/brlcad.md gives the times).
 // Throws InputError(path, ...) for a file that cannot be read or parsed, an unknown
 // object, degenerate solids, or an object that leaves no solid at all.
 Model import_brlcad(const std::string& path, const ImportOptions& options = import_defaults_for("x.asc"),

@@ -37,7 +37,7 @@ struct RegionProgram {
   std::string path;  // names from the object down to the region, '/'-separated
   const Combination* region = nullptr;  // null: a bare solid above region level
   std::vector<LeafInstance> leaves;
-  std::vector<Expr> nodes;  // a DAG; children are always created before... any order: see root
+  std::vector<Expr> nodes;  // a DAG over these indices, in no particular order; evaluation starts at root
   std::size_t root = 0;
 };
 
