@@ -105,15 +105,7 @@ Model import_brlcad(const std::string& path, const ImportOptions& options, const
   for (const std::string& object : objects) {
     brlcad::CsgReport part_report;
     const std::vector<brlcad::RegionMesh> regions = brlcad::evaluate_object(db, object, csg, path, &part_report);
-    r.csg.regions += part_report.regions;
-    r.csg.empty_regions += part_report.empty_regions;
-    r.csg.solids_tessellated += part_report.solids_tessellated;
-    r.csg.triangles_tessellated += part_report.triangles_tessellated;
-    r.csg.booleans += part_report.booleans;
-    r.csg.booleans_skipped += part_report.booleans_skipped;
-    r.csg.booleans_failed += part_report.booleans_failed;
-    r.csg.triangles += part_report.triangles;
-    r.csg.open_regions += part_report.open_regions;
+    r.csg += part_report;
     for (const brlcad::RegionMesh& region : regions) {
       if (region.mesh.triangles.empty()) continue;
       const int surface = static_cast<int>(surfaces.size());

@@ -91,6 +91,15 @@ void append(ExactMesh& to, const ExactMesh& from) {
   }
 }
 
+// Adds `from` to `to` as further components (the caller knows they do not overlap, or
+// is falling back): the mesh concatenated, the bounds grown, and the result usable by
+// corefinement only when both were.
+void absorb(Operand& to, const Operand& from) {
+  append(to.mesh, from.mesh);
+  to.box.extend(from.box);
+  to.valid = to.valid && from.valid;
+}
+
 struct BooleanCounts {
   int run = 0, skipped = 0, failed = 0, self_intersecting = 0;
 };
@@ -103,10 +112,7 @@ Operand apply(BoolOp op, Operand a, Operand b, BooleanCounts& counts) {
     switch (op) {
       case BoolOp::union_op:
         if (a.empty()) return b;
-        if (!b.empty()) {
-          append(a.mesh, b.mesh);
-          a.box.extend(b.box);
-        }
+        if (!b.empty()) absorb(a, b);
         return a;
       case BoolOp::subtract: return a;
       case BoolOp::intersect: return Operand{};
@@ -114,10 +120,7 @@ Operand apply(BoolOp op, Operand a, Operand b, BooleanCounts& counts) {
   }
   if (!a.valid || !b.valid) {
     ++counts.failed;
-    if (op == BoolOp::union_op) {
-      append(a.mesh, b.mesh);
-      a.box.extend(b.box);
-    }
+    if (op == BoolOp::union_op) absorb(a, b);
     a.valid = false;
     return a;
   }
@@ -139,10 +142,7 @@ Operand apply(BoolOp op, Operand a, Operand b, BooleanCounts& counts) {
   if (!ok) {
     ++counts.failed;
     Operand kept = a_kept;
-    if (op == BoolOp::union_op) {
-      append(kept.mesh, b_kept.mesh);
-      kept.box.extend(b_kept.box);
-    }
+    if (op == BoolOp::union_op) absorb(kept, b_kept);
     return kept;
   }
   out.box = box_of(out.mesh);
@@ -344,6 +344,19 @@ RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, co
 }
 
 }  // namespace
+
+CsgReport& CsgReport::operator+=(const CsgReport& o) {
+  regions += o.regions;
+  empty_regions += o.empty_regions;
+  solids_tessellated += o.solids_tessellated;
+  triangles_tessellated += o.triangles_tessellated;
+  booleans += o.booleans;
+  booleans_skipped += o.booleans_skipped;
+  booleans_failed += o.booleans_failed;
+  triangles += o.triangles;
+  open_regions += o.open_regions;
+  return *this;
+}
 
 void CsgOptions::validate() const {
   tolerance.validate();

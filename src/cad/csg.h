@@ -56,6 +56,7 @@ struct CsgReport {
   std::size_t booleans = 0, booleans_skipped = 0, booleans_failed = 0;
   std::size_t triangles = 0;      // over the regions' meshes
   std::size_t open_regions = 0;   // regions whose mesh is not closed
+  CsgReport& operator+=(const CsgReport& o);  // field by field: several objects' reports
 };
 
 // Evaluates `object` (a solid or combination of `db`). Throws InputError(path, ...)
