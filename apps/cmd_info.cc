@@ -164,6 +164,10 @@ int print_model_info(std::ostream& out, const std::string& path, const std::stri
         << " failed\n";
     out << "  watertight: " << (c.open_regions == 0 ? "yes" : "no") << " (" << c.open_regions
         << " regions not closed)\n";
+    if (!c.abandoned.empty()) {
+      out << "  evaluated without their booleans (operands kept): " << c.abandoned.size() << " regions\n";
+      for (std::size_t i = 0; i < c.abandoned.size() && i < 10; ++i) out << "    " << c.abandoned[i] << "\n";
+    }
   }
   out << "reduced to the colour camera (su " << fmt("%g", fort_carson::color().su) << "):\n";
   for (const double range_m : {60.0, 100.0, 150.0, 200.0}) {

@@ -14,10 +14,13 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <set>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "cad/csg_expr.h"
+#include "cad/csg_workers.h"
 #include "geometry/error.h"
 
 namespace mv::brlcad {
@@ -102,6 +105,7 @@ void absorb(Operand& to, const Operand& from) {
 
 struct BooleanCounts {
   int run = 0, skipped = 0, failed = 0, self_intersecting = 0;
+  bool corefine = true;  // false: every boolean that needs the kernel counts as failed
 };
 
 // a op b, deciding the cases disjoint bounds settle without corefinement.
@@ -118,7 +122,7 @@ Operand apply(BoolOp op, Operand a, Operand b, BooleanCounts& counts) {
       case BoolOp::intersect: return Operand{};
     }
   }
-  if (!a.valid || !b.valid) {
+  if (!a.valid || !b.valid || !counts.corefine) {
     ++counts.failed;
     if (op == BoolOp::union_op) absorb(a, b);
     a.valid = false;
@@ -178,12 +182,24 @@ struct Tessellated {
 Tessellated tessellate_leaves(const RegionProgram& p, const CsgOptions& options) {
   Tessellated out;
   out.local.resize(p.leaves.size());
+  // Only the leaves the root reaches (a rewrite such as hollow_coaxial_tubes leaves
+  // some behind).
+  std::vector<bool> reached(p.leaves.size(), false), seen(p.nodes.size(), false);
+  for (std::vector<std::size_t> stack{p.root}; !stack.empty();) {
+    const std::size_t n = stack.back();
+    stack.pop_back();
+    if (seen[n]) continue;
+    seen[n] = true;
+    if (p.nodes[n].kind == Expr::Kind::leaf) reached[p.nodes[n].leaf] = true;
+    for (const std::size_t c : p.nodes[n].children) stack.push_back(c);
+  }
   Eigen::AlignedBox3d finite;
   auto is_half = [](const LeafInstance& l) { return l.solid && std::holds_alternative<HalfSpace>(l.solid->shape); };
   for (std::size_t i = 0; i < p.leaves.size(); ++i) {
     const LeafInstance& l = p.leaves[i];
-    if (!l.solid || is_half(l)) continue;
-    out.local[i] = tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d());
+    if (!l.solid || is_half(l) || !reached[i]) continue;
+    out.local[i] = l.bore ? tessellate_bored(*l.solid, (*l.bore)[0], (*l.bore)[1], options.tolerance)
+                          : tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d());
     for (const Eigen::Vector3d& q : out.local[i].positions)
       finite.extend((l.object_from_solid * q.homogeneous()).head<3>());
     out.triangles += out.local[i].triangles.size();
@@ -193,7 +209,7 @@ Tessellated tessellate_leaves(const RegionProgram& p, const CsgOptions& options)
   const Eigen::AlignedBox3d padded(finite.min() - pad, finite.max() + pad);
   for (std::size_t i = 0; i < p.leaves.size(); ++i) {
     const LeafInstance& l = p.leaves[i];
-    if (!is_half(l)) continue;
+    if (!is_half(l) || !reached[i]) continue;
     // The padded box in the half-space's own frame: the box around its 8 corners.
     const Eigen::Matrix4d solid_from_object = l.object_from_solid.inverse();
     Eigen::AlignedBox3d local;
@@ -296,7 +312,7 @@ Operand evaluate_dag(const RegionProgram& p, const Tessellated& leaves, BooleanC
       case Expr::Kind::leaf: {
         const LeafInstance& l = p.leaves[e.leaf];
         value[i] = l.solid ? to_operand(leaves.local[e.leaf], l.object_from_solid) : Operand{};
-      if (l.solid) {
+      if (l.solid && counts.corefine) {  // (the check is the kernel's too)
         value[i]->valid = !PMP::does_self_intersect(value[i]->mesh);
         counts.self_intersecting += !value[i]->valid;
       }
@@ -318,10 +334,12 @@ Operand evaluate_dag(const RegionProgram& p, const Tessellated& leaves, BooleanC
 // `total_triangles` is shared by the regions evaluated in parallel: the limit is on
 // the whole object.
 RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, const std::string& path,
-                           std::atomic<std::size_t>& total_triangles) {
+                           std::atomic<std::size_t>& total_triangles, bool corefine) {
+  RegionProgram program = p;
+  detail::hollow_coaxial_tubes(program);
   Tessellated leaves;
   try {
-    leaves = tessellate_leaves(p, options);
+    leaves = tessellate_leaves(program, options);
   } catch (const InputError& e) {
     throw InputError(path, "region '" + p.name + "': solid '" + e.file() + "': " + e.problem());
   }
@@ -329,7 +347,8 @@ RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, co
     throw InputError(path, "the object tessellates to more than " + std::to_string(options.max_triangles) +
                                " triangles (at region '" + p.name + "'); loosen the tessellation tolerance");
   BooleanCounts counts;
-  Operand result = evaluate_dag(p, leaves, counts);
+  counts.corefine = corefine;
+  Operand result = evaluate_dag(program, leaves, counts);
   RegionMesh out;
   out.name = p.name;
   out.path = p.path;
@@ -341,6 +360,22 @@ RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, co
   out.booleans_failed = counts.failed;
   out.closed = out.mesh.triangles.empty() || is_closed_and_oriented(out.mesh);
   return out;
+}
+
+// Every solid's parameters checked before any boolean (by tessellating it once), so a
+// degenerate solid is reported at once, not after the booleans of the regions before
+// it. Half-spaces are checked with their region's bounds, in evaluate_region.
+void validate_solids(const std::vector<RegionProgram>& programs, const CsgOptions& options, const std::string& path) {
+  std::set<const Solid*> seen;
+  for (const RegionProgram& p : programs)
+    for (const LeafInstance& l : p.leaves) {
+      if (!l.solid || std::holds_alternative<HalfSpace>(l.solid->shape) || !seen.insert(l.solid).second) continue;
+      try {
+        (void)tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d());
+      } catch (const InputError& e) {
+        throw InputError(path, "region '" + p.name + "': solid '" + e.file() + "': " + e.problem());
+      }
+    }
 }
 
 }  // namespace
@@ -355,6 +390,8 @@ CsgReport& CsgReport::operator+=(const CsgReport& o) {
   booleans_failed += o.booleans_failed;
   triangles += o.triangles;
   open_regions += o.open_regions;
+  abandoned_regions += o.abandoned_regions;
+  abandoned.insert(abandoned.end(), o.abandoned.begin(), o.abandoned.end());
   return *this;
 }
 
@@ -363,6 +400,9 @@ void CsgOptions::validate() const {
   if (max_leaf_instances == 0) throw InputError("<options>", "csg.max_leaf_instances", "must be > 0");
   if (max_depth == 0) throw InputError("<options>", "csg.max_depth", "must be > 0");
   if (max_triangles == 0) throw InputError("<options>", "csg.max_triangles", "must be > 0");
+  if (!(std::isfinite(region_seconds) && region_seconds > 0))
+    throw InputError("<options>", "csg.region_seconds", "must be a finite time > 0 (s)");
+  if (worker_memory_mb > (std::size_t(1) << 30)) throw InputError("<options>", "csg.worker_memory_mb", "must be <= 2^30 (MB)");
   if (threads < 0) throw InputError("<options>", "csg.threads", "must be >= 0 (0: all cores)");
 }
 
@@ -370,12 +410,44 @@ std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& o
                                         const std::string& path, CsgReport* report) {
   options.validate();
   const std::vector<RegionProgram> programs = detail::region_programs(db, object, options, path);
+  validate_solids(programs, options, path);
   std::vector<RegionMesh> out(programs.size());
-  std::optional<tbb::global_control> limit;
-  if (options.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
   std::atomic<std::size_t> total_triangles{0};
-  tbb::parallel_for(std::size_t{0}, programs.size(),
-                    [&](std::size_t i) { out[i] = evaluate_region(programs[i], options, path, total_triangles); });
+  if (options.isolate) {
+    detail::WorkerLimits limits;
+    limits.workers = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    limits.seconds_per_region = options.region_seconds;
+#ifndef __SANITIZE_ADDRESS__  // ASan reserves terabytes of address space for its shadow
+    limits.memory_bytes = options.worker_memory_mb << 20;
+#endif
+    // In a worker, total_triangles counts that worker's regions; the whole object's
+    // total is checked below.
+    out = detail::evaluate_in_workers(
+        programs.size(),
+        [&](std::size_t i) { return evaluate_region(programs[i], options, path, total_triangles, true); },
+        [&](std::size_t i, const std::string& why) {
+          RegionMesh r = evaluate_region(programs[i], options, path, total_triangles, false);
+          r.failure = why;
+          return r;
+        },
+        limits);
+    std::size_t all = 0;
+    for (const RegionMesh& r : out) all += r.triangles_tessellated;
+    if (all > options.max_triangles)
+      throw InputError(path, "the object tessellates to more than " + std::to_string(options.max_triangles) +
+                                 " triangles; loosen the tessellation tolerance");
+  } else {
+    std::optional<tbb::global_control> limit;
+    if (options.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+    tbb::parallel_for(std::size_t{0}, programs.size(), [&](std::size_t i) {
+      out[i] = evaluate_region(programs[i], options, path, total_triangles, true);
+    });
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {  // the workers send the geometry only
+    out[i].name = programs[i].name;
+    out[i].path = programs[i].path;
+    out[i].region = programs[i].region;
+  }
   if (report) {
     *report = CsgReport{};
     report->regions = out.size();
@@ -387,6 +459,8 @@ std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& o
       report->triangles += r.mesh.triangles.size();
       report->triangles_tessellated += r.triangles_tessellated;
       report->open_regions += !r.closed;
+      report->abandoned_regions += !r.failure.empty();
+      if (!r.failure.empty()) report->abandoned.push_back(r.name + ": " + r.failure);
     }
     for (const RegionProgram& p : programs) report->solids_tessellated += p.leaves.size();
   }

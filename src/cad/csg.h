@@ -33,7 +33,15 @@ struct CsgOptions {
   std::size_t max_leaf_instances = 200000;
   std::size_t max_depth = 10000;
   std::size_t max_triangles = 10000000;  // over all regions, before booleans
-  int threads = 0;  // regions evaluated in parallel (oneTBB); 0 = all cores
+  int threads = 0;  // regions evaluated in parallel; 0 = all cores
+  // Regions are evaluated in worker processes (cad/csg_workers.h): a region whose
+  // booleans take longer than region_seconds, crash the geometry kernel or pass
+  // worker_memory_mb is evaluated without its booleans (operands kept, as for a boolean
+  // that fails) and says why in RegionMesh::failure. False: in this process, with no
+  // such guard (for callers that cannot fork).
+  bool isolate = true;
+  double region_seconds = 10;
+  std::size_t worker_memory_mb = 4096;  // address space per worker; 0 = no limit
   void validate() const;  // throws InputError("<options>", "csg.<key>", ...)
 };
 
@@ -48,6 +56,7 @@ struct RegionMesh {
   int booleans_skipped = 0;    // booleans decided by disjoint bounds
   int booleans_failed = 0;     // corefinements CGAL could not do (operand kept as it was)
   bool closed = true;          // is_closed_and_oriented(mesh)
+  std::string failure;         // why its booleans were abandoned (timed out, crashed); empty when not
 };
 
 struct CsgReport {
@@ -56,6 +65,8 @@ struct CsgReport {
   std::size_t booleans = 0, booleans_skipped = 0, booleans_failed = 0;
   std::size_t triangles = 0;      // over the regions' meshes
   std::size_t open_regions = 0;   // regions whose mesh is not closed
+  std::size_t abandoned_regions = 0;  // regions evaluated without their booleans (RegionMesh::failure)
+  std::vector<std::string> abandoned;  // "<region>: <why>" for each of them
   CsgReport& operator+=(const CsgReport& o);  // field by field: several objects' reports
 };
 

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <optional>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -23,6 +25,9 @@ namespace mv::brlcad::detail {
 struct LeafInstance {
   const Solid* solid = nullptr;  // null: an empty combination (the empty set)
   Eigen::Matrix4d object_from_solid = Eigen::Matrix4d::Identity();
+  // Set by hollow_coaxial_tubes: this tgc minus a coaxial bore of the same extent, the
+  // bore's radius as fractions of the tgc's at its base and top (tessellate_bored).
+  std::optional<std::array<double, 2>> bore;
 };
 
 struct Expr {
@@ -45,5 +50,14 @@ struct RegionProgram {
 // InputError(path, ...) for unknown names and past the limits of `options`.
 std::vector<RegionProgram> region_programs(const Database& db, const std::string& object, const CsgOptions& options,
                                            const std::string& path);
+
+// Rewrites `tgc - inner - ...`, where inner is a right circular tgc on the same axis with
+// the same base and height (a tube, a rim, a bushing: the commonest idiom of vehicle
+// descriptions) into one bored leaf, so the tube is tessellated directly rather than
+// corefined: corefining the coincident end caps in exact arithmetic is what costs
+// (0.3-0.5 s a tube). Several such cutters nested inside the widest one are absorbed
+// by it; cutters of any other kind stay booleans. Exact in the result: the bore's
+// surface is the same set of points.
+void hollow_coaxial_tubes(RegionProgram& program);
 
 }  // namespace mv::brlcad::detail

@@ -81,6 +81,46 @@ TEST(Csg, FlushHoleWithCoincidentCapsIsResolvedExactly) {
   expect_solid(e, 1e6 - kPi * 20 * 20 * 100, {0, 0, 0}, {100, 100, 100});
 }
 
+// A tube written as BRL-CAD descriptions write it: outer minus a coaxial inner of the
+// same base and height, here a truncated cone (radii 40 -> 30, bore 25 -> 15) tilted off
+// the axes, with a second, narrower coaxial cutter inside the first and a cross hole.
+// The bore is tessellated directly (no boolean for it); the volume is the frustums'.
+TEST(Csg, CoaxialTubeIsBoredWithoutABoolean) {
+  const auto frustum = [](double r0, double r1, double h) { return kPi * h * (r0 * r0 + r0 * r1 + r1 * r1) / 3; };
+  // Axis along (0, 0.6, 0.8), length 100; a, b perpendicular to it and to each other.
+  const std::string tgc = "tgc V {10 20 30} H {0 60 80} ";
+  const auto ends = [](double r0, double r1) {
+    const auto vec = [](double x, double y, double z) {
+      return "{" + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "}";
+    };
+    return "A " + vec(r0, 0, 0) + " B " + vec(0, 0.8 * r0, -0.6 * r0) + " C " + vec(r1, 0, 0) + " D " +
+           vec(0, 0.8 * r1, -0.6 * r1) + "\n";
+  };
+  const std::string text = std::string(kHeader) + "put {outer.s} " + tgc + ends(40, 30) + "put {inner.s} " + tgc +
+                           ends(25, 15) + "put {thin.s} " + tgc + ends(10, 5) +
+                           "put {tube.r} comb region yes tree {- {- {l outer.s} {l inner.s}} {l thin.s}}\n";
+  const Evaluated e = evaluate(text, "tube.r");
+  ASSERT_EQ(e.regions.size(), 1u);
+  const TriangleMesh& m = e.regions[0].mesh;
+  EXPECT_TRUE(is_closed_and_oriented(m));
+  EXPECT_EQ(e.report.booleans, 0u);
+  const double volume = frustum(40, 30, 100) - frustum(25, 15, 100);
+  EXPECT_NEAR(mesh_volume(m), volume, 0.005 * volume);
+
+  // A bore as wide as the outer at both ends leaves nothing; one that breaks through
+  // one end only is a boolean as before.
+  const Evaluated gone = evaluate(std::string(kHeader) + "put {outer.s} " + tgc + ends(40, 30) + "put {same.s} " +
+                                      tgc + ends(40, 30) + "put {r} comb region yes tree {- {l outer.s} {l same.s}}\n",
+                                  "r");
+  ASSERT_EQ(gone.regions.size(), 1u);
+  EXPECT_TRUE(gone.regions[0].mesh.triangles.empty());
+  const Evaluated through = evaluate(std::string(kHeader) + "put {outer.s} " + tgc + ends(40, 30) +
+                                         "put {wide.s} " + tgc + ends(20, 35) +
+                                         "put {r} comb region yes tree {- {l outer.s} {l wide.s}}\n",
+                                     "r");
+  EXPECT_EQ(through.report.booleans, 1u);
+}
+
 TEST(Csg, TwoBoxesSharingAFaceUniteIntoOneSolid) {
   const Evaluated e = evaluate(std::string(kHeader) + box("a.s", 0, 0, 0, 100, 50, 20) + box("b.s", 100, 0, 0, 160, 50, 20) +
                                    "put {part.r} comb region yes tree {u {l a.s} {l b.s}}\n",

@@ -329,4 +329,12 @@ TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& toleran
                     solid.shape);
 }
 
+TriangleMesh tessellate_bored(const Solid& solid, double base_fraction, double top_fraction,
+                              const TessellationTolerance& tolerance) {
+  tolerance.validate();
+  const Tgc* tgc = std::get_if<Tgc>(&solid.shape);
+  if (!tgc) detail::fail(solid, "only a tgc can be bored");
+  return detail::tessellate_bored_tgc(solid, *tgc, base_fraction, top_fraction, tolerance);
+}
+
 }  // namespace mv::brlcad

@@ -53,6 +53,13 @@ struct TriangleMesh {
 TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& tolerance,
                         const Eigen::AlignedBox3d& bounds);
 
+// A tgc hollowed by a coaxial bore of the same extent (csg.cc's short cut for `outer -
+// inner`, a tube): the bore's radius is base_fraction of the tgc's at its base and
+// top_fraction at its top, both in (0, 1). The end annuli are strips between the two
+// rings, so nothing of the tube lies flush with another face. Throws like tessellate().
+TriangleMesh tessellate_bored(const Solid& solid, double base_fraction, double top_fraction,
+                              const TessellationTolerance& tolerance);
+
 // Signed volume (mm^3; positive when oriented outward) and a check that every edge is
 // shared by exactly two triangles in opposite directions: for tests and reports.
 double mesh_volume(const TriangleMesh& mesh);

@@ -128,6 +128,39 @@ TriangleMesh tessellate_tgc(const Solid& solid, const Tgc& g, const Tessellation
   return mesh;
 }
 
+TriangleMesh tessellate_bored_tgc(const Solid& solid, const Tgc& g, double f0, double f1,
+                                  const TessellationTolerance& tol) {
+  if (!(f0 > 0 && f0 < 1 && f1 > 0 && f1 < 1)) fail(solid, "a bore must be narrower than the tgc at both ends");
+  (void)tessellate_tgc(solid, g, tol);  // validates the tgc (throws naming it)
+  const bool inside_out = (g.a.cross(g.b)).dot(g.h) < 0;
+  const int n = tol.segments_for_radius(std::max({g.a.norm(), g.b.norm(), g.c.norm(), g.d.norm()}));
+  TriangleMesh mesh;
+  const auto ring = [&](const Vector3d& centre, const Vector3d& p, const Vector3d& q, double f) {
+    const int first = static_cast<int>(mesh.positions.size());
+    for (int j = 0; j < n; ++j) {
+      const double t = 2 * kPi * j / n;
+      add_vertex(mesh, centre + f * (p * std::cos(t) + q * std::sin(t)));
+    }
+    return first;
+  };
+  const Vector3d top = g.v + g.h;
+  const int o0 = ring(g.v, g.a, g.b, 1), o1 = ring(top, g.c, g.d, 1);
+  const int i0 = ring(g.v, g.a, g.b, f0), i1 = ring(top, g.c, g.d, f1);
+  for (int j = 0; j < n; ++j) {
+    const int k = (j + 1) % n;
+    add_triangle(mesh, o0 + j, o0 + k, o1 + k);  // outer wall, out for (a x b) . h > 0
+    add_triangle(mesh, o0 + j, o1 + k, o1 + j);
+    add_triangle(mesh, i0 + j, i1 + k, i0 + k);  // bore wall, facing the axis
+    add_triangle(mesh, i0 + j, i1 + j, i1 + k);
+    add_triangle(mesh, o1 + j, o1 + k, i1 + k);  // top annulus, along +h
+    add_triangle(mesh, o1 + j, i1 + k, i1 + j);
+    add_triangle(mesh, o0 + j, i0 + k, o0 + k);  // base annulus, along -h
+    add_triangle(mesh, o0 + j, i0 + j, i0 + k);
+  }
+  if (inside_out) flip(mesh);
+  return mesh;
+}
+
 // Ellipsoid: a latitude-longitude grid in the (a, b, c) frame,
 // x = v + a cos(phi) cos(t) + b cos(phi) sin(t) + c sin(phi), with single vertices at
 // the poles v -/+ c. Outward for a . (b x c) > 0, flipped otherwise.
@@ -171,9 +204,12 @@ TriangleMesh tessellate_tor(const Solid& solid, const Tor& tor, const Tessellati
     fail(solid, "a value is not finite");
   if (!(tor.h.norm() > 0)) fail(solid, "zero normal H");
   if (!(tor.r_h > 0)) fail(solid, "tube radius r_h must be > 0");
-  if (!(tor.r_a > tor.r_h)) fail(solid, "major radius r_a must exceed the tube radius r_h");
+  if (tor.r_h > tor.r_a * (1 + 1e-9)) fail(solid, "the tube radius r_h exceeds the major radius r_a (self-intersecting)");
+  // r_h = r_a (a horn torus, which BRL-CAD accepts and asc2g's clamp produces): the
+  // tube would touch itself on the axis; a hair thinner, the mesh stays a manifold.
+  const double r_h = std::min(tor.r_h, tor.r_a * (1 - 1e-6));
   const Vector3d h = tor.h.normalized(), u = any_perpendicular(h), w = h.cross(u);
-  const int major = tol.segments_for_radius(tor.r_a + tor.r_h), minor = tol.segments_for_radius(tor.r_h);
+  const int major = tol.segments_for_radius(tor.r_a + r_h), minor = tol.segments_for_radius(r_h);
 
   TriangleMesh mesh;
   for (int i = 0; i < major; ++i) {
@@ -181,7 +217,7 @@ TriangleMesh tessellate_tor(const Solid& solid, const Tor& tor, const Tessellati
     const Vector3d radial = std::cos(theta) * u + std::sin(theta) * w;
     for (int j = 0; j < minor; ++j) {
       const double phi = 2 * kPi * j / minor;
-      add_vertex(mesh, tor.v + (tor.r_a + tor.r_h * std::cos(phi)) * radial + tor.r_h * std::sin(phi) * h);
+      add_vertex(mesh, tor.v + (tor.r_a + r_h * std::cos(phi)) * radial + r_h * std::sin(phi) * h);
     }
   }
   const auto at = [&](int i, int j) { return (i % major) * minor + j % minor; };

@@ -25,6 +25,8 @@ void add_triangle(TriangleMesh& mesh, int a, int b, int c);
 void flip(TriangleMesh& mesh);
 
 TriangleMesh tessellate_tgc(const Solid& solid, const Tgc& tgc, const TessellationTolerance& tol);
+TriangleMesh tessellate_bored_tgc(const Solid& solid, const Tgc& tgc, double base_fraction, double top_fraction,
+                                  const TessellationTolerance& tol);
 TriangleMesh tessellate_ell(const Solid& solid, const Ell& ell, const TessellationTolerance& tol);
 TriangleMesh tessellate_tor(const Solid& solid, const Tor& tor, const TessellationTolerance& tol);
 TriangleMesh tessellate_pipe(const Solid& solid, const Pipe& pipe, const TessellationTolerance& tol);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -446,6 +447,12 @@ void rejections() {
     throws(solid("zero_axis.e", Ell{o, 10 * x, 0 * y, 10 * z}));
     throws(solid("thin.t", Tor{o, z, 10, 0}));
     throws(solid("fat.t", Tor{o, z, 10, 12}));
+    // A horn torus (r_h = r_a, as asc2g clamps it and the M35's old.s79 is) is a
+    // solid: closed, with the volume 2 pi^2 r_a r_h^2.
+    const TriangleMesh horn = tessellate(solid("horn.t", Tor{o, z, 10, 10}), t, none);
+    EXPECT_TRUE(is_closed_and_oriented(horn));
+    EXPECT_NEAR(mesh_volume(horn), 2 * std::numbers::pi * std::numbers::pi * 10 * 100,
+                0.005 * 2 * std::numbers::pi * std::numbers::pi * 10 * 100);
     throws(solid("open.n", Arbn{{Eigen::Vector4d(1, 0, 0, 1), Eigen::Vector4d(-1, 0, 0, 1), Eigen::Vector4d(0, 1, 0, 1),
                                  Eigen::Vector4d(0, -1, 0, 1), Eigen::Vector4d(0, 0, 1, 1)}}));
     expect_input_error("away.h", [&] {
