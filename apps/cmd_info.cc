@@ -133,9 +133,10 @@ bool is_scene_file(const std::string& path) {
 
 // A model file: what the database holds (BRL-CAD), the imported model, and its
 // reduced feature models at the Fort Carson colour camera's footprint for a few ranges.
-int print_model_info(std::ostream& out, const std::string& path, const std::string& object) {
+int print_model_info(std::ostream& out, const std::string& path, const std::string& object, bool use_cache) {
   ImportOptions options = import_defaults_for(path);
   options.object = object;
+  if (!use_cache) options.brlcad_cache_dir.clear();
   out << "model file: " << path << "\n";
   if (is_brlcad_database(path)) {
     const BrlcadSummary s = summarize_brlcad(path);
@@ -164,6 +165,13 @@ int print_model_info(std::ostream& out, const std::string& path, const std::stri
         << " failed\n";
     out << "  watertight: " << (c.open_regions == 0 ? "yes" : "no") << " (" << c.open_regions
         << " regions not closed)\n";
+    out << "  cache: "
+        << (options.brlcad_cache_dir.empty() ? std::string("off")
+            : report.objects_from_cache == report.objects.size()
+                ? "read from " + options.brlcad_cache_dir
+                : (report.cache_problem.empty() ? "written to " + options.brlcad_cache_dir
+                                                : "not written (" + report.cache_problem + ")"))
+        << "\n";
     if (!c.abandoned.empty()) {
       out << "  evaluated without their booleans (operands kept): " << c.abandoned.size() << " regions\n";
       for (std::size_t i = 0; i < c.abandoned.size() && i < 10; ++i) out << "    " << c.abandoned[i] << "\n";
@@ -195,6 +203,7 @@ void print_scene_info(std::ostream& out, const std::string& label, const Scene& 
 Command add_info_command(CLI::App& modelview) {
   struct Options {
     std::string scene, preset, object;
+    bool no_cache = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* info = modelview.add_subcommand(
@@ -207,11 +216,16 @@ Command add_info_command(CLI::App& modelview) {
   source->add_option("--preset", options->preset, "a built-in scene: fort-carson");
   source->require_option(1);
   info->add_option("--object", options->object, "with a BRL-CAD database: the object to import (default: every top)");
+  info->add_flag("--no-cache", options->no_cache,
+                 "with a BRL-CAD database: evaluate its booleans again, neither reading nor writing the cache of "
+                 "evaluated regions (docs/brlcad.md)");
   return {info, [options] {
             if (!options->scene.empty() && !is_scene_file(options->scene))
-              return print_model_info(std::cout, options->scene, options->object);
+              return print_model_info(std::cout, options->scene, options->object, !options->no_cache);
             if (!options->object.empty())
               throw InputError("<command line>", "--object", "is for a BRL-CAD model file, not a scene");
+            if (options->no_cache)
+              throw InputError("<command line>", "--no-cache", "is for a BRL-CAD model file, not a scene");
             const Scene scene = options->preset.empty() ? load_scene(options->scene) : preset_scene(options->preset);
             const SceneData data = load_scene_data(scene);
             print_scene_info(std::cout, options->preset.empty() ? options->scene : "preset " + options->preset, scene,

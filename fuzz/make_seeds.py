@@ -479,5 +479,34 @@ put {empty.c} comb region no tree {}
                                           "put {g} comb region no tree {" + "u {l e} {" * 300 + "l e" + "}" * 301 + "\n")
 
 
+# ---------------------------------------------------------------- cached CSG regions
+def csg_cache():
+    """Entries as cad/csg_cache.cc writes them (native little-endian), under the key
+    "fuzz": one with a tetrahedron region and an abandoned one, and an empty one."""
+    import struct
+    def s(text):
+        b = text.encode()
+        return struct.pack("<Q", len(b)) + b
+    def region(name, path, failure, counts, positions, triangles):
+        out = s(name) + s(path) + s(failure) + struct.pack("<5q", *counts)
+        out += struct.pack("<QQ", len(positions), len(triangles))
+        for p in positions:
+            out += struct.pack("<3d", *p)
+        for t in triangles:
+            out += struct.pack("<3i", *t)
+        return out
+    def entry(regions, report, abandoned):
+        out = b"MVCSG2\n" + s("fuzz") + struct.pack("<Q", len(regions)) + b"".join(regions)
+        out += struct.pack("<9q", *report) + struct.pack("<Q", len(abandoned)) + b"".join(s(a) for a in abandoned)
+        return out
+    tetra = region("hull.r", "all/hull.r", "", (12, 2, 1, 0, 1),
+                   [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)])
+    stuck = region("stuck.r", "all/stuck.r", "its booleans did not finish within 10 s", (8, 0, 0, 3, 0), [], [])
+    put("csg_cache", "two_regions.mvcsg",
+        entry([tetra, stuck], (2, 1, 3, 20, 2, 1, 3, 4, 1), ["stuck.r: its booleans did not finish within 10 s"]))
+    put("csg_cache", "empty.mvcsg", entry([], (0,) * 9, []))
+
+
 if __name__ == "__main__":
     obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()
+    csg_cache()

@@ -58,6 +58,7 @@ harnesses=(
   "trace 16384"
   "script 4096"
   "brlcad_asc 16384"
+  "csg_cache 16384"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

@@ -4,10 +4,13 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <utility>
 
+#include "cad/csg_cache.h"
 #include "geometry/error.h"
+#include "geometry/file_io.h"
 
 namespace mv {
 namespace {
@@ -79,7 +82,8 @@ Material region_material(const brlcad::Database& db, const brlcad::Combination* 
 Model import_brlcad(const std::string& path, const ImportOptions& options, const brlcad::CsgOptions& csg,
                     BrlcadImportReport* report) {
   const Eigen::Matrix3d model_from_source = mv::model_from_source(path, options);
-  const brlcad::Database db = brlcad::read_asc(path);
+  const std::string bytes = read_file(path);
+  const brlcad::Database db = brlcad::parse_asc(bytes, path);
   std::vector<std::string> objects;
   if (!options.object.empty()) {
     if (!db.solids.count(options.object) && !db.combinations.count(options.object))
@@ -104,7 +108,21 @@ Model import_brlcad(const std::string& path, const ImportOptions& options, const
   r.objects = objects;
   for (const std::string& object : objects) {
     brlcad::CsgReport part_report;
-    const std::vector<brlcad::RegionMesh> regions = brlcad::evaluate_object(db, object, csg, path, &part_report);
+    std::vector<brlcad::RegionMesh> regions;
+    const std::string key = brlcad::csg_cache_key(bytes, object, csg);
+    std::optional<brlcad::CachedObject> cached;
+    if (!options.brlcad_cache_dir.empty()) cached = brlcad::load_cached_object(options.brlcad_cache_dir, key, db);
+    if (cached) {
+      regions = std::move(cached->regions);
+      part_report = std::move(cached->report);
+      ++r.objects_from_cache;
+    } else {
+      regions = brlcad::evaluate_object(db, object, csg, path, &part_report);
+      if (!options.brlcad_cache_dir.empty()) {
+        const std::string problem = brlcad::store_cached_object(options.brlcad_cache_dir, key, regions, part_report);
+        if (r.cache_problem.empty()) r.cache_problem = problem;
+      }
+    }
     r.csg += part_report;
     for (const brlcad::RegionMesh& region : regions) {
       if (region.mesh.triangles.empty()) continue;

@@ -26,14 +26,18 @@ namespace mv {
 
 struct BrlcadImportReport {
   std::vector<std::string> objects;  // what was imported
+  std::size_t objects_from_cache = 0;  // of them, read from ImportOptions::brlcad_cache_dir
+  std::string cache_problem;           // why an evaluated object could not be cached ("" if it was)
   brlcad::CsgReport csg;
   ImportReport brep;
 };
 
 // Imports `options.object` (empty: every top-level object) of the database at `path`.
 // Axes and units as ImportOptions says (import_defaults_for(path): BRL-CAD's mm, +z
-// up); `csg` sets the tessellation. Nothing is cached yet: every import evaluates the
-// booleans again (docs/brlcad.md gives the times).
+// up); `csg` sets the tessellation. Each object's evaluated regions are kept in
+// options.brlcad_cache_dir (cad/csg_cache.h) and read from there by the next import of
+// the same file, object and options; a cache that cannot be written is reported
+// (BrlcadImportReport::cache_problem), never an error.
 // Throws InputError(path, ...) for a file that cannot be read or parsed, an unknown
 // object, degenerate solids, or an object that leaves no solid at all.
 Model import_brlcad(const std::string& path, const ImportOptions& options = import_defaults_for("x.asc"),

@@ -3,6 +3,7 @@
 #include "cad/brlcad_model.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -138,6 +139,42 @@ TEST(BrlcadModel, LoadModelFileDispatchesByExtension) {
   EXPECT_THROW(import_model("car.obj", mesh_with_object), InputError);
 }
 
+// The second import of the same file, object and options reads the regions the first
+// evaluated; another tolerance, another file's bytes or a damaged entry evaluate again.
+TEST(BrlcadModel, TheSecondImportReadsTheCache) {
+  TempFile f(kDatabase);
+  const fs::path cache = fs::temp_directory_path() / ("mv_csg_cache_" + std::to_string(::getpid()));
+  fs::remove_all(cache);
+  ImportOptions o = import_defaults_for(f.path.string());
+  o.brlcad_cache_dir = cache.string();
+  BrlcadImportReport first, second, other;
+  const Model a = import_brlcad(f.path.string(), o, {}, &first);
+  const Model b = import_brlcad(f.path.string(), o, {}, &second);
+  EXPECT_EQ(first.objects_from_cache, 0u);
+  EXPECT_TRUE(first.cache_problem.empty()) << first.cache_problem;
+  EXPECT_EQ(second.objects_from_cache, second.objects.size());
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.triangle_count(), b.triangle_count());
+  EXPECT_EQ(a.faces.size(), b.faces.size());
+  ASSERT_EQ(a.surfaces.size(), b.surfaces.size());
+  for (std::size_t i = 0; i < a.surfaces.size(); ++i) {
+    EXPECT_EQ(a.surfaces[i].name, b.surfaces[i].name);
+    EXPECT_EQ(a.surfaces[i].material.albedo, b.surfaces[i].material.albedo);  // region attributes still apply
+  }
+  EXPECT_EQ(first.csg.booleans, second.csg.booleans);
+  brlcad::CsgOptions coarse;
+  coarse.tolerance.relative = 0.01;
+  import_brlcad(f.path.string(), o, coarse, &other);
+  EXPECT_EQ(other.objects_from_cache, 0u);
+  // Damage every entry: the next import evaluates again (and rewrites them).
+  for (const auto& e : fs::directory_iterator(cache)) fs::resize_file(e.path(), fs::file_size(e.path()) / 2);
+  BrlcadImportReport damaged;
+  const Model c = import_brlcad(f.path.string(), o, {}, &damaged);
+  EXPECT_EQ(damaged.objects_from_cache, 0u);
+  EXPECT_EQ(c.vertices, a.vertices);
+  fs::remove_all(cache);
+}
+
 // Shared databases (../shared/data/brlcad-vehicles) that import in seconds: every
 // region closed, no boolean failed, at the size of the real vehicle. The other five
 // take from half a minute to many minutes (docs/brlcad.md has the table); they are
@@ -149,7 +186,9 @@ TEST(BrlcadModel, SharedDatabasesImportClosed) {
     SCOPED_TRACE(name);
     const std::string path = (dir / (std::string(name) + ".asc")).string();
     BrlcadImportReport report;
-    const Model m = import_brlcad(path, import_defaults_for(path), {}, &report);
+    ImportOptions o = import_defaults_for(path);
+    o.brlcad_cache_dir.clear();  // the evaluation is under test, not the cache
+    const Model m = import_brlcad(path, o, {}, &report);
     EXPECT_GT(m.surfaces.size(), 0u);
     EXPECT_EQ(report.csg.booleans_failed, 0u);
     EXPECT_EQ(report.csg.open_regions, 0u);

@@ -13,8 +13,8 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -365,16 +365,27 @@ RegionMesh evaluate_region(const RegionProgram& p, const CsgOptions& options, co
 // Every solid's parameters checked before any boolean (by tessellating it once), so a
 // degenerate solid is reported at once, not after the booleans of the regions before
 // it. Half-spaces are checked with their region's bounds, in evaluate_region.
+// The triangles of every instance are counted too, so an object past max_triangles is
+// refused before any boolean runs.
 void validate_solids(const std::vector<RegionProgram>& programs, const CsgOptions& options, const std::string& path) {
-  std::set<const Solid*> seen;
+  std::map<const Solid*, std::size_t> triangles;  // per solid tessellated
+  std::size_t total = 0;
   for (const RegionProgram& p : programs)
     for (const LeafInstance& l : p.leaves) {
-      if (!l.solid || std::holds_alternative<HalfSpace>(l.solid->shape) || !seen.insert(l.solid).second) continue;
-      try {
-        (void)tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d());
-      } catch (const InputError& e) {
-        throw InputError(path, "region '" + p.name + "': solid '" + e.file() + "': " + e.problem());
+      if (!l.solid || std::holds_alternative<HalfSpace>(l.solid->shape)) continue;
+      auto it = triangles.find(l.solid);
+      if (it == triangles.end()) {
+        try {
+          it = triangles.emplace(l.solid, tessellate(*l.solid, options.tolerance, Eigen::AlignedBox3d()).triangles.size())
+                   .first;
+        } catch (const InputError& e) {
+          throw InputError(path, "region '" + p.name + "': solid '" + e.file() + "': " + e.problem());
+        }
       }
+      total += it->second;
+      if (total > options.max_triangles)
+        throw InputError(path, "the object tessellates to more than " + std::to_string(options.max_triangles) +
+                                   " triangles (at region '" + p.name + "'); loosen the tessellation tolerance");
     }
 }
 

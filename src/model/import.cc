@@ -1,6 +1,8 @@
 #include "model/import.h"
 
 #include <assimp/material.h>
+#include <pwd.h>
+#include <unistd.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -98,6 +100,13 @@ const char* to_string(Axis a) {
     case Axis::neg_z: return "-z";
   }
   return "?";
+}
+
+std::string default_cache_dir() {
+  // The passwd entry, not $HOME: configuration does not come from the environment.
+  const passwd* user = ::getpwuid(::getuid());
+  if (!user || !user->pw_dir || !*user->pw_dir) return "";
+  return (std::filesystem::path(user->pw_dir) / ".cache" / "modelview" / "brlcad").string();
 }
 
 std::optional<Axis> axis_from_string(std::string_view s) {

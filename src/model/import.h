@@ -25,6 +25,10 @@ std::optional<Axis> axis_from_string(std::string_view s);
 //   R = [forward; up; forward x up] (rows, as source unit vectors); then, with
 //   `recentre`, the origin moved to the bounding box centre.
 // Chrono meshes (x forward, y left, z up): up = +z, forward = +x -> model z = -y = right.
+// "<home>/.cache/modelview/brlcad", home from the user's passwd entry; empty when
+// there is none (then nothing is cached).
+std::string default_cache_dir();
+
 struct ImportOptions {
   Axis up = Axis::pos_y;       // the source's up axis (Chrono meshes: +z)
   Axis forward = Axis::pos_x;  // the source's forward axis (Chrono meshes: +x); must differ from +-up
@@ -46,6 +50,10 @@ struct ImportOptions {
   // BRL-CAD databases only (cad/brlcad_model.h): the object to import; empty for
   // every top-level object. A mesh import refuses a non-empty one.
   std::string object;
+  // BRL-CAD databases only: where evaluated regions are kept (cad/csg_cache.h), so the
+  // booleans run once per file, object and tolerance. Default: default_cache_dir();
+  // empty: no cache.
+  std::string brlcad_cache_dir = default_cache_dir();
   bool operator==(const ImportOptions&) const = default;
 };
 
