@@ -40,7 +40,7 @@ struct CsgOptions {
   // that fails) and says why in RegionMesh::failure. False: in this process, with no
   // such guard (for callers that cannot fork).
   bool isolate = true;
-  double region_seconds = 10;
+  double region_seconds = 30;
   std::size_t worker_memory_mb = 4096;  // address space per worker; 0 = no limit
   void validate() const;  // throws InputError("<options>", "csg.<key>", ...)
 };

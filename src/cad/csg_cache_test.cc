@@ -77,7 +77,7 @@ TEST(CsgCache, KeysDifferInEveryOptionThatChangesTheResult) {
   o.tolerance.absolute_mm = 0.5;
   EXPECT_NE(k, csg_cache_key("bytes", "all", o));
   o = base;
-  o.region_seconds = 30;
+  o.region_seconds = 2 * base.region_seconds;
   EXPECT_NE(k, csg_cache_key("bytes", "all", o));
 }
 
