@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "apps/commands.h"
+#include "apps/tessellation_flags.h"
 #include "cad/brlcad_model.h"
 #include "geometry/error.h"
 #include "geometry/fort_carson.h"
@@ -133,9 +134,11 @@ bool is_scene_file(const std::string& path) {
 
 // A model file: what the database holds (BRL-CAD), the imported model, and its
 // reduced feature models at the Fort Carson colour camera's footprint for a few ranges.
-int print_model_info(std::ostream& out, const std::string& path, const std::string& object, bool use_cache) {
+int print_model_info(std::ostream& out, const std::string& path, const std::string& object, bool use_cache,
+                     const TessellationFlags& tolerance) {
   ImportOptions options = import_defaults_for(path);
   options.object = object;
+  tolerance.apply(options, path);
   if (!use_cache) options.brlcad_cache_dir.clear();
   out << "model file: " << path << "\n";
   if (is_brlcad_database(path)) {
@@ -163,6 +166,9 @@ int print_model_info(std::ostream& out, const std::string& path, const std::stri
         << " solid instances tessellated to " << c.triangles_tessellated << " triangles; " << c.booleans
         << " booleans by corefinement, " << c.booleans_skipped << " decided by bounds, " << c.booleans_failed
         << " failed\n";
+    out << "  tessellation: relative " << fmt("%g", options.brlcad_tolerance_relative) << ", absolute "
+        << fmt("%g", options.brlcad_tolerance_absolute_mm) << " mm, normal " << fmt("%g", options.brlcad_tolerance_normal_deg)
+        << " deg (0: unset)\n";
     out << "  watertight: " << (c.open_regions == 0 ? "yes" : "no") << " (" << c.open_regions
         << " regions not closed)\n";
     out << "  cache: "
@@ -204,6 +210,7 @@ Command add_info_command(CLI::App& modelview) {
   struct Options {
     std::string scene, preset, object;
     bool no_cache = false;
+    TessellationFlags tolerance;
   };
   auto options = std::make_shared<Options>();
   CLI::App* info = modelview.add_subcommand(
@@ -219,11 +226,16 @@ Command add_info_command(CLI::App& modelview) {
   info->add_flag("--no-cache", options->no_cache,
                  "with a BRL-CAD database: evaluate its booleans again, neither reading nor writing the cache of "
                  "evaluated regions (docs/brlcad.md)");
+  options->tolerance.add_to(info);
   return {info, [options] {
             if (!options->scene.empty() && !is_scene_file(options->scene))
-              return print_model_info(std::cout, options->scene, options->object, !options->no_cache);
+              return print_model_info(std::cout, options->scene, options->object, !options->no_cache,
+                                      options->tolerance);
             if (!options->object.empty())
               throw InputError("<command line>", "--object", "is for a BRL-CAD model file, not a scene");
+            if (options->tolerance.given())
+              throw InputError("<command line>", "--tolerance-rel/--tolerance-abs/--tolerance-normal",
+                               "is for a BRL-CAD model file, not a scene");
             if (options->no_cache)
               throw InputError("<command line>", "--no-cache", "is for a BRL-CAD model file, not a scene");
             const Scene scene = options->preset.empty() ? load_scene(options->scene) : preset_scene(options->preset);

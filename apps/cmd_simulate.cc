@@ -12,6 +12,7 @@
 
 #include "apps/cli_checks.h"
 #include "apps/commands.h"
+#include "apps/tessellation_flags.h"
 #include "geometry/error.h"
 #include "geometry/file_io.h"
 #include "sim/frame_directory.h"
@@ -28,6 +29,7 @@ struct SimulateArgs {
   double range_m = 100, heading_deg = 30, height_m = 0;
   int count = 1;
   bool vehicle_given = false;
+  TessellationFlags tolerance;
 };
 
 double parse_time(const std::string& s) {
@@ -60,6 +62,7 @@ SimOptions sim_options(const SimulateArgs& a) {
     if (!a.forward.empty()) v.import.forward = parse_axis(a.forward, "--forward");
     if (a.scale) v.import.metres_per_unit = *a.scale;
     v.import.object = a.object;
+    a.tolerance.apply(v.import, v.model_path);
   } else {
     if (!a.object.empty()) throw InputError("<command line>", "--object", "names an object of a BRL-CAD --model");
     v.builtin = a.vehicle;
@@ -133,6 +136,7 @@ Command add_simulate_command(CLI::App& modelview) {
   c->add_option("--model", a->model,
                 "a model file to simulate instead of a built-in: a mesh (OBJ, PLY, STL, OFF, glTF) or a BRL-CAD database (.asc)");
   c->add_option("--object", a->object, "the object of a BRL-CAD --model to import (default: all its top-level objects)");
+  a->tolerance.add_to(c);
   c->add_option("--up", a->up, "the model's up axis (--model; default +y, BRL-CAD +z)");
   c->add_option("--forward", a->forward, "the model's forward axis (--model; default +x)");
   c->add_option("--scale", a->scale, "metres per model unit (--model; default 1, BRL-CAD 0.001)");

@@ -79,8 +79,17 @@ Material region_material(const brlcad::Database& db, const brlcad::Combination* 
   return m;
 }
 
-Model import_brlcad(const std::string& path, const ImportOptions& options, const brlcad::CsgOptions& csg,
+Model import_brlcad(const std::string& path, const ImportOptions& options, const brlcad::CsgOptions& csg_options,
                     BrlcadImportReport* report) {
+  brlcad::CsgOptions csg = csg_options;
+  csg.tolerance.relative = options.brlcad_tolerance_relative;
+  csg.tolerance.absolute_mm = options.brlcad_tolerance_absolute_mm;
+  csg.tolerance.normal_deg = options.brlcad_tolerance_normal_deg;
+  try {
+    csg.validate();
+  } catch (const InputError& e) {
+    throw InputError(path, e.key(), e.problem());
+  }
   const Eigen::Matrix3d model_from_source = mv::model_from_source(path, options);
   const std::string bytes = read_file(path);
   const brlcad::Database db = brlcad::parse_asc(bytes, path);

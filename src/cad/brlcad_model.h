@@ -34,7 +34,8 @@ struct BrlcadImportReport {
 
 // Imports `options.object` (empty: every top-level object) of the database at `path`.
 // Axes and units as ImportOptions says (import_defaults_for(path): BRL-CAD's mm, +z
-// up); `csg` sets the tessellation. Each object's evaluated regions are kept in
+// up); the tessellation tolerance comes from options.brlcad_tolerance_* (replacing
+// csg.tolerance), the rest of the evaluation from `csg`. Each object's evaluated regions are kept in
 // options.brlcad_cache_dir (cad/csg_cache.h) and read from there by the next import of
 // the same file, object and options; a cache that cannot be written is reported
 // (BrlcadImportReport::cache_problem), never an error.

@@ -162,9 +162,9 @@ TEST(BrlcadModel, TheSecondImportReadsTheCache) {
     EXPECT_EQ(a.surfaces[i].material.albedo, b.surfaces[i].material.albedo);  // region attributes still apply
   }
   EXPECT_EQ(first.csg.booleans, second.csg.booleans);
-  brlcad::CsgOptions coarse;
-  coarse.tolerance.relative = 0.01;
-  import_brlcad(f.path.string(), o, coarse, &other);
+  ImportOptions coarse = o;
+  coarse.brlcad_tolerance_relative = 0.01;
+  import_brlcad(f.path.string(), coarse, {}, &other);
   EXPECT_EQ(other.objects_from_cache, 0u);
   // Damage every entry: the next import evaluates again (and rewrites them).
   for (const auto& e : fs::directory_iterator(cache)) fs::resize_file(e.path(), fs::file_size(e.path()) / 2);

@@ -54,6 +54,13 @@ struct ImportOptions {
   // booleans run once per file, object and tolerance. Default: default_cache_dir();
   // empty: no cache.
   std::string brlcad_cache_dir = default_cache_dir();
+  // BRL-CAD databases only: the tessellation tolerance of the primitives (as
+  // cad/primitives.h TessellationTolerance; 0 = unset, at least one set): a chord's
+  // distance from the surface relative to the curve's radius, in millimetres, and the
+  // angle between neighbouring facets in degrees.
+  double brlcad_tolerance_relative = 0.0005;
+  double brlcad_tolerance_absolute_mm = 0.0;
+  double brlcad_tolerance_normal_deg = 0.0;
   bool operator==(const ImportOptions&) const = default;
 };
 

@@ -315,7 +315,8 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
 
 ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
                        bool check_files, int version) {
-  rd.check_keys(n, key, {"name", "source", "object", "up", "forward", "metres_per_unit", "merge_angle_deg",
+  rd.check_keys(n, key, {"name", "source", "object", "tolerance_relative", "tolerance_absolute_mm",
+                         "tolerance_normal_deg", "up", "forward", "metres_per_unit", "merge_angle_deg",
                          "coplanar_tolerance_m", "weld_tolerance_m", "origin", "world_from_model"});
   ModelEntry m;
   m.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
@@ -340,6 +341,19 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
       rd.fail(child(key, "object"), o, "'object' names an object of a BRL-CAD database (.asc); this source is not one");
     m.import.object = rd.string(o, child(key, "object"));
   }
+  for (const auto& [name, field] : {std::pair{"tolerance_relative", &ImportOptions::brlcad_tolerance_relative},
+                                    std::pair{"tolerance_absolute_mm", &ImportOptions::brlcad_tolerance_absolute_mm},
+                                    std::pair{"tolerance_normal_deg", &ImportOptions::brlcad_tolerance_normal_deg}}) {
+    const YAML::Node v = n[name];
+    if (!v) continue;
+    if (!is_brlcad_database(m.source))
+      rd.fail(child(key, name), v, std::string("'") + name + "' is a BRL-CAD database's (.asc) tessellation; this source is not one");
+    m.import.*field = rd.non_negative(v, child(key, name));
+  }
+  if (m.import.brlcad_tolerance_relative == 0 && m.import.brlcad_tolerance_absolute_mm == 0 &&
+      m.import.brlcad_tolerance_normal_deg == 0)
+    rd.fail(child(key, "tolerance_relative"), n, "no tessellation tolerance left: one of tolerance_relative, "
+                                                 "tolerance_absolute_mm, tolerance_normal_deg must be > 0");
   const auto axis = [&](const char* name, Axis fallback) {
     const YAML::Node a = n[name];
     if (!a) return fallback;
@@ -604,6 +618,12 @@ void write_model(std::string& out, const ModelEntry& m) {
   out += "  - name: " + quoted(m.name) + "\n";
   out += "    source: " + quoted(m.source) + "\n";
   if (!m.import.object.empty()) out += "    object: " + quoted(m.import.object) + "\n";
+  if (m.import.brlcad_tolerance_relative != defaults.brlcad_tolerance_relative)
+    out += "    tolerance_relative: " + number_text(m.import.brlcad_tolerance_relative) + "\n";
+  if (m.import.brlcad_tolerance_absolute_mm != defaults.brlcad_tolerance_absolute_mm)
+    out += "    tolerance_absolute_mm: " + number_text(m.import.brlcad_tolerance_absolute_mm) + "\n";
+  if (m.import.brlcad_tolerance_normal_deg != defaults.brlcad_tolerance_normal_deg)
+    out += "    tolerance_normal_deg: " + number_text(m.import.brlcad_tolerance_normal_deg) + "\n";
   // Axes and units matter for files; built-in models carry them only when changed.
   if (file || m.import.up != defaults.up) out += std::string("    up: \"") + to_string(m.import.up) + "\"\n";
   if (file || m.import.forward != defaults.forward)

@@ -301,6 +301,27 @@ TEST(Scene, BrlcadSourceDefaultsAndObjectRoundTrip) {
   EXPECT_EQ(given.models[0].import.metres_per_unit, 0.0254);
   EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    object: cab\n"), "d.yaml"),
                InputError);
+  // The tessellation tolerance: read, written back when not the default, refused for
+  // meshes, and never all unset.
+  const Scene coarse = parse_scene(replaced(kValid, "source: builtin:apc\n",
+                                            "source: havoc.asc\n    tolerance_relative: 0.01\n"
+                                            "    tolerance_absolute_mm: 0.5\n"),
+                                   "e.yaml");
+  EXPECT_EQ(coarse.models[0].import.brlcad_tolerance_relative, 0.01);
+  EXPECT_EQ(coarse.models[0].import.brlcad_tolerance_absolute_mm, 0.5);
+  EXPECT_EQ(coarse.models[0].import.brlcad_tolerance_normal_deg, 0.0);
+  EXPECT_NE(to_yaml(coarse).find("tolerance_relative: 0.01"), std::string::npos);
+  EXPECT_EQ(parse_scene(to_yaml(coarse), "f.yaml").models[0].import, coarse.models[0].import);
+  EXPECT_EQ(to_yaml(s).find("tolerance_"), std::string::npos);  // defaults are not written
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    tolerance_relative: 0.01\n"),
+                           "g.yaml"),
+               InputError);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    tolerance_relative: 0\n"),
+                           "h.yaml"),
+               InputError);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    tolerance_relative: -1\n"),
+                           "i.yaml"),
+               InputError);
 }
 
 TEST(Scene, HeadingPitchRollDegreesReadAsRotation) {
