@@ -18,7 +18,7 @@ namespace mv::brlcad::detail {
 
 struct WorkerLimits {
   int workers = 1;                 // processes at once (>= 1)
-  double seconds_per_region = 10;  // wall time one region may take (> 0)
+  double seconds_per_region = 30;  // wall time one region may take (> 0)
   std::size_t memory_bytes = 0;    // address space per worker (0: no limit)
 };
 
