@@ -41,7 +41,7 @@ struct CsgOptions {
   // such guard (for callers that cannot fork).
   bool isolate = true;
   double region_seconds = 30;
-  std::size_t worker_memory_mb = 4096;  // address space per worker; 0 = no limit
+  std::size_t worker_memory_mb = 4096;  // address space a worker may add to its parent's; 0 = no limit
   void validate() const;  // throws InputError("<options>", "csg.<key>", ...)
 };
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 
 #include "geometry/error.h"
@@ -142,6 +143,10 @@ std::optional<CachedObject> decode_cached_object(std::string_view bytes, const s
     std::uint64_t nv = 0, nt = 0;
     if (!r.get_string(m.name) || !r.get_string(m.path) || !r.get_string(m.failure) || !r.get_bytes(v, sizeof v))
       return std::nullopt;
+    // Only what encode writes: counts that fit their fields, closed 0 or 1.
+    if (v[0] < 0 || v[4] < 0 || v[4] > 1) return std::nullopt;
+    for (int k = 1; k <= 3; ++k)
+      if (v[k] < 0 || v[k] > std::numeric_limits<int>::max()) return std::nullopt;
     m.triangles_tessellated = static_cast<std::size_t>(v[0]);
     m.booleans = static_cast<int>(v[1]);
     m.booleans_skipped = static_cast<int>(v[2]);
@@ -169,7 +174,10 @@ std::optional<CachedObject> decode_cached_object(std::string_view bytes, const s
   std::size_t* fields[] = {&rep.regions,  &rep.empty_regions,   &rep.solids_tessellated,
                            &rep.triangles_tessellated, &rep.booleans, &rep.booleans_skipped,
                            &rep.booleans_failed, &rep.triangles, &rep.open_regions};
-  for (int i = 0; i < 9; ++i) *fields[i] = static_cast<std::size_t>(c[i]);
+  for (int i = 0; i < 9; ++i) {
+    if (c[i] < 0) return std::nullopt;
+    *fields[i] = static_cast<std::size_t>(c[i]);
+  }
   std::uint64_t abandoned = 0;
   if (!r.get_count(abandoned, 8)) return std::nullopt;
   rep.abandoned.resize(abandoned);

@@ -62,6 +62,12 @@ TEST(CsgCache, RoundTripAndDamage) {
   ASSERT_NE(at, std::string::npos);
   bad_index[at] = 9;
   EXPECT_FALSE(decode_cached_object(bad_index, key, nullptr));
+  // Values encode never writes (a fuzzer's find): region 0's `closed` flag as 2.
+  const std::size_t closed_at = 7 + (8 + key.size()) + 8 + (8 + 6) + (8 + 14) + 8 + 4 * 8;
+  std::string two = bytes;
+  ASSERT_EQ(two[closed_at], 1);
+  two[closed_at] = 2;
+  EXPECT_FALSE(decode_cached_object(two, key, nullptr));
 }
 
 TEST(CsgCache, KeysDifferInEveryOptionThatChangesTheResult) {

@@ -71,7 +71,7 @@ std::size_t Expander::leaf_node(const Solid* solid, const Eigen::Matrix4d& place
                                 std::to_string(options_.max_leaf_instances) + " solid instances");
   const std::size_t n = new_node(p, Expr::Kind::leaf);
   p.nodes[n].leaf = p.leaves.size();
-  p.leaves.push_back({solid, placement});
+  p.leaves.push_back({solid, placement, std::nullopt});
   return n;
 }
 

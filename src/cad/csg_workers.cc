@@ -153,7 +153,15 @@ std::optional<Reply> read_reply(int fd) {
 [[noreturn]] void worker_main(int fd, const std::function<RegionMesh(std::size_t)>& evaluate,
                               const WorkerLimits& limits) {
   if (limits.memory_bytes > 0) {
-    const rlimit cap{limits.memory_bytes, limits.memory_bytes};
+    // On top of what the process already maps (its parent's heap, thread stacks, a GL
+    // driver's arenas), so the limit bounds what this worker's region adds.
+    unsigned long long pages = 0;
+    if (FILE* statm = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(statm, "%llu", &pages) != 1) pages = 0;
+      std::fclose(statm);
+    }
+    const rlim_t cap_bytes = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + limits.memory_bytes;
+    const rlimit cap{cap_bytes, cap_bytes};
     ::setrlimit(RLIMIT_AS, &cap);
   }
   std::uint64_t index = 0;

@@ -19,7 +19,7 @@ namespace mv::brlcad::detail {
 struct WorkerLimits {
   int workers = 1;                 // processes at once (>= 1)
   double seconds_per_region = 30;  // wall time one region may take (> 0)
-  std::size_t memory_bytes = 0;    // address space per worker (0: no limit)
+  std::size_t memory_bytes = 0;    // address space a worker may add to what it inherits (0: no limit)
 };
 
 // results[i] = evaluate(i) for i in [0, n), computed in forked workers; where a worker

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
@@ -104,8 +105,13 @@ const char* to_string(Axis a) {
 
 std::string default_cache_dir() {
   // The passwd entry, not $HOME: configuration does not come from the environment.
-  const passwd* user = ::getpwuid(::getuid());
-  if (!user || !user->pw_dir || !*user->pw_dir) return "";
+  // getpwuid_r: ImportOptions are made on several threads at once.
+  passwd entry{};
+  passwd* user = nullptr;
+  std::vector<char> buffer(16384);
+  if (::getpwuid_r(::getuid(), &entry, buffer.data(), buffer.size(), &user) != 0 || !user || !user->pw_dir ||
+      !*user->pw_dir)
+    return "";
   return (std::filesystem::path(user->pw_dir) / ".cache" / "modelview" / "brlcad").string();
 }
 
