@@ -21,6 +21,10 @@ namespace mv::brlcad {
 namespace {
 
 constexpr std::string_view kMagic = "MVCSG2\n";
+// Part of every key. Raise it with any change to what evaluate_object returns for the
+// same file and options (tessellation, booleans, the tube rewrite, fallbacks): entries
+// of the old code then miss instead of standing in for the new code's results.
+constexpr int kEvaluationVersion = 2;
 
 // FNV-1a, 64 bits: a content fingerprint for the key (not security).
 std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 1469598103934665603ull) {
@@ -94,10 +98,10 @@ std::string csg_cache_key(std::string_view file_bytes, const std::string& object
   const TessellationTolerance& t = o.tolerance;
   std::snprintf(text, sizeof text,
                 "file %016llx %zu; object %s; tol %.17g %.17g %.17g %d %d; limits %zu %zu %zu; seconds %.17g; "
-                "memory %zu; isolate %d; version 2",
+                "memory %zu; isolate %d; version %d",
                 static_cast<unsigned long long>(fnv1a(file_bytes)), file_bytes.size(), object.c_str(), t.absolute_mm,
                 t.relative, t.normal_deg, t.min_segments, t.max_segments, o.max_leaf_instances, o.max_depth,
-                o.max_triangles, o.region_seconds, o.worker_memory_mb, int(o.isolate));
+                o.max_triangles, o.region_seconds, o.worker_memory_mb, int(o.isolate), kEvaluationVersion);
   return text;
 }
 

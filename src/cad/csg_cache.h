@@ -2,7 +2,8 @@
 // Evaluated regions kept on disk, so a BRL-CAD database's booleans are run once: the
 // M35 takes over a minute to evaluate and well under a second to load again. An entry
 // is keyed by the database file's bytes, the object and every option that changes the
-// result (tessellation, limits, the time limit), and a format version; a different
+// result (tessellation, limits, the time limit), and the evaluation's version
+// (kEvaluationVersion in csg_cache.cc: raise it when the evaluation changes); a different
 // file, object or option simply misses. Entries are written whole to a temporary file
 // and renamed, so a reader never sees half an entry; a damaged entry reads as a miss.
 // Lengths in millimetres, in the object's frame (as cad/csg.h).
