@@ -188,7 +188,9 @@ TEST(BrlcadModel, SharedDatabasesImportClosed) {
     BrlcadImportReport report;
     ImportOptions o = import_defaults_for(path);
     o.brlcad_cache_dir.clear();  // the evaluation is under test, not the cache
-    const Model m = import_brlcad(path, o, {}, &report);
+    brlcad::CsgOptions csg;
+    csg.region_seconds = 600;  // nor the time limit (sanitizer builds on a busy machine run 10x slower)
+    const Model m = import_brlcad(path, o, csg, &report);
     EXPECT_GT(m.surfaces.size(), 0u);
     EXPECT_EQ(report.csg.booleans_failed, 0u);
     EXPECT_EQ(report.csg.open_regions, 0u);

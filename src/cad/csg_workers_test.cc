@@ -57,7 +57,7 @@ TEST(CsgWorkers, ResultsComeBackBitForBit) {
 TEST(CsgWorkers, CrashAndHangCostOnlyTheirRegion) {
   WorkerLimits limits;
   limits.workers = 2;
-  limits.seconds_per_region = 0.5;
+  limits.seconds_per_region = 2;  // ample for the quick regions on a loaded machine
   const auto evaluate = [](std::size_t i) {
     if (i == 1) std::abort();  // a kernel crash
     if (i == 3)
@@ -75,7 +75,7 @@ TEST(CsgWorkers, CrashAndHangCostOnlyTheirRegion) {
     EXPECT_FALSE(out[i].failure.empty()) << i;
     EXPECT_EQ(out[i].triangles_tessellated, 1000 + i) << i;  // the fallback's
   }
-  EXPECT_NE(out[3].failure.find("within 0.5 s"), std::string::npos) << out[3].failure;
+  EXPECT_NE(out[3].failure.find("within 2 s"), std::string::npos) << out[3].failure;
 }
 
 TEST(CsgWorkers, InputErrorsAreThrownHereWithTheirMessage) {
