@@ -617,25 +617,23 @@ void write_model(std::string& out, const ModelEntry& m) {
   const bool file = !is_builtin(m.source);
   out += "  - name: " + quoted(m.name) + "\n";
   out += "    source: " + quoted(m.source) + "\n";
+  // A number written only when it differs from the default (or `always`).
+  const auto number_key = [&](const char* key, double ImportOptions::*field, bool always = false) {
+    if (always || m.import.*field != defaults.*field)
+      out += std::string("    ") + key + ": " + number_text(m.import.*field) + "\n";
+  };
   if (!m.import.object.empty()) out += "    object: " + quoted(m.import.object) + "\n";
-  if (m.import.brlcad_tolerance_relative != defaults.brlcad_tolerance_relative)
-    out += "    tolerance_relative: " + number_text(m.import.brlcad_tolerance_relative) + "\n";
-  if (m.import.brlcad_tolerance_absolute_mm != defaults.brlcad_tolerance_absolute_mm)
-    out += "    tolerance_absolute_mm: " + number_text(m.import.brlcad_tolerance_absolute_mm) + "\n";
-  if (m.import.brlcad_tolerance_normal_deg != defaults.brlcad_tolerance_normal_deg)
-    out += "    tolerance_normal_deg: " + number_text(m.import.brlcad_tolerance_normal_deg) + "\n";
+  number_key("tolerance_relative", &ImportOptions::brlcad_tolerance_relative);
+  number_key("tolerance_absolute_mm", &ImportOptions::brlcad_tolerance_absolute_mm);
+  number_key("tolerance_normal_deg", &ImportOptions::brlcad_tolerance_normal_deg);
   // Axes and units matter for files; built-in models carry them only when changed.
   if (file || m.import.up != defaults.up) out += std::string("    up: \"") + to_string(m.import.up) + "\"\n";
   if (file || m.import.forward != defaults.forward)
     out += std::string("    forward: \"") + to_string(m.import.forward) + "\"\n";
-  if (file || m.import.metres_per_unit != defaults.metres_per_unit)
-    out += "    metres_per_unit: " + number_text(m.import.metres_per_unit) + "\n";
-  if (m.import.merge_angle_deg != defaults.merge_angle_deg)
-    out += "    merge_angle_deg: " + number_text(m.import.merge_angle_deg) + "\n";
-  if (m.import.coplanar_tolerance_m != defaults.coplanar_tolerance_m)
-    out += "    coplanar_tolerance_m: " + number_text(m.import.coplanar_tolerance_m) + "\n";
-  if (m.import.weld_tolerance_m != defaults.weld_tolerance_m)
-    out += "    weld_tolerance_m: " + number_text(m.import.weld_tolerance_m) + "\n";
+  number_key("metres_per_unit", &ImportOptions::metres_per_unit, file);
+  number_key("merge_angle_deg", &ImportOptions::merge_angle_deg);
+  number_key("coplanar_tolerance_m", &ImportOptions::coplanar_tolerance_m);
+  number_key("weld_tolerance_m", &ImportOptions::weld_tolerance_m);
   // Always said for files: which model frame world_from_model refers to.
   if (file) out += std::string("    origin: ") + (m.import.recentre ? "bbox_centre" : "file") + "\n";
   write_pose(out, "    ", "world_from_model", m.world_from_model);
