@@ -162,11 +162,14 @@ int print_model_info(std::ostream& out, const std::string& path, const std::stri
       << fmt("%.2f", size.z()) << " m (model frame: +x forward, +y up)\n";
   if (is_brlcad_database(path)) {
     const brlcad::CsgReport& c = report.csg;
-    out << "  CSG: " << c.regions << " regions (" << c.empty_regions << " empty), " << c.solids_tessellated
+    out << "  CSG: " << c.regions << " regions (" << c.empty_regions << " empty";
+    if (c.duplicate_regions > 0) out << "; " << c.duplicate_regions << " more shared by the objects, imported once";
+    out << "), " << c.solids_tessellated
         << " solid instances tessellated to " << c.triangles_tessellated << " triangles; " << c.booleans
         << " booleans by corefinement, " << c.booleans_skipped << " decided by bounds, " << c.booleans_failed
         << " failed\n";
-    out << "  tessellation: relative " << fmt("%g", options.brlcad_tolerance_relative) << ", absolute "
+    out << "  tessellation: object-relative " << fmt("%g", options.brlcad_tolerance_object_relative)
+        << ", relative " << fmt("%g", options.brlcad_tolerance_relative) << ", absolute "
         << fmt("%g", options.brlcad_tolerance_absolute_mm) << " mm, normal " << fmt("%g", options.brlcad_tolerance_normal_deg)
         << " deg (0: unset)\n";
     out << "  watertight: " << (c.open_regions == 0 ? "yes" : "no") << " (" << c.open_regions

@@ -496,15 +496,15 @@ def csg_cache():
             out += struct.pack("<3i", *t)
         return out
     def entry(regions, report, abandoned):
-        out = b"MVCSG2\n" + s("fuzz") + struct.pack("<Q", len(regions)) + b"".join(regions)
-        out += struct.pack("<9q", *report) + struct.pack("<Q", len(abandoned)) + b"".join(s(a) for a in abandoned)
+        out = b"MVCSG3\n" + s("fuzz") + struct.pack("<Q", len(regions)) + b"".join(regions)
+        out += struct.pack("<10q", *report) + struct.pack("<Q", len(abandoned)) + b"".join(s(a) for a in abandoned)
         return out
     tetra = region("hull.r", "all/hull.r", "", (12, 2, 1, 0, 1),
                    [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)])
     stuck = region("stuck.r", "all/stuck.r", "its booleans did not finish within 10 s", (8, 0, 0, 3, 0), [], [])
     put("csg_cache", "two_regions.mvcsg",
-        entry([tetra, stuck], (2, 1, 3, 20, 2, 1, 3, 4, 1), ["stuck.r: its booleans did not finish within 10 s"]))
-    put("csg_cache", "empty.mvcsg", entry([], (0,) * 9, []))
+        entry([tetra, stuck], (2, 1, 3, 20, 2, 1, 3, 4, 1, 0), ["stuck.r: its booleans did not finish within 10 s"]))
+    put("csg_cache", "empty.mvcsg", entry([], (0,) * 10, []))
 
 
 if __name__ == "__main__":

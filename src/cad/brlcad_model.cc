@@ -82,6 +82,7 @@ Material region_material(const brlcad::Database& db, const brlcad::Combination* 
 Model import_brlcad(const std::string& path, const ImportOptions& options, const brlcad::CsgOptions& csg_options,
                     BrlcadImportReport* report) {
   brlcad::CsgOptions csg = csg_options;
+  csg.tolerance.object_relative = options.brlcad_tolerance_object_relative;
   csg.tolerance.relative = options.brlcad_tolerance_relative;
   csg.tolerance.absolute_mm = options.brlcad_tolerance_absolute_mm;
   csg.tolerance.normal_deg = options.brlcad_tolerance_normal_deg;
@@ -115,34 +116,28 @@ Model import_brlcad(const std::string& path, const ImportOptions& options, const
   BrlcadImportReport& r = report ? *report : local;
   r = BrlcadImportReport{};
   r.objects = objects;
-  for (const std::string& object : objects) {
-    brlcad::CsgReport part_report;
-    std::vector<brlcad::RegionMesh> regions;
-    const std::string key = brlcad::csg_cache_key(bytes, object, csg);
-    std::optional<brlcad::CachedObject> cached;
-    if (!options.brlcad_cache_dir.empty()) cached = brlcad::load_cached_object(options.brlcad_cache_dir, key, db);
-    if (cached) {
-      regions = std::move(cached->regions);
-      part_report = std::move(cached->report);
-      ++r.objects_from_cache;
-    } else {
-      regions = brlcad::evaluate_object(db, object, csg, path, &part_report);
-      if (!options.brlcad_cache_dir.empty()) {
-        const std::string problem = brlcad::store_cached_object(options.brlcad_cache_dir, key, regions, part_report);
-        if (r.cache_problem.empty()) r.cache_problem = problem;
-      }
-    }
-    r.csg += part_report;
-    for (const brlcad::RegionMesh& region : regions) {
-      if (region.mesh.triangles.empty()) continue;
-      const int surface = static_cast<int>(surfaces.size());
-      surfaces.push_back({region.name, region_material(db, region.region, region.path)});
-      const int base = static_cast<int>(positions.size());
-      for (const Eigen::Vector3d& p : region.mesh.positions) positions.push_back(model_from_source * p);
-      for (const auto& t : region.mesh.triangles) {
-        triangles.push_back({base + t[0], base + t[1], base + t[2]});
-        triangle_surface.push_back(surface);
-      }
+  std::vector<brlcad::RegionMesh> regions;
+  const std::string key = brlcad::csg_cache_key(bytes, objects, csg);
+  std::optional<brlcad::CachedObject> cached;
+  if (!options.brlcad_cache_dir.empty()) cached = brlcad::load_cached_object(options.brlcad_cache_dir, key, db);
+  if (cached) {
+    regions = std::move(cached->regions);
+    r.csg = std::move(cached->report);
+    r.objects_from_cache = objects.size();
+  } else {
+    regions = brlcad::evaluate_objects(db, objects, csg, path, &r.csg);
+    if (!options.brlcad_cache_dir.empty())
+      r.cache_problem = brlcad::store_cached_object(options.brlcad_cache_dir, key, regions, r.csg);
+  }
+  for (const brlcad::RegionMesh& region : regions) {
+    if (region.mesh.triangles.empty()) continue;
+    const int surface = static_cast<int>(surfaces.size());
+    surfaces.push_back({region.name, region_material(db, region.region, region.path)});
+    const int base = static_cast<int>(positions.size());
+    for (const Eigen::Vector3d& p : region.mesh.positions) positions.push_back(model_from_source * p);
+    for (const auto& t : region.mesh.triangles) {
+      triangles.push_back({base + t[0], base + t[1], base + t[2]});
+      triangle_surface.push_back(surface);
     }
   }
   if (triangles.empty()) throw InputError(path, "the imported objects leave no solid (every region is empty)");

@@ -26,7 +26,7 @@ namespace mv {
 
 struct BrlcadImportReport {
   std::vector<std::string> objects;  // what was imported
-  std::size_t objects_from_cache = 0;  // of them, read from ImportOptions::brlcad_cache_dir
+  std::size_t objects_from_cache = 0;  // of them, read from ImportOptions::brlcad_cache_dir (all or none: they are cached together)
   std::string cache_problem;           // why an evaluated object could not be cached ("" if it was)
   brlcad::CsgReport csg;
   ImportReport brep;

@@ -163,7 +163,7 @@ TEST(BrlcadModel, TheSecondImportReadsTheCache) {
   }
   EXPECT_EQ(first.csg.booleans, second.csg.booleans);
   ImportOptions coarse = o;
-  coarse.brlcad_tolerance_relative = 0.01;
+  coarse.brlcad_tolerance_object_relative = 0.001;
   import_brlcad(f.path.string(), coarse, {}, &other);
   EXPECT_EQ(other.objects_from_cache, 0u);
   // Damage every entry: the next import evaluates again (and rewrites them).

@@ -389,6 +389,72 @@ void validate_solids(const std::vector<RegionProgram>& programs, const CsgOption
     }
 }
 
+// The region programs of every object, each region instance once: two programs with
+// the same region and the same leaves at the same placements are the same solid.
+std::vector<RegionProgram> distinct_programs(const Database& db, const std::vector<std::string>& objects,
+                                             const CsgOptions& options, const std::string& path,
+                                             std::size_t& duplicates) {
+  std::vector<RegionProgram> out;
+  std::map<std::pair<const Combination*, const Solid*>, std::vector<std::size_t>> seen;  // -> indices in out
+  const auto same = [](const RegionProgram& a, const RegionProgram& b) {
+    if (a.leaves.size() != b.leaves.size() || a.root != b.root || a.nodes.size() != b.nodes.size()) return false;
+    for (std::size_t i = 0; i < a.leaves.size(); ++i)
+      if (a.leaves[i].solid != b.leaves[i].solid || a.leaves[i].object_from_solid != b.leaves[i].object_from_solid ||
+          a.leaves[i].bore != b.leaves[i].bore)
+        return false;
+    for (std::size_t i = 0; i < a.nodes.size(); ++i)
+      if (a.nodes[i].kind != b.nodes[i].kind || a.nodes[i].leaf != b.nodes[i].leaf ||
+          a.nodes[i].children != b.nodes[i].children)
+        return false;
+    return true;
+  };
+  duplicates = 0;
+  std::size_t leaves = 0;
+  for (const std::string& object : objects) {
+    for (RegionProgram& p : detail::region_programs(db, object, options, path)) {
+      auto& candidates = seen[{p.region, p.leaves.empty() ? nullptr : p.leaves.front().solid}];
+      if (std::any_of(candidates.begin(), candidates.end(), [&](std::size_t i) { return same(out[i], p); })) {
+        ++duplicates;
+        continue;
+      }
+      leaves += p.leaves.size();
+      if (leaves > options.max_leaf_instances)
+        throw InputError(path, "the objects expand to more than " + std::to_string(options.max_leaf_instances) +
+                                   " solid instances");
+      candidates.push_back(out.size());
+      out.push_back(std::move(p));
+    }
+  }
+  return out;
+}
+
+// The finite solids' bounds over every region (mm, object frame), from a coarse
+// tessellation of each distinct solid: the scale object_relative is taken against.
+Eigen::AlignedBox3d object_bounds(const std::vector<RegionProgram>& programs) {
+  TessellationTolerance coarse;
+  coarse.object_relative = 0;
+  coarse.relative = 0.5;
+  coarse.max_segments = coarse.min_segments;
+  std::map<const Solid*, Eigen::AlignedBox3d> local;
+  Eigen::AlignedBox3d box;
+  for (const RegionProgram& p : programs)
+    for (const detail::LeafInstance& l : p.leaves) {
+      if (!l.solid || std::holds_alternative<HalfSpace>(l.solid->shape)) continue;
+      auto it = local.find(l.solid);
+      if (it == local.end()) {
+        Eigen::AlignedBox3d b;
+        for (const Eigen::Vector3d& q : tessellate(*l.solid, coarse, Eigen::AlignedBox3d()).positions) b.extend(q);
+        it = local.emplace(l.solid, b).first;
+      }
+      if (it->second.isEmpty()) continue;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d c = it->second.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
+        box.extend((l.object_from_solid * c.homogeneous()).hnormalized());
+      }
+    }
+  return box;
+}
+
 }  // namespace
 
 CsgReport& CsgReport::operator+=(const CsgReport& o) {
@@ -402,6 +468,7 @@ CsgReport& CsgReport::operator+=(const CsgReport& o) {
   triangles += o.triangles;
   open_regions += o.open_regions;
   abandoned_regions += o.abandoned_regions;
+  duplicate_regions += o.duplicate_regions;
   abandoned.insert(abandoned.end(), o.abandoned.begin(), o.abandoned.end());
   return *this;
 }
@@ -417,10 +484,13 @@ void CsgOptions::validate() const {
   if (threads < 0) throw InputError("<options>", "csg.threads", "must be >= 0 (0: all cores)");
 }
 
-std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& object, const CsgOptions& options,
-                                        const std::string& path, CsgReport* report) {
-  options.validate();
-  const std::vector<RegionProgram> programs = detail::region_programs(db, object, options, path);
+std::vector<RegionMesh> evaluate_objects(const Database& db, const std::vector<std::string>& objects,
+                                         const CsgOptions& given, const std::string& path, CsgReport* report) {
+  given.validate();
+  std::size_t duplicates = 0;
+  const std::vector<RegionProgram> programs = distinct_programs(db, objects, given, path, duplicates);
+  CsgOptions options = given;
+  options.tolerance = given.tolerance.resolved(object_bounds(programs).diagonal().norm());
   validate_solids(programs, options, path);
   std::vector<RegionMesh> out(programs.size());
   std::atomic<std::size_t> total_triangles{0};
@@ -474,6 +544,7 @@ std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& o
       if (!r.failure.empty()) report->abandoned.push_back(r.name + ": " + r.failure);
     }
     for (const RegionProgram& p : programs) report->solids_tessellated += p.leaves.size();
+    report->duplicate_regions = duplicates;
   }
   return out;
 }

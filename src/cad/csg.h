@@ -66,14 +66,27 @@ struct CsgReport {
   std::size_t triangles = 0;      // over the regions' meshes
   std::size_t open_regions = 0;   // regions whose mesh is not closed
   std::size_t abandoned_regions = 0;  // regions evaluated without their booleans (RegionMesh::failure)
+  // Region instances reached from more than one of the objects evaluated together, at
+  // the same placement (a database's tops often share parts: the M35's cab.g is also in
+  // all.g): evaluated and returned once.
+  std::size_t duplicate_regions = 0;
   std::vector<std::string> abandoned;  // "<region>: <why>" for each of them
   CsgReport& operator+=(const CsgReport& o);  // field by field: several objects' reports
 };
 
-// Evaluates `object` (a solid or combination of `db`). Throws InputError(path, ...)
-// naming the object when it does not exist, expands past the limits, or a primitive
-// is degenerate (the solid named).
-std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& object, const CsgOptions& options,
-                                        const std::string& path, CsgReport* report = nullptr);
+// Evaluates `objects` (solids or combinations of `db`) together: their regions, in
+// order, each region instance once (a region reached from two of the objects with the
+// same placement is the same solid; the first object's path names it). The limits
+// of `options` are on all of them. Throws InputError(path, ...) naming the object
+// when it does not exist, expands past the limits, or a primitive is degenerate (the
+// solid named).
+std::vector<RegionMesh> evaluate_objects(const Database& db, const std::vector<std::string>& objects,
+                                         const CsgOptions& options, const std::string& path,
+                                         CsgReport* report = nullptr);
+inline std::vector<RegionMesh> evaluate_object(const Database& db, const std::string& object,
+                                               const CsgOptions& options, const std::string& path,
+                                               CsgReport* report = nullptr) {
+  return evaluate_objects(db, {object}, options, path, report);
+}
 
 }  // namespace mv::brlcad

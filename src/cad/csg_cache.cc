@@ -1,9 +1,9 @@
 // cad/csg_cache.cc: evaluated regions on disk (cad/csg_cache.h).
 //
 // Entry layout (native byte order; the cache belongs to one machine):
-//   "MVCSG2\n", string key, u64 region count, then per region: string name, string
+//   "MVCSG3\n", string key, u64 region count, then per region: string name, string
 //   path, string failure, i64 tessellated, booleans, skipped, failed, closed; u64 nv,
-//   nt; nv*3 f64; nt*3 i32; then the report: i64 x 9 counters, u64 count + strings of
+//   nt; nv*3 f64; nt*3 i32; then the report: i64 x 10 counters, u64 count + strings of
 //   `abandoned`. A string is a u64 length and its bytes.
 #include "cad/csg_cache.h"
 
@@ -20,11 +20,11 @@
 namespace mv::brlcad {
 namespace {
 
-constexpr std::string_view kMagic = "MVCSG2\n";
+constexpr std::string_view kMagic = "MVCSG3\n";
 // Part of every key. Raise it with any change to what evaluate_object returns for the
 // same file and options (tessellation, booleans, the tube rewrite, fallbacks): entries
 // of the old code then miss instead of standing in for the new code's results.
-constexpr int kEvaluationVersion = 2;
+constexpr int kEvaluationVersion = 3;
 
 // FNV-1a, 64 bits: a content fingerprint for the key (not security).
 std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 1469598103934665603ull) {
@@ -93,16 +93,20 @@ std::string entry_path(const std::string& dir, const std::string& key) {
 
 }  // namespace
 
-std::string csg_cache_key(std::string_view file_bytes, const std::string& object, const CsgOptions& o) {
+std::string csg_cache_key(std::string_view file_bytes, const std::vector<std::string>& objects, const CsgOptions& o) {
   char text[512];
   const TessellationTolerance& t = o.tolerance;
   std::snprintf(text, sizeof text,
-                "file %016llx %zu; object %s; tol %.17g %.17g %.17g %d %d; limits %zu %zu %zu; seconds %.17g; "
-                "memory %zu; isolate %d; version %d",
-                static_cast<unsigned long long>(fnv1a(file_bytes)), file_bytes.size(), object.c_str(), t.absolute_mm,
-                t.relative, t.normal_deg, t.min_segments, t.max_segments, o.max_leaf_instances, o.max_depth,
-                o.max_triangles, o.region_seconds, o.worker_memory_mb, int(o.isolate), kEvaluationVersion);
-  return text;
+                "file %016llx %zu; tol %.17g %.17g %.17g %.17g %d %d; limits %zu %zu %zu; seconds %.17g; "
+                "memory %zu; isolate %d; version %d; objects",
+                static_cast<unsigned long long>(fnv1a(file_bytes)), file_bytes.size(), t.object_relative, t.absolute_mm, t.relative,
+                t.normal_deg, t.min_segments, t.max_segments, o.max_leaf_instances, o.max_depth, o.max_triangles,
+                o.region_seconds, o.worker_memory_mb, int(o.isolate), kEvaluationVersion);
+  std::string key = text;
+  for (const std::string& object : objects) {  // length-prefixed: a name may hold any bytes
+    key.append(" ").append(std::to_string(object.size())).append(":").append(object);
+  }
+  return key;
 }
 
 std::string encode_cached_object(const std::string& key, const std::vector<RegionMesh>& regions,
@@ -126,7 +130,8 @@ std::string encode_cached_object(const std::string& key, const std::vector<Regio
   }
   for (const std::size_t v : {report.regions, report.empty_regions, report.solids_tessellated,
                               report.triangles_tessellated, report.booleans, report.booleans_skipped,
-                              report.booleans_failed, report.triangles, report.open_regions})
+                              report.booleans_failed, report.triangles, report.open_regions,
+                              report.duplicate_regions})
     w.put<std::int64_t>(static_cast<std::int64_t>(v));
   w.put<std::uint64_t>(report.abandoned.size());
   for (const std::string& a : report.abandoned) w.put_string(a);
@@ -172,13 +177,14 @@ std::optional<CachedObject> decode_cached_object(std::string_view bytes, const s
       if (it != db->combinations.end() && it->second.region) m.region = &it->second;
     }
   }
-  std::int64_t c[9];
+  std::int64_t c[10];
   if (!r.get_bytes(c, sizeof c)) return std::nullopt;
   CsgReport& rep = out.report;
   std::size_t* fields[] = {&rep.regions,  &rep.empty_regions,   &rep.solids_tessellated,
                            &rep.triangles_tessellated, &rep.booleans, &rep.booleans_skipped,
-                           &rep.booleans_failed, &rep.triangles, &rep.open_regions};
-  for (int i = 0; i < 9; ++i) {
+                           &rep.booleans_failed, &rep.triangles, &rep.open_regions,
+                           &rep.duplicate_regions};
+  for (int i = 0; i < 10; ++i) {
     if (c[i] < 0) return std::nullopt;
     *fields[i] = static_cast<std::size_t>(c[i]);
   }

@@ -19,8 +19,10 @@
 
 namespace mv::brlcad {
 
-// The key of `object` of the database whose file holds `file_bytes`, under `options`.
-std::string csg_cache_key(std::string_view file_bytes, const std::string& object, const CsgOptions& options);
+// The key of `objects` (evaluated together, cad/csg.h evaluate_objects) of the database
+// whose file holds `file_bytes`, under `options`.
+std::string csg_cache_key(std::string_view file_bytes, const std::vector<std::string>& objects,
+                          const CsgOptions& options);
 
 // The cached regions and report for `key` in `dir`, or nullopt (no entry, another
 // key, or an entry that does not decode). Region pointers are looked up in `db`.

@@ -31,7 +31,7 @@ TEST(CsgCache, RoundTripAndDamage) {
   report.booleans = 2;
   report.triangles = 4;
   report.abandoned = {"stuck.r: its booleans did not finish within 10 s"};
-  const std::string key = csg_cache_key("file bytes", "vehicle", CsgOptions{});
+  const std::string key = csg_cache_key("file bytes", {"vehicle"}, CsgOptions{});
   const std::string bytes = encode_cached_object(key, sample(), report);
   const auto back = decode_cached_object(bytes, key, nullptr);
   ASSERT_TRUE(back);
@@ -56,7 +56,7 @@ TEST(CsgCache, RoundTripAndDamage) {
 
   for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_FALSE(decode_cached_object(bytes.substr(0, n), key, nullptr)) << n;
   EXPECT_FALSE(decode_cached_object(bytes + "x", key, nullptr));
-  EXPECT_FALSE(decode_cached_object(bytes, csg_cache_key("other bytes", "vehicle", CsgOptions{}), nullptr));
+  EXPECT_FALSE(decode_cached_object(bytes, csg_cache_key("other bytes", {"vehicle"}, CsgOptions{}), nullptr));
   std::string bad_index = bytes;  // a triangle naming a vertex past the end
   const std::size_t at = bad_index.find(std::string("\x02\x00\x00\x00\x01\x00\x00\x00", 8));
   ASSERT_NE(at, std::string::npos);
@@ -72,19 +72,21 @@ TEST(CsgCache, RoundTripAndDamage) {
 
 TEST(CsgCache, KeysDifferInEveryOptionThatChangesTheResult) {
   const CsgOptions base;
-  const std::string k = csg_cache_key("bytes", "all", base);
-  EXPECT_EQ(k, csg_cache_key("bytes", "all", base));
-  EXPECT_NE(k, csg_cache_key("bytez", "all", base));
-  EXPECT_NE(k, csg_cache_key("bytes", "cab", base));
+  const std::string k = csg_cache_key("bytes", {"all"}, base);
+  EXPECT_EQ(k, csg_cache_key("bytes", {"all"}, base));
+  EXPECT_NE(k, csg_cache_key("bytez", {"all"}, base));
+  EXPECT_NE(k, csg_cache_key("bytes", {"cab"}, base));
+  EXPECT_NE(k, csg_cache_key("bytes", {"all", "cab"}, base));
+  EXPECT_NE(csg_cache_key("bytes", {"a", "b"}, base), csg_cache_key("bytes", {"a b"}, base));
   CsgOptions o = base;
   o.tolerance.relative = 0.001;
-  EXPECT_NE(k, csg_cache_key("bytes", "all", o));
+  EXPECT_NE(k, csg_cache_key("bytes", {"all"}, o));
   o = base;
   o.tolerance.absolute_mm = 0.5;
-  EXPECT_NE(k, csg_cache_key("bytes", "all", o));
+  EXPECT_NE(k, csg_cache_key("bytes", {"all"}, o));
   o = base;
   o.region_seconds = 2 * base.region_seconds;
-  EXPECT_NE(k, csg_cache_key("bytes", "all", o));
+  EXPECT_NE(k, csg_cache_key("bytes", {"all"}, o));
 }
 
 }  // namespace

@@ -209,6 +209,27 @@ TEST(Csg, DisjointOperandsAreDecidedWithoutCorefinement) {
   EXPECT_EQ(e.report.booleans, 1u);
 }
 
+TEST(Csg, RegionSharedByTwoObjectsAtTheSamePlacementIsEvaluatedOnce) {
+  // Like the M35's all.g and cab.g: both groups hold the cab region. Group g2 also
+  // holds it moved by 100 mm, which is a different solid and stays.
+  const Database db = parse_asc(std::string(kHeader) + box("cab.s", 0, 0, 0, 10, 10, 10) +
+                                    box("bed.s", 20, 0, 0, 30, 10, 10) +
+                                    "put {cab.r} comb region yes tree {l cab.s}\nput {bed.r} comb region yes tree {l bed.s}\n"
+                                    "put {g1} comb region no tree {u {l cab.r} {l bed.r}}\n"
+                                    "put {g2} comb region no tree {u {l cab.r} {l cab.r {1 0 0 100 0 1 0 0 0 0 1 0 0 0 0 1}}}\n",
+                                "test.asc");
+  CsgReport report;
+  const std::vector<RegionMesh> out = evaluate_objects(db, {"g1", "g2"}, CsgOptions{}, "test.asc", &report);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(report.duplicate_regions, 1u);
+  EXPECT_EQ(report.regions, 3u);
+  EXPECT_EQ(out[0].path, "g1/cab.r");  // the first object's path names the shared one
+  EXPECT_EQ(out[1].name, "bed.r");
+  EXPECT_EQ(out[2].name, "cab.r");
+  EXPECT_NEAR(bounds(out[2].mesh).min().x(), 100.0, 1e-9);
+  for (const RegionMesh& r : out) EXPECT_NEAR(mesh_volume(r.mesh), 1000.0, 1e-6) << r.path;
+}
+
 TEST(Csg, UnknownObjectAndLimitsAreInputErrors) {
   const Database db = parse_asc(std::string(kHeader) + box("a.s", 0, 0, 0, 10, 10, 10) +
                                     "put {r} comb region yes tree {u {l a.s} {l a.s}}\n",

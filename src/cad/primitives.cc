@@ -22,11 +22,12 @@ void TessellationTolerance::validate() const {
   const auto bad = [](const char* key, const char* what) {
     throw InputError("<options>", std::string("tolerance.") + key, what);
   };
+  if (!(std::isfinite(object_relative) && object_relative >= 0)) bad("object_relative", "must be a finite ratio >= 0");
   if (!(std::isfinite(absolute_mm) && absolute_mm >= 0)) bad("absolute_mm", "must be a finite length >= 0 (mm)");
   if (!(std::isfinite(relative) && relative >= 0)) bad("relative", "must be a finite ratio >= 0");
   if (!(std::isfinite(normal_deg) && normal_deg >= 0)) bad("normal_deg", "must be a finite angle >= 0 (degrees)");
-  if (absolute_mm == 0 && relative == 0 && normal_deg == 0)
-    bad("relative", "no tolerance set: one of absolute_mm, relative, normal_deg must be > 0");
+  if (object_relative == 0 && absolute_mm == 0 && relative == 0 && normal_deg == 0)
+    bad("object_relative", "no tolerance set: one of object_relative, absolute_mm, relative, normal_deg must be > 0");
   if (min_segments < 3) bad("min_segments", "must be >= 3");
   if (max_segments < min_segments) bad("max_segments", "must be >= min_segments");
 }
@@ -47,6 +48,16 @@ int segments_for_sagitta(double ratio, int cap) {
 }
 
 }  // namespace
+
+TessellationTolerance TessellationTolerance::resolved(double object_diagonal_mm) const {
+  TessellationTolerance t = *this;
+  if (object_relative > 0 && std::isfinite(object_diagonal_mm) && object_diagonal_mm > 0) {
+    const double sagitta = object_relative * object_diagonal_mm;
+    t.absolute_mm = absolute_mm > 0 ? std::min(absolute_mm, sagitta) : sagitta;
+    t.object_relative = 0;
+  }
+  return t;
+}
 
 int TessellationTolerance::segments_for_radius(double r_mm) const {
   const int cap = std::max(max_segments, 3);
@@ -315,8 +326,31 @@ Overloaded(F...) -> Overloaded<F...>;
 
 }  // namespace
 
-TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& tolerance, const Eigen::AlignedBox3d& bounds) {
-  tolerance.validate();
+namespace {
+
+// `tolerance` with object_relative resolved against the solid's own size: its
+// diameter (the largest distance between two points of a coarse tessellation, within
+// a few percent of the true one: plenty for a tolerance), which, unlike a box's
+// diagonal, does not change when the solid is turned.
+TessellationTolerance resolved_for_solid(const Solid& solid, const TessellationTolerance& tolerance,
+                                         const Eigen::AlignedBox3d& bounds) {
+  if (tolerance.object_relative == 0) return tolerance;
+  TessellationTolerance coarse;
+  coarse.object_relative = 0;
+  coarse.relative = 0.5;
+  coarse.max_segments = coarse.min_segments;
+  const std::vector<Vector3d> points = tessellate(solid, coarse, bounds).positions;
+  double diameter2 = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = i + 1; j < points.size(); ++j) diameter2 = std::max(diameter2, (points[i] - points[j]).squaredNorm());
+  return tolerance.resolved(std::sqrt(diameter2));
+}
+
+}  // namespace
+
+TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& given, const Eigen::AlignedBox3d& bounds) {
+  given.validate();
+  const TessellationTolerance tolerance = resolved_for_solid(solid, given, bounds);
   return std::visit(Overloaded{
                         [&](const Arb8& s) { return tessellate_arb8(solid, s); },
                         [&](const Tgc& s) { return detail::tessellate_tgc(solid, s, tolerance); },
@@ -330,8 +364,9 @@ TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& toleran
 }
 
 TriangleMesh tessellate_bored(const Solid& solid, double base_fraction, double top_fraction,
-                              const TessellationTolerance& tolerance) {
-  tolerance.validate();
+                              const TessellationTolerance& given) {
+  given.validate();
+  const TessellationTolerance tolerance = resolved_for_solid(solid, given, Eigen::AlignedBox3d());
   const Tgc* tgc = std::get_if<Tgc>(&solid.shape);
   if (!tgc) detail::fail(solid, "only a tgc can be bored");
   return detail::tessellate_bored_tgc(solid, *tgc, base_fraction, top_fraction, tolerance);

@@ -17,22 +17,38 @@ namespace mv::brlcad {
 // How finely curved surfaces are cut. Each curve (a circle or ellipse of radius r, the
 // torus's tube, a pipe's bend) gets the fewest segments that meet every tolerance that
 // is set (> 0); at least one must be set:
-//  - absolute_mm: the chord's distance from the true surface (sagitta) <= absolute_mm;
+//  - object_relative: the chord's distance from the true surface (sagitta) <=
+//    object_relative * the diagonal of the object's bounding box: one absolute
+//    tolerance scaled to what is tessellated (the whole object when cad/csg.h evaluates
+//    one; when tessellate() is given it unresolved, the solid alone, whose size is then
+//    its diameter, unchanged when it is turned). A 10 mm bolt
+//    on a truck is not cut as finely as its wheel, as in CAD exporters' "deviation
+//    relative to the model size";
+//  - absolute_mm: sagitta <= absolute_mm;
 //  - relative: sagitta <= relative * r (r: that curve's own radius, its largest for an
-//    ellipse), i.e. independent of the object's size;
+//    ellipse), i.e. every curve cut alike whatever its size (BRL-CAD's tol.rel);
 //  - normal_deg: adjacent facets' normals differ by <= normal_deg (for an ellipse,
 //    sampled at even parameter steps, this holds on the circle of its largest radius).
 // Segments per full circle are clamped to [min_segments, max_segments].
 struct TessellationTolerance {
+  // Default: 5e-5 of the object's size (0.5 mm on a 10 m vehicle) keeps the volume
+  // of every primitive kind and each analytic check (a cylinder through a box, a lens,
+  // a torus, a pipe bend) well within 0.5%.
+  double object_relative = 5e-5;
   double absolute_mm = 0.0;
-  double relative = 0.0005;  // default: volume of a cylinder or sphere within 0.5%
+  double relative = 0.0;
   double normal_deg = 0.0;
   int min_segments = 8;
   int max_segments = 360;
   // Throws InputError("<options>", "tolerance.<key>", ...) for a negative or non-finite
   // value, no tolerance set, or min_segments < 3 or > max_segments.
   void validate() const;
-  // Segments for a full turn of a circle of radius r (mm) under these tolerances.
+  // These tolerances for an object whose bounding box has this diagonal (mm):
+  // object_relative folded into absolute_mm (the tighter of the two) and cleared.
+  // A diagonal <= 0 or not finite leaves it unresolved.
+  TessellationTolerance resolved(double object_diagonal_mm) const;
+  // Segments for a full turn of a circle of radius r (mm) under these tolerances;
+  // object_relative must be resolved first (it is ignored here).
   int segments_for_radius(double r_mm) const;
 };
 
@@ -43,7 +59,8 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
-// Tessellates one primitive. A half-space (infinite) is cut to the box `bounds` (mm,
+// Tessellates one primitive; an unresolved object_relative is taken relative to this
+// solid's own size. A half-space (infinite) is cut to the box `bounds` (mm,
 // the finite solids it is combined with, padded) and comes out as a closed convex
 // polyhedron; other kinds ignore `bounds`. Degenerate ARB forms (repeated vertices:
 // ARB4-ARB7) come out closed, without zero-area triangles. Throws
@@ -56,7 +73,8 @@ TriangleMesh tessellate(const Solid& solid, const TessellationTolerance& toleran
 // A tgc hollowed by a coaxial bore of the same extent (csg.cc's short cut for `outer -
 // inner`, a tube): the bore's radius is base_fraction of the tgc's at its base and
 // top_fraction at its top, both in (0, 1). The end annuli are strips between the two
-// rings, so nothing of the tube lies flush with another face. Throws like tessellate().
+// rings, so nothing of the tube lies flush with another face. Throws like tessellate();
+// an unresolved object_relative is taken relative to the tgc's size.
 TriangleMesh tessellate_bored(const Solid& solid, double base_fraction, double top_fraction,
                               const TessellationTolerance& tolerance);
 

@@ -339,15 +339,19 @@ void tolerances() {
       return tessellate(s, t, AlignedBox3d()).triangles.size();
     };
     TessellationTolerance tight;
-    tight.relative = 0.0001;
+    tight.relative = 2e-5;
     EXPECT_GT(count(sph, tight), count(sph, TessellationTolerance()));
-    // Relative: the count does not depend on the size.
+    // Relative to the solid (the default) or to the curve: the count does not depend on
+    // the size.
     EXPECT_EQ(count(sph, TessellationTolerance()), count(small, TessellationTolerance()));
+    EXPECT_EQ(count(sph, tight), count(small, tight));
+    // Alone, a solid is its own object: the default is 5e-5 of its diameter.
+    EXPECT_EQ(count(sph, TessellationTolerance()), count(sph, TessellationTolerance().resolved(2000)));
     const auto sagitta = [](double r, int n) { return r * (1 - std::cos(kPi / n)); };
 
     // Absolute only: the fewest segments whose sagitta is <= absolute_mm; grows with r.
     TessellationTolerance abs;
-    abs.relative = 0;
+    abs.object_relative = 0;
     abs.absolute_mm = 1;
     const int n_abs = abs.segments_for_radius(1000);
     EXPECT_LE(sagitta(1000, n_abs), 1.0);
@@ -359,7 +363,7 @@ void tolerances() {
 
     // Normal only: adjacent facets within normal_deg.
     TessellationTolerance normal;
-    normal.relative = 0;
+    normal.object_relative = 0;
     normal.normal_deg = 10;
     const int n_norm = normal.segments_for_radius(1000);
     EXPECT_EQ(n_norm, 36);
@@ -370,13 +374,24 @@ void tolerances() {
 
     // Several set: each bounds the count, so it is the largest of their counts.
     TessellationTolerance both;
-    both.relative = 0;
+    both.object_relative = 0;
     both.absolute_mm = 1;
     both.normal_deg = 10;
     EXPECT_EQ(both.segments_for_radius(1000), std::max(n_abs, n_norm));
     EXPECT_EQ(both.segments_for_radius(20), 36);
-    // Defaults: 0.0005 relative gives 100 per turn; max_segments clamps.
-    EXPECT_EQ(TessellationTolerance().segments_for_radius(1000), 100);
+    // Object-relative, resolved: 5e-5 of a 20 m object is an absolute 1 mm, unless an
+    // absolute tolerance is tighter; unresolvable on an empty object.
+    const TessellationTolerance twenty_metres = TessellationTolerance().resolved(20000);
+    EXPECT_DOUBLE_EQ(twenty_metres.absolute_mm, 1.0);
+    EXPECT_EQ(twenty_metres.object_relative, 0.0);
+    EXPECT_EQ(twenty_metres.segments_for_radius(1000), n_abs);
+    TessellationTolerance with_abs;
+    with_abs.absolute_mm = 0.5;
+    EXPECT_EQ(with_abs.resolved(20000).absolute_mm, 0.5);
+    with_abs.absolute_mm = 5;
+    EXPECT_DOUBLE_EQ(with_abs.resolved(20000).absolute_mm, 1.0);
+    EXPECT_EQ(TessellationTolerance().resolved(0).object_relative, 5e-5);
+    // max_segments clamps.
     TessellationTolerance fine;
     fine.relative = 1e-12;
     EXPECT_EQ(fine.segments_for_radius(1000), fine.max_segments);
@@ -413,8 +428,11 @@ void rejections() {
     t.normal_deg = INFINITY;
     rejects(t, "tolerance.normal_deg");
     t = {};
-    t.relative = 0;
-    rejects(t, "tolerance.relative");  // none set
+    t.object_relative = 0;
+    rejects(t, "tolerance.object_relative");  // none set
+    t = {};
+    t.object_relative = -1;
+    rejects(t, "tolerance.object_relative");
     t = {};
     t.min_segments = 2;
     rejects(t, "tolerance.min_segments");

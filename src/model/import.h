@@ -55,11 +55,13 @@ struct ImportOptions {
   // empty: no cache.
   std::string brlcad_cache_dir = default_cache_dir();
   // BRL-CAD databases only: the tessellation tolerance of the primitives (as
-  // cad/primitives.h TessellationTolerance; 0 = unset, at least one set): a chord's
-  // distance from the surface relative to the curve's radius, in millimetres, and the
-  // angle between neighbouring facets in degrees.
-  double brlcad_tolerance_relative = 0.0005;
+  // cad/primitives.h TessellationTolerance; 0 = unset, at least one set, each set one
+  // met): a chord's distance from the surface relative to the object's size (the
+  // diagonal of its bounding box), in millimetres, relative to the curve's own radius,
+  // and the angle between neighbouring facets in degrees.
+  double brlcad_tolerance_object_relative = 5e-5;
   double brlcad_tolerance_absolute_mm = 0.0;
+  double brlcad_tolerance_relative = 0.0;
   double brlcad_tolerance_normal_deg = 0.0;
   bool operator==(const ImportOptions&) const = default;
 };

@@ -315,7 +315,7 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
 
 ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
                        bool check_files, int version) {
-  rd.check_keys(n, key, {"name", "source", "object", "tolerance_relative", "tolerance_absolute_mm",
+  rd.check_keys(n, key, {"name", "source", "object", "tolerance_object_relative", "tolerance_relative", "tolerance_absolute_mm",
                          "tolerance_normal_deg", "up", "forward", "metres_per_unit", "merge_angle_deg",
                          "coplanar_tolerance_m", "weld_tolerance_m", "origin", "world_from_model"});
   ModelEntry m;
@@ -341,7 +341,8 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
       rd.fail(child(key, "object"), o, "'object' names an object of a BRL-CAD database (.asc); this source is not one");
     m.import.object = rd.string(o, child(key, "object"));
   }
-  for (const auto& [name, field] : {std::pair{"tolerance_relative", &ImportOptions::brlcad_tolerance_relative},
+  for (const auto& [name, field] : {std::pair{"tolerance_object_relative", &ImportOptions::brlcad_tolerance_object_relative},
+                                    std::pair{"tolerance_relative", &ImportOptions::brlcad_tolerance_relative},
                                     std::pair{"tolerance_absolute_mm", &ImportOptions::brlcad_tolerance_absolute_mm},
                                     std::pair{"tolerance_normal_deg", &ImportOptions::brlcad_tolerance_normal_deg}}) {
     const YAML::Node v = n[name];
@@ -350,10 +351,11 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
       rd.fail(child(key, name), v, std::string("'") + name + "' is a BRL-CAD database's (.asc) tessellation; this source is not one");
     m.import.*field = rd.non_negative(v, child(key, name));
   }
-  if (m.import.brlcad_tolerance_relative == 0 && m.import.brlcad_tolerance_absolute_mm == 0 &&
-      m.import.brlcad_tolerance_normal_deg == 0)
-    rd.fail(child(key, "tolerance_relative"), n, "no tessellation tolerance left: one of tolerance_relative, "
-                                                 "tolerance_absolute_mm, tolerance_normal_deg must be > 0");
+  if (m.import.brlcad_tolerance_object_relative == 0 && m.import.brlcad_tolerance_relative == 0 &&
+      m.import.brlcad_tolerance_absolute_mm == 0 && m.import.brlcad_tolerance_normal_deg == 0)
+    rd.fail(child(key, "tolerance_object_relative"), n,
+            "no tessellation tolerance left: one of tolerance_object_relative, tolerance_relative, "
+            "tolerance_absolute_mm, tolerance_normal_deg must be > 0");
   const auto axis = [&](const char* name, Axis fallback) {
     const YAML::Node a = n[name];
     if (!a) return fallback;
@@ -623,6 +625,7 @@ void write_model(std::string& out, const ModelEntry& m) {
       out += std::string("    ") + key + ": " + number_text(m.import.*field) + "\n";
   };
   if (!m.import.object.empty()) out += "    object: " + quoted(m.import.object) + "\n";
+  number_key("tolerance_object_relative", &ImportOptions::brlcad_tolerance_object_relative);
   number_key("tolerance_relative", &ImportOptions::brlcad_tolerance_relative);
   number_key("tolerance_absolute_mm", &ImportOptions::brlcad_tolerance_absolute_mm);
   number_key("tolerance_normal_deg", &ImportOptions::brlcad_tolerance_normal_deg);

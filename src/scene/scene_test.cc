@@ -316,9 +316,15 @@ TEST(Scene, BrlcadSourceDefaultsAndObjectRoundTrip) {
   EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    tolerance_relative: 0.01\n"),
                            "g.yaml"),
                InputError);
-  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    tolerance_relative: 0\n"),
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    tolerance_object_relative: 0\n"),
                            "h.yaml"),
                InputError);
+  const Scene per_curve = parse_scene(replaced(kValid, "source: builtin:apc\n",
+                                               "source: m35.asc\n    tolerance_object_relative: 0\n"
+                                               "    tolerance_relative: 0.001\n"),
+                                      "h2.yaml");
+  EXPECT_EQ(per_curve.models[0].import.brlcad_tolerance_object_relative, 0.0);
+  EXPECT_EQ(parse_scene(to_yaml(per_curve), "h3.yaml").models[0].import, per_curve.models[0].import);
   EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: m35.asc\n    tolerance_relative: -1\n"),
                            "i.yaml"),
                InputError);
