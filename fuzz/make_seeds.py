@@ -507,6 +507,46 @@ def csg_cache():
     put("csg_cache", "empty.mvcsg", entry([], (0,) * 10, []))
 
 
+def point_clouds():
+    """The first byte picks the reader (0 PCD, 1 KITTI .bin, 2 nuScenes .pcd.bin), as
+    fuzz_point_cloud.cc reads it: PCD in its three encodings, small sweeps."""
+    import struct
+    def pcd(fields, sizes, types, n, data):
+        count = " ".join("1" for _ in fields.split())
+        return ("# .PCD v0.7\nVERSION 0.7\nFIELDS %s\nSIZE %s\nTYPE %s\nCOUNT %s\nWIDTH %d\nHEIGHT 1\n"
+                "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA %s\n" % (fields, sizes, types, count, n, n, data)).encode()
+    put("point_cloud", "ascii.pcd", b"\x00" + pcd("x y z intensity", "4 4 4 4", "F F F F", 3, "ascii")
+        + b"1 2 3 10\nnan nan nan 0\n-4 5.5 6 200\n")
+    recs = [(1.0, 2.0, 3.0, 0, 0.5), (-4.0, 5.5, 6.0, 31, 1.25)]
+    binary = b"".join(struct.pack("<fffHd", *r) for r in recs)
+    put("point_cloud", "binary.pcd", b"\x00" + pcd("x y z ring timestamp", "4 4 4 2 8", "F F F U F", 2, "binary") + binary)
+    # binary_compressed with an LZF stream of literal runs only (a valid LZF encoding:
+    # control byte L < 32 copies L + 1 bytes), field after field.
+    soa = (struct.pack("<ff", 1.0, -4.0) + struct.pack("<ff", 2.0, 5.5) + struct.pack("<ff", 3.0, 6.0)
+           + struct.pack("<HH", 0, 31) + struct.pack("<dd", 0.5, 1.25))
+    lzf = b"".join(bytes([len(soa[i:i + 32]) - 1]) + soa[i:i + 32] for i in range(0, len(soa), 32))
+    put("point_cloud", "compressed.pcd", b"\x00" + pcd("x y z ring timestamp", "4 4 4 2 8", "F F F U F", 2,
+        "binary_compressed") + struct.pack("<II", len(lzf), len(soa)) + lzf)
+    put("point_cloud", "kitti.bin", b"\x01" + struct.pack("<8f", 10, 1, -1, 0.3, 20, -2, 0.5, 0.9))
+    put("point_cloud", "nuscenes.pcd.bin", b"\x02" + struct.pack("<10f", 10, 1, -1, 30, 5, 20, -2, 0.5, 90, 31))
+
+
+def kitti():
+    """The first byte picks the reader (even: calibration, odd: labels)."""
+    calib = ("P0: 7.2e+02 0 6.1e+02 0 0 7.2e+02 1.7e+02 0 0 0 1 0\n"
+             "P1: 7.2e+02 0 6.1e+02 -3.9e+02 0 7.2e+02 1.7e+02 0 0 0 1 0\n"
+             "P2: 7.2e+02 0 6.1e+02 4.5e+01 0 7.2e+02 1.7e+02 2.2e-01 0 0 1 2.7e-03\n"
+             "P3: 7.2e+02 0 6.1e+02 -3.4e+02 0 7.2e+02 1.7e+02 2.2e+00 0 0 1 2.7e-03\n"
+             "R0_rect: 1 0 0 0 1 0 0 0 1\n"
+             "Tr_velo_to_cam: 0 -1 0 0 0 0 -1 -0.27 1 0 0 -0.08\n"
+             "Tr_imu_to_velo: 1 0 0 -0.81 0 1 0 0.32 0 0 1 -0.8\n")
+    put("kitti", "calib.txt", b"\x00" + calib.encode())
+    labels = ("Truck 0.00 0 -1.57 599.41 156.40 629.75 189.25 2.85 2.63 12.34 0.47 1.49 69.44 -1.56\n"
+              "Car 0.00 0 1.85 387.63 181.54 423.81 203.12 1.67 1.87 3.69 -16.53 2.39 58.49 1.57 0.93\n"
+              "DontCare -1 -1 -10 503.89 169.71 590.61 190.13 -1 -1 -1 -1000 -1000 -1000 -10\n")
+    put("kitti", "label.txt", b"\x01" + labels.encode())
+
+
 if __name__ == "__main__":
     obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()
-    csg_cache()
+    csg_cache(); point_clouds(); kitti()

@@ -59,6 +59,8 @@ harnesses=(
   "script 4096"
   "brlcad_asc 16384"
   "csg_cache 16384"
+  "point_cloud 16384"
+  "kitti 4096"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

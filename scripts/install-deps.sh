@@ -13,6 +13,7 @@ packages=(
   libassimp-dev libmeshoptimizer-dev libcgal-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  liblzf-dev
   libceres-dev libnanoflann-dev
   libglfw3-dev libimgui-dev libepoxy-dev
   libegl-mesa0 libgl1-mesa-dri libegl-dev libgl-dev

@@ -1,6 +1,7 @@
 #include "cad/csg.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/assertions_behaviour.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
@@ -487,6 +488,14 @@ void CsgOptions::validate() const {
 std::vector<RegionMesh> evaluate_objects(const Database& db, const std::vector<std::string>& objects,
                                          const CsgOptions& given, const std::string& path, CsgReport* report) {
   given.validate();
+  // CGAL's warnings (on with CGAL_DEBUG, for its assertions) go to stderr from inside
+  // corefinement, e.g. "check violation: is_triangle_mesh" on an operand it then
+  // handles: the report says what failed, so they are not printed.
+  static const bool quiet = [] {
+    CGAL::set_warning_handler([](const char*, const char*, const char*, int, const char*) {});
+    return true;
+  }();
+  (void)quiet;
   std::size_t duplicates = 0;
   const std::vector<RegionProgram> programs = distinct_programs(db, objects, given, path, duplicates);
   CsgOptions options = given;

@@ -1,0 +1,161 @@
+#include "io/kitti.h"
+
+#include <Eigen/Geometry>
+#include <charconv>
+#include <cmath>
+#include <map>
+
+#include "geometry/error.h"
+
+namespace mv {
+namespace {
+
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+bool to_double(std::string_view s, double& out) {
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
+}
+
+// Calls f(line_number, line) for every line of text.
+template <typename F>
+void for_each_line(std::string_view text, F&& f) {
+  std::size_t pos = 0;
+  int n = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    f(++n, text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+}
+
+// A rotation's matrix within 1e-4 of orthonormal (KITTI prints 7 digits), re-orthonormalised.
+Eigen::Matrix3d checked_rotation(const Eigen::Matrix3d& r, const std::string& name, const std::string& key) {
+  if ((r * r.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || r.determinant() < 0)
+    throw InputError(name, key, "is not a rotation (R R^T differs from I by more than 1e-4, or it mirrors)");
+  return Eigen::Quaterniond(r).normalized().toRotationMatrix();
+}
+
+}  // namespace
+
+Rigid3 KittiCalib::rect_from_velo() const { return Rigid3(R0_rect, Eigen::Vector3d::Zero()) * cam0_from_velo; }
+
+std::optional<Eigen::Vector2d> KittiCalib::project_velo(int camera, const Eigen::Vector3d& p_in_velo) const {
+  const Eigen::Vector3d x = P.at(static_cast<std::size_t>(camera)) * (rect_from_velo() * p_in_velo).homogeneous();
+  if (!(x.z() > 0)) return std::nullopt;
+  return Eigen::Vector2d(x.x() / x.z(), x.y() / x.z());
+}
+
+KittiCalib parse_kitti_calib(std::string_view text, const std::string& name) {
+  std::map<std::string, std::pair<int, std::vector<double>>> values;  // key -> (line, numbers)
+  for_each_line(text, [&](int line_no, std::string_view line) {
+    const std::vector<std::string_view> w = split_words(line);
+    if (w.empty()) return;
+    const std::string where = "line " + std::to_string(line_no);
+    std::string key(w[0]);
+    if (key.empty() || key.back() != ':') throw InputError(name, where, "expected 'KEY: numbers', got '" + key + "'");
+    key.pop_back();
+    if (values.count(key)) throw InputError(name, where, "'" + key + "' given twice");
+    std::vector<double> v;
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      double d;
+      if (!to_double(w[i], d)) throw InputError(name, where, "'" + std::string(w[i]) + "' is not a finite number");
+      v.push_back(d);
+    }
+    values[key] = {line_no, std::move(v)};
+  });
+  const auto numbers = [&](const std::string& key, std::size_t count, bool required) -> const std::vector<double>* {
+    const auto it = values.find(key);
+    if (it == values.end()) {
+      if (required) throw InputError(name, key, "missing (a KITTI calibration has P0-P3, R0_rect, Tr_velo_to_cam)");
+      return nullptr;
+    }
+    if (it->second.second.size() != count)
+      throw InputError(name, "line " + std::to_string(it->second.first),
+                       key + " needs " + std::to_string(count) + " numbers, has " + std::to_string(it->second.second.size()));
+    return &it->second.second;
+  };
+  const auto matrix34 = [](const std::vector<double>& v) {
+    Eigen::Matrix<double, 3, 4> m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(r * 4 + c)];
+    return m;
+  };
+  const auto rigid = [&](const std::string& key, const std::vector<double>& v) {
+    const Eigen::Matrix<double, 3, 4> m = matrix34(v);
+    const Rigid3 t(checked_rotation(m.leftCols<3>(), name, key), m.col(3));
+    if (const auto problem = pose_problem(t)) throw InputError(name, key, *problem);
+    return t;
+  };
+  KittiCalib c;
+  for (int i = 0; i < 4; ++i) {
+    const std::string key = "P" + std::to_string(i);
+    c.P[static_cast<std::size_t>(i)] = matrix34(*numbers(key, 12, true));
+    const Eigen::Matrix3d k = c.P[static_cast<std::size_t>(i)].leftCols<3>();
+    if (!(k(0, 0) > 0 && k(1, 1) > 0 && std::abs(k(2, 2) - 1) < 1e-6))
+      throw InputError(name, key, "is not a camera projection (fx, fy > 0 and P[2][2] = 1 expected)");
+  }
+  const std::vector<double>& r0 = *numbers("R0_rect", 9, true);
+  c.R0_rect = checked_rotation(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r0.data()), name, "R0_rect");
+  c.cam0_from_velo = rigid("Tr_velo_to_cam", *numbers("Tr_velo_to_cam", 12, true));
+  if (const std::vector<double>* imu = numbers("Tr_imu_to_velo", 12, false)) c.velo_from_imu = rigid("Tr_imu_to_velo", *imu);
+  return c;
+}
+
+std::array<Eigen::Vector3d, 8> KittiObject::corners_in_rect() const {
+  const double h = size_hwl[0], w = size_hwl[1], l = size_hwl[2];
+  const double c = std::cos(rotation_y), s = std::sin(rotation_y);
+  std::array<Eigen::Vector3d, 8> out;
+  const double xs[4] = {l / 2, l / 2, -l / 2, -l / 2}, zs[4] = {w / 2, -w / 2, -w / 2, w / 2};
+  for (int k = 0; k < 8; ++k) {
+    const double x = xs[k % 4], z = zs[k % 4], y = k < 4 ? 0.0 : -h;  // rect +y is down: the top is at -h
+    // Rotation about +y by rotation_y: x' = c x + s z, z' = -s x + c z.
+    out[static_cast<std::size_t>(k)] = location + Eigen::Vector3d(c * x + s * z, y, -s * x + c * z);
+  }
+  return out;
+}
+
+std::vector<KittiObject> parse_kitti_labels(std::string_view text, const std::string& name) {
+  std::vector<KittiObject> out;
+  for_each_line(text, [&](int line_no, std::string_view line) {
+    const std::vector<std::string_view> w = split_words(line);
+    if (w.empty()) return;
+    const std::string where = "line " + std::to_string(line_no);
+    if (w.size() != 15 && w.size() != 16)
+      throw InputError(name, where, std::to_string(w.size()) + " fields; a KITTI label has 15 (16 with a score)");
+    double v[16];
+    for (std::size_t i = 1; i < w.size(); ++i)
+      if (!to_double(w[i], v[i])) throw InputError(name, where, "field " + std::to_string(i + 1) + " '" + std::string(w[i]) + "' is not a finite number");
+    KittiObject o;
+    o.type = std::string(w[0]);
+    o.truncated = v[1];
+    o.occluded = static_cast<int>(v[2]);
+    o.alpha = v[3];
+    o.box_2d = {v[4], v[5], v[6], v[7]};
+    o.size_hwl = {v[8], v[9], v[10]};
+    o.location = {v[11], v[12], v[13]};
+    o.rotation_y = v[14];
+    if (w.size() == 16) o.score = v[15];
+    if (!o.is_dont_care()) {
+      if (!(o.size_hwl.minCoeff() > 0 && o.size_hwl.maxCoeff() < 100))
+        throw InputError(name, where, "the box's height, width and length must be in (0, 100) m");
+      if (o.location.cwiseAbs().maxCoeff() > kMaxPoseTranslationM)
+        throw InputError(name, where, "the box's location is beyond the 10 km limit");
+    }
+    out.push_back(std::move(o));
+  });
+  return out;
+}
+
+}  // namespace mv
