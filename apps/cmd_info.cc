@@ -43,11 +43,38 @@ std::string pose(const Rigid3& p) {
 
 std::string fov(double rad) { return fmt("%.3f", rad) + " rad (" + fmt("%.1f", rad / kDeg) + " deg)"; }
 
+void print_lidar(std::ostream& out, const RigSensor& s, const SpinningLidar& l, const SensorEntry& e,
+                 const SceneData& data) {
+  out << "  " << s.name << " (" << to_string(s.kind) << ", spinning lidar): " << l.rows() << " beams x " << l.cols()
+      << " azimuth steps\n";
+  out << "    beams from " << fmt("%.2f", l.beam_elevation_rad.front() / kDeg) << " to "
+      << fmt("%.2f", l.beam_elevation_rad.back() / kDeg) << " deg; azimuth step " << fmt("%.4f", l.azimuth_step_rad / kDeg)
+      << " deg from " << fmt("%.1f", l.azimuth_start_rad / kDeg) << " deg, " << (l.clockwise ? "clockwise" : "counter-clockwise")
+      << "; range to " << fmt("%g", l.max_range_m) << " m\n";
+  out << "    data: ";
+  if (e.data_file.empty()) {
+    out << "none\n";
+    return;
+  }
+  out << e.data_file;
+  if (const auto c = data.clouds.find(s.name); c != data.clouds.end()) {
+    SphericalProjectionReport r;
+    (void)to_spherical_image(c->second, l, !c->second.ring.empty(), &r);
+    out << " (loaded, " << c->second.size() << " points; on the beam grid " << r.placed << " cells filled, "
+        << r.occluded << " points behind a nearer one, " << r.outside << " outside)";
+  }
+  out << "\n";
+}
+
 void print_sensors(std::ostream& out, const Scene& scene, const SceneData& data) {
   out << "sensors: " << scene.sensors.size() << "\n";
   for (const SensorEntry& e : scene.sensors) {
     const RigSensor& s = e.sensor;
-    const Pinhole& k = s.intrinsics;
+    if (const SpinningLidar* l = std::get_if<SpinningLidar>(&s.model)) {
+      print_lidar(out, s, *l, e, data);
+      continue;
+    }
+    const Pinhole& k = s.pinhole();
     out << "  " << s.name << " (" << to_string(s.kind) << "): " << k.width << " x " << k.height << " pixels\n";
     out << "    su " << fmt("%g", k.su) << "  sv " << fmt("%g", k.sv) << "  tu " << fmt("%g", k.tu) << "  tv "
         << fmt("%g", k.tv) << " (pixels)\n";

@@ -97,7 +97,7 @@ int run_render(const RenderArgs& a) {
   SceneViews views(std::move(scene));
   if (const auto range = views.rig().find_kind(SensorKind::range); range && !matched_uv.empty()) {
     std::vector<int> pixels;
-    const Pinhole& k = views.rig().sensor(*range).intrinsics;
+    const Pinhole& k = views.rig().sensor(*range).pinhole();
     for (const auto& [u, v] : matched_uv)  // a trace from a file may name pixels off the image
       if (u < k.width && v < k.height) pixels.push_back(v * k.width + u);
     views.set_matched_pixels(std::move(pixels));

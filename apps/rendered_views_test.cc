@@ -64,7 +64,7 @@ TEST(RenderedViews, OverlayDrawsModelVerticesWhereEquation8PutsThem) {
     if (e.kind != EdgeKind::silhouette || e.s0 != 0.0) continue;  // runs that start at the edge's vertex v0
     // Eq 8, p = O_C M_{W,C} P_W, from the model vertex itself.
     const Eigen::Vector3d p_model = model.vertices[model.edges[e.edge].v0];
-    const auto p = project(rig.sensor(c).intrinsics, rig.sensor_from_world(c) * (world_from_model * p_model));
+    const auto p = project(rig.sensor(c).pinhole(), rig.sensor_from_world(c) * (world_from_model * p_model));
     ASSERT_TRUE(p);
     const int u = static_cast<int>(std::lround(p->x())), vv = static_cast<int>(std::lround(p->y()));
     if (u < 2 || vv < 2 || u >= out.cols - 2 || vv >= out.rows - 2) continue;

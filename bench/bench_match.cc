@@ -180,7 +180,7 @@ Outcome icp_baseline(const BenchSettings& settings, const Model& model, const Ma
   const auto t0 = std::chrono::steady_clock::now();
   const FeaturePredictor pred(model);
   const std::size_t li = *start.range;
-  const Pinhole& k = start.rig.sensor(li).intrinsics;
+  const Pinhole& k = start.rig.sensor(li).pinhole();
   constexpr int n = 3;
   Pinhole fine = k;  // the footprint pattern of match_error.cc: sub-pixel rays n x n per pixel
   fine.su *= n, fine.sv *= n, fine.tu = k.tu * n + (n - 1) / 2.0, fine.tv = k.tv * n + (n - 1) / 2.0;
@@ -303,8 +303,8 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
       const MatchParams& q = rt.search.params;
       const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
       const double z = th.platform_from_model0().translation.z();
-      const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
-      const Pinhole& kl = th.rig.sensor(*th.range).intrinsics;
+      const Pinhole& kf = th.rig.sensor(*th.thermal).pinhole();
+      const Pinhole& kl = th.rig.sensor(*th.range).pinhole();
       std::printf("  from-truth params: dx %+.3f dy %+.3f dz %+.3f m, hdg %+.2f pitch %+.2f roll %+.2f deg, flir %+.2f %+.2f px, ladar %+.2f %+.2f px\n",
                   q[kDx], q[kDy], q[kDz], q[kDheading] / kDeg, q[kDpitch] / kDeg, q[kDroll] / kDeg, q[kFlirDx] * kf.su / z,
                   q[kFlirDy] * kf.sv / z, q[kLadarDx] * kl.su / z, q[kLadarDy] * kl.sv / z);
@@ -417,9 +417,9 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const FeaturePredictor pred(matched_model(model, th, settings.base));
     const MatchError err(pred, th, in.data, settings.base.error);
     const double z = th.platform_from_model0().translation.z();
-    const Pinhole& kc = th.rig.sensor(*th.color).intrinsics;
-    const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
-    const Pinhole& kl = th.rig.sensor(*th.range).intrinsics;
+    const Pinhole& kc = th.rig.sensor(*th.color).pinhole();
+    const Pinhole& kf = th.rig.sensor(*th.thermal).pinhole();
+    const Pinhole& kl = th.rig.sensor(*th.range).pinhole();
     const ErrorTerms t0 = err.evaluate(MatchParams{});
     double d[3] = {0, 0, 0}, dh[3] = {0, 0, 0};
     for (int axis = 0; axis < 2; ++axis)
@@ -465,7 +465,7 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const FeaturePredictor pred(matched_model(bf.model, th, settings.base));
     const std::size_t ti = *th.thermal;
     const double z = th.platform_from_model0().translation.z();
-    const Pinhole& k = th.rig.sensor(ti).intrinsics;
+    const Pinhole& k = th.rig.sensor(ti).pinhole();
     MatchOptions mo = settings.base;
     MatchErrorOptions eo = mo.error;
     eo.weights = {0, 0, 1};
@@ -482,7 +482,7 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const Eigen::Vector3d c = bf.model.bbox_min() + 0.5 * bf.model.size();
     auto centre = [&](const MatchParams& q) {
       const Rig r = th.rig_at(q);
-      return *project(r.sensor(ti).intrinsics, r.sensor_from_world(ti) * (th.world_from_model * c));
+      return *project(r.sensor(ti).pinhole(), r.sensor_from_world(ti) * (th.world_from_model * c));
     };
     const double sign = (centre(one) - centre(MatchParams{})).x() > 0 ? 1.0 : -1.0;
     for (int a = -16; a <= 16; ++a)
@@ -509,7 +509,7 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const FeaturePredictor pred(matched_model(model, th, settings.base));
     const double z = th.platform_from_model0().translation.z();
-    const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
+    const Pinhole& k = th.rig.sensor(*th.thermal).pinhole();
     std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours);
     for (double pol : {0.0, 1.0})
       for (double blur : {0.7, 1.5, 3.0}) {

@@ -30,8 +30,8 @@ struct Fixture {
     rig.set_platform_from_world(mv::standoff_platform_from_world(100.0, 0.5, 0.05));
     color_from_world = rig.sensor_from_world(0);
     ladar_from_world = rig.sensor_from_world(2);
-    color = rig.sensor(0).intrinsics;
-    ladar = rig.sensor(2).intrinsics;
+    color = rig.sensor(0).pinhole();
+    ladar = rig.sensor(2).pinhole();
   }
   void predict_edges() {
     predictor.predict_edges(color, color_from_world, mv::Rigid3::identity(), {}, workspace, edges);

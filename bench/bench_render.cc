@@ -74,8 +74,8 @@ const FusionInputs& fusion_inputs() {
     Fixture& fx = fixture();
     const Rig& rig = fx.frame.rig;
     FusionInputs i;
-    i.c = rig.sensor(fx.frame.color_sensor).intrinsics;
-    i.f = rig.sensor(fx.frame.thermal_sensor).intrinsics;
+    i.c = rig.sensor(fx.frame.color_sensor).pinhole();
+    i.f = rig.sensor(fx.frame.thermal_sensor).pinhole();
     i.flir_from_color = rig.sensor_from_sensor(fx.frame.thermal_sensor, fx.frame.color_sensor);
     i.color = fx.frame.color.rgb;
     i.flir = fx.frame.thermal.image;
@@ -106,7 +106,7 @@ void BM_HsvFusionPerPixelMap(benchmark::State& state, HsvMode mode) {
   const std::size_t range = fx.frame.range_sensor;
   const PixelMap map = per_pixel_depth_map(
       in.c, in.f, in.flir_from_color,
-      optical_depth_from_range(fx.frame.range.measured, rig.sensor(range).intrinsics,
+      optical_depth_from_range(fx.frame.range.measured, rig.sensor(range).pinhole(),
                                rig.sensor_from_sensor(fx.frame.color_sensor, range), in.c),
       in.depth);
   for (auto _ : state) benchmark::DoNotOptimize(fuse_hsv(in.color, in.flir, map, mode, 0.4));

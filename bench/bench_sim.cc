@@ -110,7 +110,7 @@ void BM_Cast(benchmark::State& state) {
   }();
   const RayScene& scene = vehicle_only ? vehicle_scene : *f.world.scene;
   const Rigid3 pose = vehicle_only ? standoff_platform_from_world(15, 0.5, 0.1) : f.world.rig.sensor_from_world(0);
-  const std::vector<Ray> rays = PinholeRays(f.world.rig.sensor(0).intrinsics, pose).centre_rays();
+  const std::vector<Ray> rays = PinholeRays(f.world.rig.sensor(0).pinhole(), pose).centre_rays();
   std::size_t hits = 0;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {

@@ -93,7 +93,7 @@ Scene big_range_scene() {
   for (SensorEntry& e : s.sensors) {
     if (e.sensor.kind != SensorKind::range) continue;
     const RangeImage& small = data.ranges.at(e.sensor.name);
-    Pinhole& k = e.sensor.intrinsics;
+    Pinhole& k = e.sensor.pinhole();
     const double fu = 1000.0 / k.width, fv = 250.0 / k.height;
     k.su *= fu, k.sv *= fv;
     k.tu = (k.tu + 0.5) * fu - 0.5, k.tv = (k.tv + 0.5) * fv - 0.5;
@@ -123,7 +123,7 @@ void BM_Open3DVisualizer250kRotating(benchmark::State& state) {
   const Rig rig = s.rig();
   const std::size_t l = *rig.find_kind(SensorKind::range);
   const RangeImage& range = data.ranges.at(rig.sensor(l).name);
-  const Pinhole& k = rig.sensor(l).intrinsics;
+  const Pinhole& k = rig.sensor(l).pinhole();
   const Rigid3 world_from_range = rig.sensor_from_world(l).inverse();
   auto cloud = std::make_shared<open3d::geometry::PointCloud>();
   for (int v = 0; v < range.height; ++v)

@@ -1,4 +1,4 @@
-// fuzz/fuzz_point_cloud.cc: the point cloud readers (io/point_cloud_io.h) on arbitrary
+// fuzz/fuzz_point_cloud.cc: the point cloud readers (sensor/point_cloud_io.h) on arbitrary
 // bytes. The first byte picks the reader (PCD, KITTI .bin, nuScenes .pcd.bin); the rest
 // is the file. A cloud it accepts must have per-point fields of its own length, and go
 // onto a spherical range image.
@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "fuzz/fuzz_support.h"
-#include "io/point_cloud_io.h"
+#include "sensor/point_cloud_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;

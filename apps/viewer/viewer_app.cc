@@ -400,7 +400,7 @@ struct ViewerApp::Impl {
       const Viewport vp = fit_viewport(d.width, d.height, Viewport{0, 0, w, h});
       const double top = h - vp.y - vp.height;  // fit_viewport's y is from the bottom
       const Eigen::Vector2d pixel((fx * w - vp.x) * d.width / vp.width - 0.5, (fy * h - top) * d.height / vp.height - 0.5);
-      SensorCamera cam{rig.sensor(*s).intrinsics, rig.sensor_from_world(*s)};
+      SensorCamera cam{rig.sensor(*s).pinhole(), rig.sensor_from_world(*s)};
       // The range image shows the sensor's pixels; rays through the optical images hit the model.
       hit = pick(*pick_layer(source), ray_through_pixel(Camera(cam), pixel, d.width, d.height));
     }
@@ -495,7 +495,7 @@ struct ViewerApp::Impl {
         if (const auto i = sensor_arg(c)) model.set_xy_offset(*i, Eigen::Vector2d(n(1), n(2)));
       } else if (v == "intrinsics") {
         if (const auto i = sensor_arg(c)) {
-          Pinhole k = model.rig().sensor(*i).intrinsics;
+          Pinhole k = model.rig().sensor(*i).pinhole();
           k.su = n(1), k.sv = n(2), k.tu = n(3), k.tv = n(4);
           model.set_intrinsics(*i, k);
         }
@@ -731,8 +731,8 @@ struct ViewerApp::Impl {
       const Rig& rig = model.rig();
       for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
         ImGui::PushID(100 + static_cast<int>(i));
-        Pinhole k = rig.sensor(i).intrinsics;
-        const Pinhole& k0 = model.opened_rig().sensor(i).intrinsics;
+        Pinhole k = rig.sensor(i).pinhole();
+        const Pinhole& k0 = model.opened_rig().sensor(i).pinhole();
         ImGui::Text("%s", rig.sensor(i).name.c_str());
         bool ch = slider_d("su px", k.su, k0.su * 0.95, k0.su * 1.05, "%.2f");
         ch |= slider_d("sv px", k.sv, k0.sv * 0.95, k0.sv * 1.05, "%.2f");

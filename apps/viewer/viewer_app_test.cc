@@ -106,7 +106,7 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   cv::cvtColor(rgb_bgr, img, cv::COLOR_BGR2RGB);
   const Rig& rig = r.model.rig();
   const auto ci = *rig.find_kind(SensorKind::color);
-  const Pinhole& k = rig.sensor(ci).intrinsics;
+  const Pinhole& k = rig.sensor(ci).pinhole();
   const Rigid3 color_from_world = rig.sensor_from_world(ci);
   const Viewport vp = fit_viewport(k.width, k.height, Viewport{0, 0, img.cols, img.rows});
   const double top = img.rows - vp.y - vp.height;

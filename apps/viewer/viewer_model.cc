@@ -284,8 +284,8 @@ PointReport ViewerModel::describe(const Eigen::Vector3d& p) const {
     PointReport::InSensor s;
     s.name = rig.sensor(i).name;
     s.p_in_sensor = rig.sensor_from_world(i) * p;
-    s.pixel = project(rig.sensor(i).intrinsics, s.p_in_sensor);
-    s.on_image = s.pixel && rig.sensor(i).intrinsics.contains(*s.pixel);
+    s.pixel = project(rig.sensor(i).pinhole(), s.p_in_sensor);
+    s.on_image = s.pixel && rig.sensor(i).pinhole().contains(*s.pixel);
     r.sensors.push_back(std::move(s));
   }
   return r;
@@ -297,7 +297,7 @@ Scene ViewerModel::current_scene() const {
   s.platform_from_world = r.platform_from_world();
   for (SensorEntry& e : s.sensors)
     if (const auto i = r.find(e.sensor.name)) {
-      e.sensor.intrinsics = r.sensor(*i).intrinsics;
+      e.sensor.model = r.sensor(*i).model;
       e.sensor.sensor_from_platform = r.sensor(*i).sensor_from_platform;
     }
   return s;

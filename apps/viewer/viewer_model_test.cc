@@ -77,7 +77,7 @@ TEST(ViewerModel, XYOffsetMovesOnlyThatSensorsOverlay) {
   const auto flir = *m.rig().find_kind(SensorKind::thermal);
   const Eigen::Vector2d c0 = edge_box(*m.views().edges(SensorKind::color)).center();
   const Eigen::Vector2d f0 = edge_box(*m.views().edges(SensorKind::thermal)).center();
-  const double su = m.rig().sensor(flir).intrinsics.su;
+  const double su = m.rig().sensor(flir).pinhole().su;
   const double z = m.views().model_depth();
   ASSERT_TRUE(m.set_xy_offset(flir, m.rig().xy_offset(flir) + Eigen::Vector2d(0.2, 0)));
   const Eigen::Vector2d f1 = edge_box(*m.views().edges(SensorKind::thermal)).center();
@@ -91,7 +91,7 @@ TEST(ViewerModel, CalibrationScaleGrowsTheOverlayAboutTheImageCentre) {
   ViewerModel m;
   ASSERT_TRUE(m.open(simulated_scene()));
   const auto color = *m.rig().find_kind(SensorKind::color);
-  Pinhole k = m.rig().sensor(color).intrinsics;
+  Pinhole k = m.rig().sensor(color).pinhole();
   const auto before = m.views().edges(SensorKind::color)->edges;
   k.su *= 1.02;
   k.tu += 3;
@@ -111,7 +111,7 @@ TEST(ViewerModel, CalibrationScaleGrowsTheOverlayAboutTheImageCentre) {
   EXPECT_GT(compared, 10);
   k.su = -1;
   EXPECT_FALSE(m.set_intrinsics(color, k));
-  EXPECT_GT(m.rig().sensor(color).intrinsics.su, 0);
+  EXPECT_GT(m.rig().sensor(color).pinhole().su, 0);
 }
 
 TEST(ViewerModel, SaveRefusesTheInputAndWritesTheRefinedRig) {
@@ -131,7 +131,7 @@ TEST(ViewerModel, PointOfInterestIsReportedInEveryFrame) {
   ViewerModel m;
   ASSERT_TRUE(m.open(simulated_scene()));
   const auto color = *m.rig().find_kind(SensorKind::color);
-  const Pinhole k = m.rig().sensor(color).intrinsics;
+  const Pinhole k = m.rig().sensor(color).pinhole();
   // A point 80 m along the color camera's optical axis lands on (tu, tv) (eq 2).
   const Eigen::Vector3d p = m.rig().sensor_from_world(color).inverse() * Eigen::Vector3d(0, 0, 80);
   m.set_point_of_interest(p);

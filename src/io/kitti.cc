@@ -140,6 +140,8 @@ std::vector<KittiObject> parse_kitti_labels(std::string_view text, const std::st
     KittiObject o;
     o.type = std::string(w[0]);
     o.truncated = v[1];
+    if (!(v[2] >= -1 && v[2] <= 3 && v[2] == std::floor(v[2])))
+      throw InputError(name, where, "occlusion (field 3) must be -1 (DontCare), 0, 1, 2 or 3");
     o.occluded = static_cast<int>(v[2]);
     o.alpha = v[3];
     o.box_2d = {v[4], v[5], v[6], v[7]};

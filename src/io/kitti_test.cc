@@ -11,7 +11,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
-#include "io/point_cloud_io.h"
+#include "sensor/point_cloud_io.h"
 
 namespace mv {
 namespace {
@@ -81,6 +81,7 @@ TEST(KittiLabels, CornersByHand) {
   EXPECT_LT((c1[0] - Eigen::Vector3d(2, 2, 28)).norm(), 1e-12);
   EXPECT_THROW(parse_kitti_labels("Car 0 0 0 1 2 3 4 1 1 1 0 0\n", "label.txt"), InputError);
   EXPECT_THROW(parse_kitti_labels("Car 0 0 0 1 2 3 4 0 1 1 0 0 5 0\n", "label.txt"), InputError);  // zero height
+  EXPECT_THROW(parse_kitti_labels("Car 0 7e82 0 1 2 3 4 1 1 1 0 0 5 0\n", "label.txt"), InputError);  // occlusion (a fuzzer's find)
 }
 
 // On the shared frames: each labelled, untruncated object's 3-D box, projected with

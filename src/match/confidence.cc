@@ -38,10 +38,10 @@ double display_scale(const Hypothesis& h, int i, double depth) {
     case kDheading:
     case kDpitch:
     case kDroll: return kRadToDeg;
-    case kFlirDx: return h.thermal ? h.rig.sensor(*h.thermal).intrinsics.su / depth : 0;
-    case kFlirDy: return h.thermal ? h.rig.sensor(*h.thermal).intrinsics.sv / depth : 0;
-    case kLadarDx: return h.range ? h.rig.sensor(*h.range).intrinsics.su / depth : 0;
-    case kLadarDy: return h.range ? h.rig.sensor(*h.range).intrinsics.sv / depth : 0;
+    case kFlirDx: return h.thermal ? h.rig.sensor(*h.thermal).pinhole().su / depth : 0;
+    case kFlirDy: return h.thermal ? h.rig.sensor(*h.thermal).pinhole().sv / depth : 0;
+    case kLadarDx: return h.range ? h.rig.sensor(*h.range).pinhole().su / depth : 0;
+    case kLadarDy: return h.range ? h.rig.sensor(*h.range).pinhole().sv / depth : 0;
     default: return 1.0;
   }
 }

@@ -54,7 +54,7 @@ Rig Hypothesis::rig_at(const MatchParams& p) const {
   if (thermal) out.set_xy_offset(*thermal, rig.xy_offset(*thermal) + Eigen::Vector2d(p[kFlirDx], p[kFlirDy]));
   if (range) out.set_xy_offset(*range, rig.xy_offset(*range) + Eigen::Vector2d(p[kLadarDx], p[kLadarDy]));
   if (color && (p[kColorSuScale] != 0 || p[kColorSvScale] != 0)) {
-    Pinhole k = rig.sensor(*color).intrinsics;
+    Pinhole k = rig.sensor(*color).pinhole();
     k.su *= 1 + p[kColorSuScale];
     k.sv *= 1 + p[kColorSvScale];
     out.set_intrinsics(*color, k);
@@ -70,7 +70,7 @@ Hypothesis Hypothesis::moved_to(const MatchParams& p) const {
 
 namespace {
 Eigen::Vector2d offset_px(const Rig& rig, std::size_t sensor, std::size_t reference, double depth_m) {
-  const Pinhole& k = rig.sensor(sensor).intrinsics;
+  const Pinhole& k = rig.sensor(sensor).pinhole();
   const Eigen::Vector2d d = rig.xy_offset(sensor) - rig.xy_offset(reference);
   return {k.su * d.x() / depth_m, k.sv * d.y() / depth_m};
 }
@@ -96,7 +96,7 @@ PoseErrors pose_errors(const Hypothesis& truth, const Rig& estimate) {
   e.tilt_deg = std::atan2(up_true.cross(up_est).norm(), up_true.dot(up_est)) * 180.0 / std::numbers::pi;
   const double depth = t.translation.z();
   auto err_px = [&](std::size_t i) {
-    const Pinhole& k = truth.rig.sensor(i).intrinsics;
+    const Pinhole& k = truth.rig.sensor(i).pinhole();
     const Eigen::Vector2d d = estimate.xy_offset(i) - truth.rig.xy_offset(i);
     const Eigen::Vector2d c =
         truth.color ? Eigen::Vector2d(estimate.xy_offset(*truth.color) - truth.rig.xy_offset(*truth.color))

@@ -156,7 +156,7 @@ OpticalTermOptions flir_gradient_options(const OpticalTermOptions& o) {
 // allows (6 m nearer), grown by margin_m across and 12 px (the FLIR offset box is
 // 8 px). Empty (= the whole image) when the object's centre is not in front of the sensor.
 cv::Rect object_window(const Hypothesis& h, std::size_t i, const Model& model, double margin_m) {
-  const Pinhole& k = h.rig.sensor(i).intrinsics;
+  const Pinhole& k = h.rig.sensor(i).pinhole();
   const Eigen::Vector3d centre = h.rig.sensor_from_world(i) * (h.world_from_model * (model.bbox_min() + 0.5 * model.size()));
   const std::optional<Eigen::Vector2d> p = project(k, centre);
   if (!p || !(centre.z() > 1.0)) return {};
@@ -174,7 +174,7 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
     : predictor_(&predictor), start_(std::move(start)), options_(options) {
   const MatchWeights& w = options_.weights;
   if (start_.color && !data.color.empty() && w.color > 0) {
-    check_size(data.color, start_.rig.sensor(*start_.color).intrinsics, "color");
+    check_size(data.color, start_.rig.sensor(*start_.color).pinhole(), "color");
     if (gradients_from && !gradients_from->color_grad_.empty() &&
         same_gradient(gradients_from->options_.optical, options_.optical))
       color_grad_ = gradients_from->color_grad_;
@@ -184,7 +184,7 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
     use_color_ = true;
   }
   if (start_.thermal && !data.thermal.empty() && w.flir > 0) {
-    check_size(data.thermal, start_.rig.sensor(*start_.thermal).intrinsics, "thermal");
+    check_size(data.thermal, start_.rig.sensor(*start_.thermal).pinhole(), "thermal");
     const OpticalTermOptions fo = flir_gradient_options(options_.optical);
     if (gradients_from && !gradients_from->flir_grad_.empty() &&
         same_gradient(flir_gradient_options(gradients_from->options_.optical), fo))
@@ -195,7 +195,7 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
     use_flir_ = true;
   }
   if (start_.range && data.range && w.range > 0) {
-    const Pinhole& k = start_.rig.sensor(*start_.range).intrinsics;
+    const Pinhole& k = start_.rig.sensor(*start_.range).pinhole();
     if (data.range->width != k.width || data.range->height != k.height ||
         data.range->range_m.size() != static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height))
       throw InputError("<match>", "range", "range image size differs from the range sensor's");
@@ -206,7 +206,7 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
 
 double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<MatchedRangePixel>* details) const {
   const RangeTermOptions& o = options_.range;
-  const Pinhole& k = rig.sensor(*start_.range).intrinsics;
+  const Pinhole& k = rig.sensor(*start_.range).pinhole();
   const int n = std::max(1, o.footprint_samples);
   const SampledSurface s =
       predictor_->sample_surface(footprint_pinhole(k, n), rig.sensor_from_world(*start_.range), start_.world_from_model);
@@ -307,7 +307,7 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
   const OpticalTermOptions& o = options_.optical;
   const RigSensor& rs = rig.sensor(sensor);
   const PredictedEdges pe =
-      predictor_->predict_edges(rs.intrinsics, rig.sensor_from_world(sensor), start_.world_from_model, options_.edges);
+      predictor_->predict_edges(rs.pinhole(), rig.sensor_from_world(sensor), start_.world_from_model, options_.edges);
   const double inv_sat = 1.0 / image.saturation;
   const double spacing = std::max(0.25, o.sample_spacing_px);
   double score = 0;

@@ -118,7 +118,7 @@ int MatchStages::grid_scan(const Score& score, MatchParams& p, int ix, int iy, d
 std::optional<Eigen::Vector2d> MatchStages::flir_centre_px(const MatchParams& q) {
   const std::size_t ti = *start.thermal;
   const Rig r = start.rig_at(q);
-  return project(r.sensor(ti).intrinsics, r.sensor_from_world(ti) * (start.world_from_model * centre_in_model));
+  return project(r.sensor(ti).pinhole(), r.sensor_from_world(ti) * (start.world_from_model * centre_in_model));
 }
 
 MatchStages::FlirRegions MatchStages::regions_at(const MatchParams& p) {
@@ -128,7 +128,7 @@ MatchStages::FlirRegions MatchStages::regions_at(const MatchParams& p) {
   const std::optional<Eigen::Vector2d> c = flir_centre_px(p);
   if (!c) return fr;
   const Rig rig = start.rig_at(p);
-  fr.regions = silhouette_regions(predictor, rig.sensor(ti).intrinsics, rig.sensor_from_world(ti), start.world_from_model,
+  fr.regions = silhouette_regions(predictor, rig.sensor(ti).pinhole(), rig.sensor_from_world(ti), start.world_from_model,
                                   o.flir_region_band_px);
   fr.centre_px = *c;
   return fr;
@@ -232,7 +232,7 @@ int MatchStages::colour_scan(MatchParams& base) {
   co.weights = {0, 1, 0};
   co.optical.blur_px = o.colour_scan_blur_px;
   const MatchError colour_only(predictor, start, in.data, co, &error);
-  const Pinhole& kc = start.rig.sensor(*start.color).intrinsics;
+  const Pinhole& kc = start.rig.sensor(*start.color).pinhole();
   const double z = std::max(1.0, start.platform_from_model0().translation.z() + base[kDz]);
   const int n = static_cast<int>(std::lround(o.colour_scan_px / o.colour_scan_step_px));
   std::vector<MatchParams> cand;

@@ -242,7 +242,7 @@ TEST(Gradient, UpsampledGradientLocatesAnAxisAlignedEdgeBetweenPixelCentres) {
 SilhouetteRegions truth_flir_regions(const Frame& f, const FeaturePredictor& pred) {
   const Hypothesis h = truth_hypothesis(f);
   const std::size_t ti = *h.thermal;
-  return silhouette_regions(pred, h.rig.sensor(ti).intrinsics, h.rig.sensor_from_world(ti), h.world_from_model);
+  return silhouette_regions(pred, h.rig.sensor(ti).pinhole(), h.rig.sensor_from_world(ti), h.world_from_model);
 }
 
 TEST(SilhouetteRegion, InsidePointsAreTheSimulatedObjectAndTheBandIsNot) {
@@ -356,7 +356,7 @@ TEST(MatchError, FlirTermAloneIsMinimalAtTheTrueOffset) {
   const FeaturePredictor pred(f.model);
   const Hypothesis th = truth_hypothesis(f);
   const double z = th.platform_from_model0().translation.z();
-  const Pinhole& k = th.rig.sensor(*th.thermal).intrinsics;
+  const Pinhole& k = th.rig.sensor(*th.thermal).pinhole();
   for (double blur : {0.7, 1.5}) {
     MatchErrorOptions o;
     o.weights = {0, 0, 1};
@@ -598,7 +598,7 @@ TEST(Search, FlirOffsetScanFindsAnOffsetSixPixelsOff) {
   const Frame& f = apc_frame();
   const Hypothesis th = truth_hypothesis(f);
   const double z = th.platform_from_model0().translation.z();
-  const Pinhole& kf = th.rig.sensor(*th.thermal).intrinsics;
+  const Pinhole& kf = th.rig.sensor(*th.thermal).pinhole();
   for (const Eigen::Vector2d& off_px : {Eigen::Vector2d(6, 0), Eigen::Vector2d(-4, 4)}) {
     MatchParams off{};
     off[kFlirDx] = off_px.x() * z / kf.su, off[kFlirDy] = off_px.y() * z / kf.sv;

@@ -49,12 +49,12 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
   p[kDpitch] = uniform(r.pitch_roll_deg * deg);
   p[kDroll] = uniform(r.pitch_roll_deg * deg);
   if (h.thermal) {
-    const Pinhole& k = h.rig.sensor(*h.thermal).intrinsics;
+    const Pinhole& k = h.rig.sensor(*h.thermal).pinhole();
     p[kFlirDx] = uniform(r.flir_px) * z / k.su;
     p[kFlirDy] = uniform(r.flir_px) * z / k.sv;
   }
   if (h.range) {
-    const Pinhole& k = h.rig.sensor(*h.range).intrinsics;
+    const Pinhole& k = h.rig.sensor(*h.range).pinhole();
     p[kLadarDx] = uniform(r.ladar_px) * z / k.su;
     p[kLadarDy] = uniform(r.ladar_px) * z / k.sv;
   }
@@ -64,7 +64,7 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
 Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options) {
   const std::optional<std::size_t> sensor = start.color ? start.color : start.thermal ? start.thermal : start.range;
   if (!options.reduce_model || !sensor) return model;
-  const Pinhole& k = start.rig.sensor(*sensor).intrinsics;
+  const Pinhole& k = start.rig.sensor(*sensor).pinhole();
   ReductionOptions r = options.reduction;
   r.footprint_m = start.depth_m() / std::max(k.su, k.sv);
   return reduce_model(model, r);
@@ -172,7 +172,7 @@ MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOpti
   r.scene.platform_from_world = r.rig.platform_from_world();
   for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
     r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;
-    r.scene.sensors[i].sensor.intrinsics = r.rig.sensor(i).intrinsics;
+    r.scene.sensors[i].sensor.model = r.rig.sensor(i).model;
   }
   return r;
 }

@@ -16,7 +16,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Pixels of sensor i to metres of XY offset at depth z, per axis.
 Eigen::Vector2d px_to_m(const Hypothesis& h, const std::optional<std::size_t>& i, double px, double z) {
   if (!i) return Eigen::Vector2d::Zero();
-  const Pinhole& k = h.rig.sensor(*i).intrinsics;
+  const Pinhole& k = h.rig.sensor(*i).pinhole();
   return {px * z / k.su, px * z / k.sv};
 }
 }  // namespace
@@ -59,7 +59,7 @@ TraceStep make_trace_step(const MatchError& error, const MatchParams& p, int ste
   if (h.thermal) t.flir_offset_m = rig.xy_offset(*h.thermal);
   if (h.range) t.ladar_offset_m = rig.xy_offset(*h.range);
   t.offsets_px = offsets_in_pixels(h, rig, (rig.platform_from_world() * h.world_from_model).translation.z());
-  if (h.color) t.color_su = rig.sensor(*h.color).intrinsics.su, t.color_sv = rig.sensor(*h.color).intrinsics.sv;
+  if (h.color) t.color_su = rig.sensor(*h.color).pinhole().su, t.color_sv = rig.sensor(*h.color).pinhole().sv;
   t.terms = error.evaluate_rig(rig, &t.matched);
   return t;
 }
@@ -86,7 +86,7 @@ class PolishResiduals {
                         (error.uses_flir() ? opt.weights.flir : 0);
     const Rig rig = h.rig_at(base);
     auto edges_of = [&](std::size_t sensor, bool internal, std::vector<EdgeSample>& out) {
-      const PredictedEdges pe = error.predictor().predict_edges(rig.sensor(sensor).intrinsics,
+      const PredictedEdges pe = error.predictor().predict_edges(rig.sensor(sensor).pinhole(),
                                                                 rig.sensor_from_world(sensor), h.world_from_model, opt.edges);
       for (const PredictedEdge& e : pe.edges) {
         if (!internal && e.kind == EdgeKind::internal) continue;
@@ -101,7 +101,7 @@ class PolishResiduals {
     if (error.uses_color()) edges_of(*h.color, opt.optical.color_internal_edges, color_);
     if (error.uses_flir()) edges_of(*h.thermal, opt.optical.flir_internal_edges, flir_);
     if (error.uses_range()) {
-      const SampledSurface s = error.predictor().sample_surface(rig.sensor(*h.range).intrinsics,
+      const SampledSurface s = error.predictor().sample_surface(rig.sensor(*h.range).pinhole(),
                                                                 rig.sensor_from_world(*h.range), h.world_from_model);
       for (const SurfaceSample& ss : s.samples) range_.push_back(ss.p_in_world);
     }
@@ -130,7 +130,7 @@ class PolishResiduals {
     }
     int r = 0;
     auto optical = [&](const std::vector<EdgeSample>& samples, std::size_t sensor, const GradientImage& g, double w) {
-      const Pinhole& k = rig.sensor(sensor).intrinsics;
+      const Pinhole& k = rig.sensor(sensor).pinhole();
       const Rigid3 t = rig.sensor_from_world(sensor);
       for (const EdgeSample& s : samples) {
         const auto pa = project(k, t * s.p_in_world), pb = project(k, t * (s.p_in_world + 0.1 * s.dir_in_world));
@@ -145,7 +145,7 @@ class PolishResiduals {
     if (!color_.empty()) optical(color_, *h.color, error_.color_gradient(), wc_);
     if (!flir_.empty()) optical(flir_, *h.thermal, error_.flir_gradient(), wf_);
     if (!range_.empty()) {
-      const Pinhole& k = rig.sensor(*h.range).intrinsics;
+      const Pinhole& k = rig.sensor(*h.range).pinhole();
       const Rigid3 t = rig.sensor_from_world(*h.range);
       const RangeImage& data = *error_.range_data();
       const double tau2 = error_.options().range.tau_m * error_.options().range.tau_m;

@@ -254,8 +254,8 @@ Scene scene_at_trace_step(const Scene& scene, const TraceStep& step) {
   if (SensorEntry* l = first(SensorKind::range); l && std::isfinite(step.ladar_offset_m.x()))
     l->sensor.sensor_from_platform.translation.head<2>() = step.ladar_offset_m;
   if (SensorEntry* c = first(SensorKind::color); c && step.color_su > 0 && step.color_sv > 0) {
-    c->sensor.intrinsics.su = step.color_su;
-    c->sensor.intrinsics.sv = step.color_sv;
+    c->sensor.pinhole().su = step.color_su;
+    c->sensor.pinhole().sv = step.color_sv;
   }
   (void)out.rig();  // validates the result (throws InputError naming the scene)
   return out;

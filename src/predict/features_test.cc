@@ -467,8 +467,8 @@ TEST(FeaturePredictor, ApcAt100mSilhouetteSurroundsItsCentreAndSamplesMatchAWorl
   const FeaturePredictor predictor(sc.apc);
   const Rigid3 color_from_world = sc.rig.sensor_from_world(0);
   const Rigid3 ladar_from_world = sc.rig.sensor_from_world(2);
-  const Pinhole& color = sc.rig.sensor(0).intrinsics;
-  const Pinhole& ladar = sc.rig.sensor(2).intrinsics;
+  const Pinhole& color = sc.rig.sensor(0).pinhole();
+  const Pinhole& ladar = sc.rig.sensor(2).pinhole();
 
   const PredictedEdges edges = predictor.predict_edges(color, color_from_world, Rigid3::identity());
   std::vector<cv::Point2f> outline;
@@ -525,7 +525,7 @@ TEST(FeaturePredictor, ApcAt100mSilhouetteSurroundsItsCentreAndSamplesMatchAWorl
 TEST(FeaturePredictor, WorkspaceReuseGivesTheSameAnswersAsFreshCalls) {
   const ApcScene sc;
   const FeaturePredictor predictor(sc.apc);
-  const Pinhole& color = sc.rig.sensor(0).intrinsics;
+  const Pinhole& color = sc.rig.sensor(0).pinhole();
   PredictionWorkspace ws;
   PredictedEdges out;
   SampledSurface samples;
@@ -539,8 +539,8 @@ TEST(FeaturePredictor, WorkspaceReuseGivesTheSameAnswersAsFreshCalls) {
       EXPECT_EQ(out.edges[i].edge, fresh.edges[i].edge);
       EXPECT_EQ(out.edges[i].a_pixel, fresh.edges[i].a_pixel);
     }
-    const SampledSurface sf = predictor.sample_surface(sc.rig.sensor(2).intrinsics, rig.sensor_from_world(2), {});
-    predictor.sample_surface(sc.rig.sensor(2).intrinsics, rig.sensor_from_world(2), {}, {}, ws, samples);
+    const SampledSurface sf = predictor.sample_surface(sc.rig.sensor(2).pinhole(), rig.sensor_from_world(2), {});
+    predictor.sample_surface(sc.rig.sensor(2).pinhole(), rig.sensor_from_world(2), {}, {}, ws, samples);
     ASSERT_EQ(samples.samples.size(), sf.samples.size());
     for (std::size_t i = 0; i < sf.samples.size(); ++i) EXPECT_EQ(samples.samples[i].range_m, sf.samples[i].range_m);
   }

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const mv::Model model = mv::builtin_model(name);
     mv::Rig rig = mv::fort_carson_rig();
     rig.set_platform_from_world(mv::standoff_platform_from_world(range, heading, depression));
-    const mv::Pinhole& k = rig.sensor(0).intrinsics;
+    const mv::Pinhole& k = rig.sensor(0).pinhole();
     const mv::Rigid3 color_from_world = rig.sensor_from_world(0);
 
     const mv::FeaturePredictor predictor(model);

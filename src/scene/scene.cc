@@ -19,6 +19,7 @@
 #include "geometry/fort_carson.h"
 #include "model/builtin.h"
 #include "sensor/image.h"
+#include "sensor/point_cloud_io.h"
 
 namespace mv {
 namespace fs = std::filesystem;
@@ -158,6 +159,11 @@ class Reader {
     if (i <= 0) fail(key, n, "must be positive, got " + n.Scalar());
     return i;
   }
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    if (n.IsScalar() && n.Scalar() == "true") return true;
+    if (n.IsScalar() && n.Scalar() == "false") return false;
+    fail(key, n, "expected true or false, got " + describe(n));
+  }
   std::string string(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) fail(key, n, "expected a string, got " + describe(n));
     if (n.Scalar().empty()) fail(key, n, "must not be empty");
@@ -290,18 +296,65 @@ void check_file(const Reader& rd, const Scene& scene, const YAML::Node& at, cons
   }
 }
 
+// A spinning lidar (geometry/spinning_lidar.h): the beam table given in full or as an
+// even fan, the azimuth grid, the range limit. Angles in degrees.
+SpinningLidar parse_lidar(const Reader& rd, const YAML::Node& n, const std::string& key) {
+  rd.check_keys(n, key, {"beam_elevations_deg", "beams", "columns", "azimuth_start_deg", "azimuth_step_deg",
+                         "clockwise", "max_range_m"});
+  constexpr double kDeg = std::numbers::pi / 180;
+  SpinningLidar l;
+  const YAML::Node table = n["beam_elevations_deg"], even = n["beams"];
+  if (bool(table) == bool(even)) rd.fail(key, n, "give the beams as either beam_elevations_deg or beams, not both");
+  if (table) {
+    if (!table.IsSequence() || table.size() < 1 || table.size() > 1024)
+      rd.fail(child(key, "beam_elevations_deg"), table, "must be a list of 1 to 1024 angles (degrees, top first)");
+    for (std::size_t i = 0; i < table.size(); ++i)
+      l.beam_elevation_rad.push_back(rd.number(table[i], index(child(key, "beam_elevations_deg"), i)) * kDeg);
+  } else {
+    const std::string bkey = child(key, "beams");
+    rd.check_keys(even, bkey, {"count", "top_deg", "bottom_deg"});
+    const int count = rd.positive_integer(rd.required(even, bkey, "count"), child(bkey, "count"));
+    if (count > 1024) rd.fail(child(bkey, "count"), even["count"], "must be at most 1024");
+    l.beam_elevation_rad = SpinningLidar::even_beams(count, rd.number(rd.required(even, bkey, "top_deg"), child(bkey, "top_deg")),
+                                                     rd.number(rd.required(even, bkey, "bottom_deg"), child(bkey, "bottom_deg")));
+  }
+  l.azimuth_count = rd.positive_integer(rd.required(n, key, "columns"), child(key, "columns"));
+  l.azimuth_start_rad = (n["azimuth_start_deg"] ? rd.number(n["azimuth_start_deg"], child(key, "azimuth_start_deg")) : 180) * kDeg;
+  l.azimuth_step_rad = n["azimuth_step_deg"] ? rd.positive(n["azimuth_step_deg"], child(key, "azimuth_step_deg")) * kDeg
+                                             : 2 * std::numbers::pi / l.azimuth_count;
+  if (const YAML::Node c = n["clockwise"]) l.clockwise = rd.boolean(c, child(key, "clockwise"));
+  if (const YAML::Node m = n["max_range_m"]) l.max_range_m = rd.positive(m, child(key, "max_range_m"));
+  try {
+    l.validate();
+  } catch (const InputError& e) {
+    rd.fail(child(key, e.key()), n, e.problem());
+  }
+  return l;
+}
+
 SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
                          bool check_files) {
-  rd.check_keys(n, key, {"name", "kind", "intrinsics", "sensor_from_platform", "data", "range_units"});
+  rd.check_keys(n, key, {"name", "kind", "intrinsics", "lidar", "sensor_from_platform", "data", "range_units"});
   SensorEntry s;
   s.sensor.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   s.sensor.kind = rd.choice<SensorKind>(rd.required(n, key, "kind"), child(key, "kind"), sensor_kind_from_string,
                                         {SensorKind::color, SensorKind::thermal, SensorKind::range});
-  s.sensor.intrinsics = parse_intrinsics(rd, rd.required(n, key, "intrinsics"), child(key, "intrinsics"));
+  const YAML::Node lidar = n["lidar"];
+  if (lidar && n["intrinsics"]) rd.fail(key, n, "a sensor has either intrinsics (a pinhole) or lidar, not both");
+  if (lidar) {
+    if (s.sensor.kind != SensorKind::range)
+      rd.fail(child(key, "lidar"), lidar, std::string("a lidar is a range sensor, this one is of kind ") + to_string(s.sensor.kind));
+    if (n["range_units"]) rd.fail(child(key, "range_units"), n["range_units"], "a lidar's data is a point cloud, in metres");
+    s.sensor.model = parse_lidar(rd, lidar, child(key, "lidar"));
+  } else {
+    s.sensor.model = parse_intrinsics(rd, rd.required(n, key, "intrinsics"), child(key, "intrinsics"));
+  }
   if (const YAML::Node p = n["sensor_from_platform"])
     s.sensor.sensor_from_platform = rd.pose(p, child(key, "sensor_from_platform"));
   if (const YAML::Node d = n["data"]) {
     s.data_file = rd.string(d, child(key, "data"));
+    if (lidar && !cloud_format_of(s.data_file))
+      rd.fail(child(key, "data"), d, "a lidar's data is a point cloud (.pcd, KITTI .bin, nuScenes .pcd.bin)");
     if (check_files) check_file(rd, scene, d, child(key, "data"), s.data_file);
   }
   if (const YAML::Node u = n["range_units"]) {
@@ -575,11 +628,31 @@ void write_pose(std::string& out, const std::string& indent, const std::string& 
   write_pose_lines(out, indent + "  ", indent + "  ", p);
 }
 
+void write_lidar(std::string& out, const SpinningLidar& l) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  out += "    lidar:\n";
+  out += "      beam_elevations_deg: [";
+  for (std::size_t i = 0; i < l.beam_elevation_rad.size(); ++i)
+    out += (i ? ", " : "") + number_text(l.beam_elevation_rad[i] / kDeg);
+  out += "]\n";
+  out += "      columns: " + std::to_string(l.azimuth_count) + "\n";
+  out += "      azimuth_start_deg: " + number_text(l.azimuth_start_rad / kDeg) + "\n";
+  out += "      azimuth_step_deg: " + number_text(l.azimuth_step_rad / kDeg) + "\n";
+  out += std::string("      clockwise: ") + (l.clockwise ? "true" : "false") + "\n";
+  out += "      max_range_m: " + number_text(l.max_range_m) + "\n";
+}
+
 void write_sensor(std::string& out, const SensorEntry& e) {
   const RigSensor& s = e.sensor;
-  const Pinhole& k = s.intrinsics;
   out += "  - name: " + quoted(s.name) + "\n";
   out += std::string("    kind: ") + to_string(s.kind) + "\n";
+  if (const SpinningLidar* l = std::get_if<SpinningLidar>(&s.model)) {
+    write_lidar(out, *l);
+    write_pose(out, "    ", "sensor_from_platform", s.sensor_from_platform);
+    if (!e.data_file.empty()) out += "    data: " + quoted(e.data_file) + "\n";
+    return;
+  }
+  const Pinhole& k = s.pinhole();
   if (k.distortion.is_zero()) {
     // One line per sensor, like a row of the paper's Table 1.
     out += "    intrinsics: {su: " + number_text(k.su) + ", sv: " + number_text(k.sv) + ", tu: " + number_text(k.tu) +
@@ -772,8 +845,12 @@ SceneData load_scene_data(const Scene& scene) {
   for (std::size_t i = 0; i < scene.sensors.size(); ++i) {
     const SensorEntry& s = scene.sensors[i];
     if (s.data_file.empty()) continue;
-    const Pinhole& k = s.sensor.intrinsics;
     try {
+      if (!s.sensor.is_pinhole()) {
+        data.clouds.emplace(s.sensor.name, read_point_cloud(scene.resolve(s.data_file)));
+        continue;
+      }
+      const Pinhole& k = s.sensor.pinhole();
       if (s.sensor.kind == SensorKind::range)
         data.ranges.emplace(s.sensor.name, load_range_image(scene.resolve(s.data_file), s.range_units, k.width, k.height));
       else

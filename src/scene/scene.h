@@ -25,6 +25,7 @@
 #include "geometry/rigid3.h"
 #include "model/import.h"
 #include "model/model.h"
+#include "sensor/point_cloud.h"
 #include "sensor/range_image.h"
 #include "sensor/rig.h"
 
@@ -36,7 +37,7 @@ namespace mv {
 inline constexpr int kSceneFormatVersion = 2;
 
 struct SensorEntry {
-  RigSensor sensor;       // name, kind, intrinsics (pixels), sensor_from_platform (metres)
+  RigSensor sensor;       // name, kind, model (a pinhole's pixels, a lidar's beams), sensor_from_platform (metres)
   std::string data_file;  // as written: relative to the scene file's folder, or absolute; empty = no data
   RangeUnits range_units; // how the data file's pixels convert to metres; range sensors only
 };
@@ -113,6 +114,7 @@ struct SceneData {
   std::vector<Model> models;                  // in Scene::models order, model frame (metres)
   std::map<std::string, cv::Mat> images;      // color and thermal data, by sensor name
   std::map<std::string, RangeImage> ranges;   // range data (metres), by sensor name
+  std::map<std::string, PointCloud> clouds;   // lidar sweeps (metres, the lidar's frame), by sensor name
 };
 
 // Loads every model (built-in or imported with its ImportOptions) and every sensor's

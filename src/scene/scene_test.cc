@@ -103,7 +103,7 @@ void expect_scenes_equal(const Scene& a, const Scene& b, double tol) {
     const SensorEntry &x = a.sensors[i], &y = b.sensors[i];
     EXPECT_EQ(x.sensor.name, y.sensor.name);
     EXPECT_EQ(x.sensor.kind, y.sensor.kind);
-    EXPECT_EQ(x.sensor.intrinsics, y.sensor.intrinsics) << x.sensor.name;  // exact, incl. distortion
+    EXPECT_EQ(x.sensor.pinhole(), y.sensor.pinhole()) << x.sensor.name;  // exact, incl. distortion
     expect_pose_near(x.sensor.sensor_from_platform, y.sensor.sensor_from_platform, tol, x.sensor.name);
     EXPECT_EQ(x.data_file, y.data_file);
     EXPECT_EQ(x.range_units, y.range_units) << x.sensor.name;
@@ -135,7 +135,7 @@ SensorEntry entry(const std::string& name, SensorKind kind, const Pinhole& k, co
   SensorEntry e;
   e.sensor.name = name;
   e.sensor.kind = kind;
-  e.sensor.intrinsics = k;
+  e.sensor.model = k;
   e.sensor.sensor_from_platform = mount;
   e.data_file = data;
   e.range_units = units;
@@ -211,9 +211,9 @@ TEST(Scene, DefaultSceneIsFortCarsonRigWithApcAt100m) {
   EXPECT_EQ(d.path, "");
   ASSERT_EQ(d.sensors.size(), 3u);
   EXPECT_EQ(d.sensors[0].sensor.name, "color");
-  EXPECT_EQ(d.sensors[0].sensor.intrinsics, fort_carson::color());
+  EXPECT_EQ(d.sensors[0].sensor.pinhole(), fort_carson::color());
   EXPECT_EQ(d.sensors[1].sensor.kind, SensorKind::thermal);
-  EXPECT_EQ(d.sensors[2].sensor.intrinsics, fort_carson::ladar());
+  EXPECT_EQ(d.sensors[2].sensor.pinhole(), fort_carson::ladar());
   EXPECT_NEAR(d.sensors[2].range_units.max_range_m, 1074 * 0.3048, 1e-12);
   for (const auto& s : d.sensors) EXPECT_TRUE(s.data_file.empty());
   ASSERT_EQ(d.models.size(), 1u);
@@ -245,9 +245,9 @@ TEST(Scene, ExampleFileLoadsAndMatchesTable1) {
   const std::string path = std::string(MODELVIEW_SOURCE_DIR) + "/data/scenes/fort-carson.yaml";
   const Scene s = load_scene(path);
   ASSERT_EQ(s.sensors.size(), 3u);
-  EXPECT_EQ(s.sensors[0].sensor.intrinsics, fort_carson::color());
-  EXPECT_EQ(s.sensors[1].sensor.intrinsics, fort_carson::flir());
-  EXPECT_EQ(s.sensors[2].sensor.intrinsics, fort_carson::ladar());
+  EXPECT_EQ(s.sensors[0].sensor.pinhole(), fort_carson::color());
+  EXPECT_EQ(s.sensors[1].sensor.pinhole(), fort_carson::flir());
+  EXPECT_EQ(s.sensors[2].sensor.pinhole(), fort_carson::ladar());
   const Rig rig = s.rig();
   const Rig expected = fort_carson_rig();
   for (std::size_t i = 0; i < 3; ++i)
@@ -273,7 +273,7 @@ TEST(Scene, DocumentedCompleteExampleParses) {
   const auto end = text.find("```", start + 8);
   const Scene s = parse_scene(text.substr(start + 8, end - start - 8), "docs/scene-format.md");
   ASSERT_EQ(s.sensors.size(), 3u);
-  EXPECT_EQ(s.sensors[1].sensor.intrinsics.distortion.k1, -0.05);
+  EXPECT_EQ(s.sensors[1].sensor.pinhole().distortion.k1, -0.05);
   EXPECT_EQ(s.sensors[2].range_units, RangeUnits{});
   ASSERT_EQ(s.models.size(), 2u);
   EXPECT_EQ(s.models[1].import.up, Axis::pos_z);
@@ -591,6 +591,77 @@ TEST(SceneData, ImageSizeDisagreeingWithIntrinsicsIsAnInputError) {
     EXPECT_NE(e.problem().find("small.png"), std::string::npos) << e.problem();
     EXPECT_NE(e.problem().find("720x480"), std::string::npos) << e.problem();
   }
+}
+
+}  // namespace
+}  // namespace mv
+
+namespace mv {
+namespace {
+
+// A full rig with a camera and a spinning lidar whose data is a KITTI sweep.
+const std::string kLidarScene = R"(modelview_scene: 2
+rig:
+  mode: full
+  platform_from_world: {translation: [0, 0, 20]}
+sensors:
+  - name: cam2
+    kind: color
+    intrinsics: {su: 721.5, sv: 721.5, tu: 609.6, tv: 172.9, width: 1242, height: 375}
+  - name: velo
+    kind: range
+    lidar:
+      beams: {count: 64, top_deg: 2, bottom_deg: -24.9}
+      columns: 2048
+      max_range_m: 100
+    sensor_from_platform: {translation: [0, -0.08, 0.27]}
+    data: sweep.bin
+)";
+
+TEST(SceneLidar, ReadWrittenBackAndLoaded) {
+  TempDir dir;
+  std::string sweep;
+  for (float v : {10.f, 1.f, -1.f, 0.25f, 20.f, -2.f, 0.5f, 0.75f}) sweep.append(reinterpret_cast<const char*>(&v), 4);
+  dir.write("sweep.bin", sweep);
+  const Scene s = load_scene(dir.write("lidar.yaml", kLidarScene));
+  ASSERT_EQ(s.sensors.size(), 2u);
+  const RigSensor& velo = s.sensors[1].sensor;
+  ASSERT_FALSE(velo.is_pinhole());
+  const SpinningLidar& l = std::get<SpinningLidar>(velo.model);
+  EXPECT_EQ(l.rows(), 64);
+  EXPECT_EQ(l.cols(), 2048);
+  EXPECT_NEAR(l.beam_elevation_rad.front(), 2 * std::numbers::pi / 180, 1e-15);
+  EXPECT_NEAR(l.azimuth_start_rad, std::numbers::pi, 1e-15);  // the defaults: from behind, clockwise, a full turn
+  EXPECT_NEAR(l.azimuth_step_rad * 2048, 2 * std::numbers::pi, 1e-12);
+  EXPECT_TRUE(l.clockwise);
+  EXPECT_EQ(l.max_range_m, 100);
+  EXPECT_THROW((void)velo.pinhole(), InputError);  // pinhole-only code refuses it by name
+  // Written back, it reads the same (the beam table written in full).
+  const Scene back = parse_scene(to_yaml(s), dir.file("lidar.yaml"));
+  const SpinningLidar& l2 = std::get<SpinningLidar>(back.sensors[1].sensor.model);
+  ASSERT_EQ(l2.beam_elevation_rad.size(), 64u);
+  for (int i = 0; i < 64; ++i) EXPECT_NEAR(l2.beam_elevation_rad[i], l.beam_elevation_rad[i], 1e-15);
+  EXPECT_NEAR(l2.azimuth_step_rad, l.azimuth_step_rad, 1e-15);
+  EXPECT_EQ(back.sensors[1].data_file, "sweep.bin");
+  // Loaded: the sweep, in the lidar's frame.
+  const SceneData data = load_scene_data(s);
+  ASSERT_EQ(data.clouds.count("velo"), 1u);
+  EXPECT_EQ(data.clouds.at("velo").size(), 2u);
+  EXPECT_EQ(data.clouds.at("velo").points[1], Eigen::Vector3f(20, -2, 0.5f));
+}
+
+TEST(SceneLidar, ErrorsNameTheKey) {
+  const auto broken = [](const std::string& from, const std::string& to) { return replaced(kLidarScene, from, to); };
+  expect_error(broken("mode: full", "mode: constrained"), "sensors[1]", "use a full rig");
+  expect_error(broken("    kind: range\n    lidar:", "    kind: thermal\n    lidar:"), "sensors[1].lidar", "a lidar is a range sensor");
+  expect_error(broken("      columns: 2048\n", ""), "sensors[1].lidar.columns", "missing required key 'columns'");
+  expect_error(broken("beams: {count: 64, top_deg: 2, bottom_deg: -24.9}", "beam_elevations_deg: [1, 2]"),
+               "sensors[1].lidar.beam_elevation_rad", "must decrease");
+  expect_error(broken("      max_range_m: 100\n", "      max_range_m: 100\n      azimuth_step_deg: 1\n"),
+               "sensors[1].lidar.azimuth_count", "more than one turn");
+  expect_error(broken("data: sweep.bin", "data: sweep.png"), "sensors[1].data", "a lidar's data is a point cloud");
+  expect_error(broken("      max_range_m: 100\n", "      max_range_m: 100\n      clockwise: maybe\n"),
+               "sensors[1].lidar.clockwise", "expected true or false");
 }
 
 }  // namespace

@@ -57,6 +57,9 @@ void Rig::check_mounting(const RigSensor& s) const {
   const std::string key = s.name + ".sensor_from_platform";
   if (!s.sensor_from_platform.is_finite()) throw InputError(kRigFile, key, "transform is not finite");
   if (mode_ != RigMode::constrained) return;
+  if (!s.is_pinhole())
+    throw InputError(kRigFile, s.name, std::string("constrained rig: a ") + model_name(s.model) +
+                                           " does not share the cameras' image plane; use a full rig (rig.mode: full)");
   if (angle_from_identity(s.sensor_from_platform.rotation) > kPureTranslationTol)
     throw InputError(kRigFile, key, "constrained rig: mounting must not rotate the sensor (paper eq 4: common rotation)");
   if (std::abs(s.sensor_from_platform.translation.z()) > kPureTranslationTol)
@@ -66,7 +69,7 @@ void Rig::check_mounting(const RigSensor& s) const {
 std::size_t Rig::add_sensor(RigSensor sensor) {
   if (sensor.name.empty()) throw InputError(kRigFile, "name", "sensor name is empty");
   if (find(sensor.name)) throw InputError(kRigFile, sensor.name, "duplicate sensor name");
-  validate(sensor.intrinsics, kRigFile, sensor.name + ".intrinsics");
+  validate(sensor.model, kRigFile, sensor.name + (sensor.is_pinhole() ? ".intrinsics" : ".lidar"));
   check_mounting(sensor);
   if (mode_ == RigMode::constrained) sensor.sensor_from_platform = snapped_to_xy_translation(sensor.sensor_from_platform);
   sensors_.push_back(std::move(sensor));
@@ -125,10 +128,20 @@ void Rig::set_xy_offset(std::size_t i, const Eigen::Vector2d& xy) {
   s.sensor_from_platform.translation.head<2>() = xy;
 }
 
-void Rig::set_intrinsics(std::size_t i, const Pinhole& k) {
-  RigSensor& s = sensors_.at(i);
-  validate(k, kRigFile, s.name + ".intrinsics");
-  s.intrinsics = k;
+void Rig::set_intrinsics(std::size_t i, const Pinhole& k) { set_model(i, k); }
+
+void Rig::set_model(std::size_t i, const SensorModel& model) {
+  RigSensor candidate = sensors_.at(i);
+  candidate.model = model;
+  validate(model, kRigFile, candidate.name + (candidate.is_pinhole() ? ".intrinsics" : ".lidar"));
+  check_mounting(candidate);
+  sensors_.at(i).model = model;
+}
+
+const Pinhole& RigSensor::pinhole() const {
+  if (const Pinhole* k = std::get_if<Pinhole>(&model)) return *k;
+  throw InputError(kRigFile, name,
+                   std::string("is a ") + model_name(model) + ", and this works on pinhole sensors only (docs/recordings.md)");
 }
 
 Rigid3 standoff_platform_from_world(double range_m, double heading, double depression, double pitch, double roll) {

@@ -24,9 +24,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "geometry/pinhole.h"
+#include "geometry/sensor_model.h"
 #include "geometry/rigid3.h"
 
 namespace mv {
@@ -42,8 +44,16 @@ std::optional<RigMode> rig_mode_from_string(std::string_view s);
 struct RigSensor {
   std::string name;  // unique within the rig: "color", "flir", "ladar"
   SensorKind kind = SensorKind::color;
-  Pinhole intrinsics;
+  // How it images the world (geometry/sensor_model.h): a pinhole, or for a range
+  // sensor a spinning lidar. sensor_from_platform maps into the model's own frame.
+  SensorModel model = Pinhole{};
   Rigid3 sensor_from_platform;
+
+  bool is_pinhole() const { return std::holds_alternative<Pinhole>(model); }
+  // The pinhole model, for what works on pinhole images only; throws
+  // InputError("<rig>", name, "is a spinning lidar ...") for another model.
+  const Pinhole& pinhole() const;
+  Pinhole& pinhole() { return const_cast<Pinhole&>(std::as_const(*this).pinhole()); }
 };
 
 class Rig {
@@ -52,8 +62,9 @@ class Rig {
 
   RigMode mode() const { return mode_; }
   // Adds a sensor; returns its index. Throws InputError("<rig>", name, ...) for a
-  // duplicate name, invalid intrinsics, or (constrained mode) a sensor_from_platform
-  // that is not a pure XY translation.
+  // duplicate name, an invalid model, or (constrained mode) a sensor_from_platform
+  // that is not a pure XY translation or a sensor that is not a pinhole (the
+  // constrained rig's sensors share one image plane).
   std::size_t add_sensor(RigSensor sensor);
   const std::vector<RigSensor>& sensors() const { return sensors_; }
   const RigSensor& sensor(std::size_t i) const { return sensors_.at(i); }
@@ -90,6 +101,8 @@ class Rig {
   void set_xy_offset(std::size_t i, const Eigen::Vector2d& xy);
   // Replace one sensor's intrinsics (calibration refinement, §5.3). Validated.
   void set_intrinsics(std::size_t i, const Pinhole& k);
+  // Replace one sensor's model (a full rig's sensors may be of any model). Validated.
+  void set_model(std::size_t i, const SensorModel& model);
 
  private:
   void check_mounting(const RigSensor& s) const;

@@ -212,9 +212,9 @@ TEST(Rig, FortCarsonRigHasTable1SensorsAndDocumentedOffsets) {
   EXPECT_EQ(rig.find_kind(SensorKind::color), 0u);
   EXPECT_EQ(rig.find_kind(SensorKind::thermal), 1u);
   EXPECT_EQ(rig.find_kind(SensorKind::range), 2u);
-  EXPECT_EQ(rig.sensor(0).intrinsics, fort_carson::color());
-  EXPECT_EQ(rig.sensor(1).intrinsics, fort_carson::flir());
-  EXPECT_EQ(rig.sensor(2).intrinsics, fort_carson::ladar());
+  EXPECT_EQ(rig.sensor(0).pinhole(), fort_carson::color());
+  EXPECT_EQ(rig.sensor(1).pinhole(), fort_carson::flir());
+  EXPECT_EQ(rig.sensor(2).pinhole(), fort_carson::ladar());
   // A point on the color camera's axis 100 m out: the FLIR, 0.25 m to the right, sees
   // it 0.25 m to its left: u = 580 * (-0.25 / 100) + 127.5 = 126.05 (eq 2).
   // The LADAR, 0.2 m left and 0.15 m up, sees it right and low:

@@ -150,7 +150,7 @@ void trace_packet(const SimWorld& w, const Rigid3& world_from_site, const Eigen:
 template <class V, class Shade>
 std::vector<V> render_pinhole(const SimWorld& w, std::size_t sensor, int extra, std::uint64_t seed, sim::Stream jitter,
                               const Shade& shade, cv::Mat& mask, std::size_t& count) {
-  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const Pinhole& k = w.rig.sensor(sensor).pinhole();
   const PinholeRays bundle(k, w.rig.sensor_from_world(sensor));
   const Eigen::Vector3d origin = bundle.origin_in_world();
   const Eigen::Vector3f origin_f = origin.cast<float>();
@@ -414,7 +414,7 @@ ColorRender render_color(const SimWorld& w, std::size_t sensor, const SimOptions
   ColorRender out;
   const auto linear = render_pinhole<Eigen::Vector3f>(w, sensor, o.color_edge_samples, o.seed, sim::Stream::color_jitter,
                                                       shade, out.mask, out.rays);
-  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const Pinhole& k = w.rig.sensor(sensor).pinhole();
   out.rgb = cv::Mat(k.height, k.width, CV_8UC3);
   static const SrgbTable srgb;
   const std::uint64_t noise_base = sim::hash_key(o.seed, sim::Stream::color_noise, 0);
@@ -477,7 +477,7 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
   ThermalRender out;
   const auto kelvin = render_pinhole<float>(w, sensor, o.color_edge_samples, o.seed, sim::Stream::thermal_jitter, shade,
                                             out.mask, out.rays);
-  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const Pinhole& k = w.rig.sensor(sensor).pinhole();
   out.kelvin = cv::Mat(k.height, k.width, CV_32FC1);
   std::copy(kelvin.begin(), kelvin.end(), out.kelvin.ptr<float>());
   cv::Mat seen;
@@ -522,7 +522,7 @@ ThermalRender render_thermal(const SimWorld& w, std::size_t sensor, const SimOpt
 }
 
 RangeRender render_range(const SimWorld& w, std::size_t sensor, const SimOptions& o) {
-  const Pinhole& k = w.rig.sensor(sensor).intrinsics;
+  const Pinhole& k = w.rig.sensor(sensor).pinhole();
   const PinholeRays bundle(k, w.rig.sensor_from_world(sensor));
   const int g = o.ladar_samples_per_axis, per_pixel = g * g;
   const std::size_t n = static_cast<std::size_t>(k.width) * k.height;

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       // 4x zoom around the vehicle's projected centre in colour and FLIR.
       for (const auto& [img, idx, half_w, half_h] :
            {std::tuple{f.color.rgb, f.color_sensor, 90, 45}, std::tuple{f.thermal.image, f.thermal_sensor, 40, 20}}) {
-        const auto c = mv::project(f.rig.sensor(idx).intrinsics, f.rig.sensor_from_world(idx) * Eigen::Vector3d::Zero());
+        const auto c = mv::project(f.rig.sensor(idx).pinhole(), f.rig.sensor_from_world(idx) * Eigen::Vector3d::Zero());
         if (!c) continue;
         cv::Rect roi(static_cast<int>(c->x()) - half_w, static_cast<int>(c->y()) - half_h, 2 * half_w, 2 * half_h);
         roi &= cv::Rect(0, 0, img.cols, img.rows);

@@ -294,13 +294,13 @@ TEST_P(EachVehicle, ProjectedModelCentreLandsInEveryObjectMask) {
   for (const auto& [idx, mask] : {std::pair{f.color_sensor, f.color.mask}, std::pair{f.thermal_sensor, f.thermal.mask},
                                   std::pair{f.range_sensor, f.range.mask}}) {
     const RigSensor& s = f.rig.sensor(idx);
-    const auto c = project(s.intrinsics, f.rig.sensor_from_world(idx) * f.world_from_model[0].translation);
+    const auto c = project(s.pinhole(), f.rig.sensor_from_world(idx) * f.world_from_model[0].translation);
     ASSERT_TRUE(c) << s.name;
-    ASSERT_TRUE(s.intrinsics.contains(*c)) << s.name;
+    ASSERT_TRUE(s.pinhole().contains(*c)) << s.name;
     EXPECT_EQ(mask.at<std::uint8_t>(static_cast<int>(std::lround(c->y())), static_cast<int>(std::lround(c->x()))), 1)
         << s.name;
-    EXPECT_EQ(mask.cols, s.intrinsics.width);
-    EXPECT_EQ(mask.rows, s.intrinsics.height);
+    EXPECT_EQ(mask.cols, s.pinhole().width);
+    EXPECT_EQ(mask.rows, s.pinhole().height);
   }
 }
 
@@ -310,8 +310,8 @@ TEST_P(EachVehicle, LadarRangeOnTargetMatchesTrueRangeWithinThreeSigma) {
   const RigSensor& s = f.rig.sensor(f.range_sensor);
   const Rigid3 world_from_ladar = f.rig.sensor_from_world(f.range_sensor).inverse();
   int on_target = 0, within = 0;
-  for (int v = 0; v < s.intrinsics.height; ++v)
-    for (int u = 0; u < s.intrinsics.width; ++u) {
+  for (int v = 0; v < s.pinhole().height; ++v)
+    for (int u = 0; u < s.pinhole().width; ++u) {
       if (f.range.mask.at<std::uint8_t>(v, u) != 1 || !f.range.measured.has_return(u, v)) continue;
       ++on_target;
       // True range, by hand: the nearest model hit over the pixel's 3 x 3 footprint rays
@@ -320,7 +320,7 @@ TEST_P(EachVehicle, LadarRangeOnTargetMatchesTrueRangeWithinThreeSigma) {
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) {
           const Eigen::Vector2d px(u + (b + 0.5) / 3 - 0.5, v + (a + 0.5) / 3 - 0.5);
-          const Eigen::Vector3d d = world_from_ladar.rotate(pixel_to_ray(s.intrinsics, px));
+          const Eigen::Vector3d d = world_from_ladar.rotate(pixel_to_ray(s.pinhole(), px));
           const auto r = brute_force_range(c.model, f.world_from_model[0], world_from_ladar.translation, d);
           if (r && (!truth || *r < *truth)) truth = r;
         }
@@ -338,7 +338,7 @@ TEST_P(EachVehicle, ColorMaskAgreesWithProjectedSilhouette) {
   const Cached& c = noon_frame(GetParam());
   const SimFrame& f = c.frame;
   const RigSensor& s = f.rig.sensor(f.color_sensor);
-  const cv::Mat sil = projected_silhouette(c.model, f.world_from_model[0], s.intrinsics, f.rig.sensor_from_world(f.color_sensor));
+  const cv::Mat sil = projected_silhouette(c.model, f.world_from_model[0], s.pinhole(), f.rig.sensor_from_world(f.color_sensor));
   const cv::Mat mask = f.color.mask == 1;
   const double inter = cv::countNonZero(mask & (sil == 1)), uni = cv::countNonZero(mask | (sil == 1));
   EXPECT_GT(uni, 500);
@@ -483,7 +483,7 @@ TEST(SimFrame, SunlitGroundIsBrighterThanGroundInTheVehicleShadow) {
   // lit point as far to the other side.
   const Eigen::Vector3d shadow_dir = Eigen::Vector3d(-sun.x(), 0, -sun.z()).normalized();
   const Rigid3 world_from_site = w.site_from_world.inverse();
-  const Pinhole& k = f.rig.sensor(f.color_sensor).intrinsics;
+  const Pinhole& k = f.rig.sensor(f.color_sensor).pinhole();
   const Rigid3 cam = f.rig.sensor_from_world(f.color_sensor);
   auto pixel_at = [&](const Eigen::Vector3d& p_site) {
     const auto q = project(k, cam * (world_from_site * p_site));

@@ -35,12 +35,12 @@ struct SceneViews::Impl {
 
   void predict() {
     if (color)
-      color_edges = predictor->predict_edges(rig.sensor(*color).intrinsics, rig.sensor_from_world(*color), world_from_model);
+      color_edges = predictor->predict_edges(rig.sensor(*color).pinhole(), rig.sensor_from_world(*color), world_from_model);
     if (thermal)
       thermal_edges =
-          predictor->predict_edges(rig.sensor(*thermal).intrinsics, rig.sensor_from_world(*thermal), world_from_model);
+          predictor->predict_edges(rig.sensor(*thermal).pinhole(), rig.sensor_from_world(*thermal), world_from_model);
     if (range)
-      samples = predictor->sample_surface(rig.sensor(*range).intrinsics, rig.sensor_from_world(*range), world_from_model);
+      samples = predictor->sample_surface(rig.sensor(*range).pinhole(), rig.sensor_from_world(*range), world_from_model);
   }
 
   std::size_t reference_sensor() const { return color ? *color : (thermal ? *thermal : 0); }
@@ -179,7 +179,7 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
   }
   if (name == "color-on-model" || name == "flir-on-model") {
     const std::size_t s = name == "color-on-model" ? *m.color : *m.thermal;
-    return image_over_model(name, model, m.world_from_model, m.rig.sensor(s).intrinsics, m.rig.sensor_from_world(s),
+    return image_over_model(name, model, m.world_from_model, m.rig.sensor(s).pinhole(), m.rig.sensor_from_world(s),
                             *m.image_of(std::optional<std::size_t>(s)), cam, o.width, o.height);
   }
   const std::size_t l = m.range.value_or(0);
@@ -192,33 +192,33 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
     } else {
       r.show_samples = false;
     }
-    return model_and_range(name, *m.range_data(), m.rig.sensor(l).intrinsics, m.rig.sensor_from_world(l), &model,
+    return model_and_range(name, *m.range_data(), m.rig.sensor(l).pinhole(), m.rig.sensor_from_world(l), &model,
                            m.world_from_model, &m.samples, r, cam, o.width, o.height);
   }
   if (name == "range-color" || name == "range-color-averaged" || name == "range-flir") {
     const std::size_t s = name == "range-flir" ? *m.thermal : *m.color;
     const Rigid3 optical_from_range = m.rig.sensor_from_sensor(s, l);
-    const Pinhole& lk = m.rig.sensor(l).intrinsics;
+    const Pinhole& lk = m.rig.sensor(l).pinhole();
     const cv::Mat& img = *m.image_of(std::optional<std::size_t>(s));
     const RangeColors colors =
         name == "range-color-averaged"
-            ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img,
+            ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img,
                                              o.fusion_depth_m.value_or(m.depth_in(s)))
-            : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).intrinsics, img);
+            : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img);
     const RangeDisplayOptions window = m.range_options(o);
     return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, window.sensor_min_m,
                           window.sensor_max_m, cam, o.width, o.height);
   }
   // fusion-value / fusion-saturation (eq 19-21).
   const std::size_t c = *m.color, f = *m.thermal;
-  const Pinhole& ck = m.rig.sensor(c).intrinsics;
-  const Pinhole& fk = m.rig.sensor(f).intrinsics;
+  const Pinhole& ck = m.rig.sensor(c).pinhole();
+  const Pinhole& fk = m.rig.sensor(f).pinhole();
   const Rigid3 flir_from_color = m.rig.sensor_from_sensor(f, c);
   const double depth = o.fusion_depth_m.value_or(m.depth_in(c));
   PixelMap map;
   if (o.fusion_per_pixel_depth && m.range_data())
     map = per_pixel_depth_map(ck, fk, flir_from_color,
-                              optical_depth_from_range(*m.range_data(), m.rig.sensor(l).intrinsics, m.rig.sensor_from_sensor(c, l), ck),
+                              optical_depth_from_range(*m.range_data(), m.rig.sensor(l).pinhole(), m.rig.sensor_from_sensor(c, l), ck),
                               depth);
   else
     map = constant_depth_map(ck, fk, flir_from_color, depth);

@@ -1,4 +1,4 @@
-#include "io/point_cloud_io.h"
+#include "sensor/point_cloud_io.h"
 
 #include <lzf.h>
 

@@ -1,4 +1,4 @@
-// io/point_cloud_io.h
+// sensor/point_cloud_io.h
 // Point cloud files into sensor/point_cloud.h's PointCloud:
 //  - PCD (Point Cloud Library) v0.7: DATA ascii, binary and binary_compressed (LZF,
 //    through Debian's liblzf); fields x y z required, intensity (or i, reflectance),

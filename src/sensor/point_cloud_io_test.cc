@@ -1,7 +1,7 @@
 // Point cloud readers: PCD in its three encodings (the compressed one made with
 // liblzf's own compressor), KITTI and nuScenes sweeps, their errors, and the shared
 // real files against the point counts their sources state.
-#include "io/point_cloud_io.h"
+#include "sensor/point_cloud_io.h"
 
 #include <gtest/gtest.h>
 #include <lzf.h>
