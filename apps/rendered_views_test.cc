@@ -12,6 +12,10 @@
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
 #include "view/scene_views.h"
+#include "io/kitti_scene.h"
+#include "geometry/file_io.h"
+#include "view/displays.h"
+#include <opencv2/imgproc.hpp>
 
 namespace mv {
 namespace {
@@ -120,7 +124,12 @@ TEST(RenderedViews, EveryDisplayOfASimulatedFrameDrawsSomething) {
   ViewOptions o;
   o.width = 320;
   o.height = 200;
-  for (const std::string& name : SceneViews::names()) {
+  for (const DisplayInfo& info : SceneViews::catalog()) {
+    const std::string& name = info.name;
+    if (info.needs.find("lidar") != std::string::npos) {  // a simulated frame has none: the KITTI test below
+      EXPECT_EQ(f.views->unavailable_reason(name), "needs a spinning lidar's sweep");
+      continue;
+    }
     ASSERT_EQ(f.views->unavailable_reason(name), "") << name;
     const Display d = f.views->build(name, o);
     const cv::Mat out = renderer->render(d, d.scene.empty() ? d.width : o.width, d.scene.empty() ? d.height : o.height);
@@ -129,6 +138,46 @@ TEST(RenderedViews, EveryDisplayOfASimulatedFrameDrawsSomething) {
     cv::meanStdDev(out, mean, stddev);
     EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 3.0) << name << " looks empty";
   }
+}
+
+// The lidar displays on a real frame: the nearest point on the image is drawn in the
+// palette's colour for its range, at the pixel the devkit's chain gives it.
+TEST(RenderedViews, LidarDisplaysOfAKittiFrame) {
+  const fs::path kitti = fs::path(MODELVIEW_SHARED_DIR) / "data/kitti-object-vis";
+  if (!fs::exists(kitti)) GTEST_SKIP() << "shared data absent";
+  const fs::path out = fs::temp_directory_path() / ("mv_lidar_views_" + std::to_string(::getpid()));
+  const Scene scene = import_kitti_frame(kitti.string(), "000001", (out / "scene.yaml").string());
+  const SceneViews views(load_scene((out / "scene.yaml").string()));
+  ViewOptions o;
+  o.range_window_set = true;
+  o.range.sensor_min_m = 0;
+  o.range.sensor_max_m = 80;
+  const Display over = views.build("lidar-over-color", o);
+  ASSERT_EQ(over.images.size(), 1u);
+  const cv::Mat& picture = over.images[0];
+  const KittiFrameFiles files = kitti_frame_files(kitti.string(), "000001");
+  const KittiCalib calib = parse_kitti_calib(read_file(files.calib), files.calib);
+  const PointCloud& sweep = views.data().clouds.at("velo");
+  double nearest = 1e9;
+  Eigen::Vector2d at;
+  for (const Eigen::Vector3f& p : sweep.points) {
+    const auto pixel = calib.project_velo(2, p.cast<double>());
+    if (!pixel || pixel->x() < 2 || pixel->y() < 2 || pixel->x() > picture.cols - 3 || pixel->y() > picture.rows - 3) continue;
+    if (p.norm() < nearest) nearest = p.norm(), at = *pixel;
+  }
+  ASSERT_LT(nearest, 80);
+  const cv::Vec3b expected = to_rgb8(o.range.palette.at(nearest / 80));
+  const cv::Vec3b got = picture.at<cv::Vec3b>(static_cast<int>(std::lround(at.y())), static_cast<int>(std::lround(at.x())));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], expected[c], 1) << "channel " << c;
+  // The spherical image: 64 beams, 2048 columns, each beam 2 pixels tall (0.43 deg
+  // apart, 0.18 deg a column); most cells of a sweep hold a return.
+  const Display sphere = views.build("lidar-image", o);
+  EXPECT_EQ(sphere.images[0].cols, 2048);
+  EXPECT_EQ(sphere.images[0].rows, 64 * 2);
+  cv::Mat grey;
+  cv::cvtColor(sphere.images[0], grey, cv::COLOR_RGB2GRAY);
+  EXPECT_GT(cv::countNonZero(grey), 0.6 * grey.total());
+  fs::remove_all(out);
 }
 
 }  // namespace

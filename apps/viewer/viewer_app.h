@@ -5,7 +5,7 @@
 //
 // Drawing: each panel renders its Display (view/) with the same gl/ Renderer as
 // `modelview render`, into its own offscreen texture, and only when one of the
-// display's inputs changed (viewer_model.h Input), its size changed or the view came
+// display's inputs changed (view/display_catalog.h DisplayInput), its size changed or the view came
 // to rest; otherwise the frame just shows the textures (ImGui images). While a 3-D
 // view moves, displays with more than lod_max_quads range rectangles draw a decimated
 // copy (lod.h) without multisampling; at rest they draw in full with MSAA.

@@ -21,26 +21,29 @@ std::string resolve_name(const std::string& display, bool saturation) {
 }  // namespace
 
 unsigned inputs_of(const std::string& d) {
-  unsigned m = kSceneInput;
-  if (d == "color" || d == "flir") return m;
-  if (d == "range") return m | kRangeInput;
-  if (d == "color-overlay" || d == "flir-overlay") return m | kRigInput | kMatchedInput;
-  if (d == "model" || d == "color-on-model" || d == "flir-on-model") return m | kRigInput | kCameraInput;
-  if (d == "range-3d" || d == "range-vs-model") return m | kRigInput | kRangeInput | kCameraInput | kMatchedInput;
-  if (d == "range-color" || d == "range-color-averaged" || d == "range-flir")
-    return m | kRigInput | kFusionInput | kCameraInput;
-  if (d == "fusion" || d == "fusion-value" || d == "fusion-saturation") return m | kRigInput | kFusionInput | kRangeInput;
-  return m | kRigInput | kRangeInput | kFusionInput | kCameraInput | kMatchedInput;
+  const std::string name = d == "fusion" ? "fusion-value" : d;
+  for (const DisplayInfo& info : SceneViews::catalog())
+    if (info.name == name) return info.inputs;
+  return kSceneInput | kRigInput | kRangeInput | kFusionInput | kCameraInput | kMatchedInput;
 }
 
 bool is_3d(const std::string& d) { return (inputs_of(d) & kCameraInput) != 0; }
 
 std::vector<std::string> default_panels() {
-  return {"model",  "color-overlay", "flir-overlay",  "range-vs-model", "fusion",
-          "range-color", "range-3d", "color", "flir", "range", "color-on-model", "flir-on-model",
-          "range-color-averaged", "range-flir"};
+  std::vector<std::string> out = SceneViews::viewer_panels();
+  for (std::string& n : out)
+    if (n == "fusion-value") n = "fusion";
+  return out;
 }
-std::vector<std::string> default_visible_panels() { return {"model", "color-overlay", "flir-overlay", "range-vs-model"}; }
+std::vector<std::string> default_visible_panels() {
+  std::vector<std::string> out;
+  for (const std::string& n : default_panels()) {
+    const std::string name = n == "fusion" ? "fusion-value" : n;
+    for (const DisplayInfo& info : SceneViews::catalog())
+      if (info.name == name && info.viewer_visible) out.push_back(n);
+  }
+  return out;
+}
 
 ViewerModel::ViewerModel() = default;
 ViewerModel::~ViewerModel() = default;

@@ -29,24 +29,18 @@
 
 namespace mv::viewer {
 
-// What a display depends on; a panel re-renders only when one of its inputs changed.
-enum Input : unsigned {
-  kSceneInput = 1u << 0,    // the scene itself (opened)
-  kRigInput = 1u << 1,      // pose, XY offsets, intrinsics (features re-predicted)
-  kRangeInput = 1u << 2,    // de-clutter windows, palette, style
-  kFusionInput = 1u << 3,   // gamma, depth D, HSV mode
-  kCameraInput = 1u << 4,   // the orbit camera (azimuth, elevation, distance, POI)
-  kMatchedInput = 1u << 5,  // matched features of the shown trace step
-};
-constexpr int kInputCount = 6;
-// The inputs of a display named as in SceneViews::names().
+// What a display depends on (view/display_catalog.h's DisplayInput): a panel
+// re-renders only when one of its inputs changed.
+constexpr int kInputCount = kDisplayInputCount;
+// The inputs of a display named as in SceneViews::names(), or the viewer's "fusion"
+// panel (fusion-value and fusion-saturation in one, its HSV mode picking which).
 unsigned inputs_of(const std::string& display);
 // True for the displays seen through the orbit camera.
 bool is_3d(const std::string& display);
 
-// Figure 7's layout: the model alone, model over color, over FLIR, model and LADAR in
-// 3-D, shown; color-FLIR fusion and range textured with color hidden until asked for;
-// then every other display, hidden.
+// The catalog's viewer panels in its order (Figure 7's layout first: the model alone,
+// model over color, over FLIR, model and LADAR in 3-D shown; the rest hidden until
+// asked for), "fusion" standing for both fusion displays.
 std::vector<std::string> default_panels();
 std::vector<std::string> default_visible_panels();
 
@@ -91,7 +85,7 @@ class ViewerModel {
   Display build(const std::string& display, int width, int height) const;
   bool show_matched_edges = true;
 
-  // Change counters, one per Input; signature(mask) changes whenever one of the masked
+  // Change counters, one per DisplayInput; signature(mask) changes whenever one of the masked
   // inputs changed.
   std::uint64_t signature(unsigned mask) const;
   void touch(unsigned mask);

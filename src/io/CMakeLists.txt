@@ -1,8 +1,8 @@
 # io/: recordings users have into scenes: the KITTI benchmark's calibration and labels
 # (docs/recordings.md). Point clouds themselves are read in sensor/ (point_cloud_io.h),
 # like images and range images, so scenes can load them.
-add_library(mv_io STATIC kitti.cc)
+add_library(mv_io STATIC kitti.cc kitti_scene.cc)
 target_include_directories(mv_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_io PUBLIC mv_scene mv_sensor mv_geometry)
 
-modelview_test(io_test kitti_test.cc LIBS mv_io)
+modelview_test(io_test kitti_test.cc kitti_scene_test.cc LIBS mv_io)

@@ -1,11 +1,14 @@
 #include "view/scene_views.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "fusion/pixel_mapping.h"
 #include "geometry/error.h"
+#include "sensor/point_cloud.h"
+#include "view/lidar_displays.h"
 
 namespace mv {
 
@@ -13,7 +16,8 @@ struct SceneViews::Impl {
   Scene scene;
   SceneData data;
   Rig rig;
-  std::optional<std::size_t> color, thermal, range;
+  std::optional<std::size_t> color, thermal, range;  // range: a pinhole range sensor
+  std::optional<std::size_t> lidar;                   // a spinning lidar
   std::unique_ptr<FeaturePredictor> predictor;
   Rigid3 world_from_model;
   PredictedEdges color_edges, thermal_edges;
@@ -26,6 +30,11 @@ struct SceneViews::Impl {
     if (!sensor) return nullptr;
     const auto it = data.images.find(rig.sensor(*sensor).name);
     return it == data.images.end() ? nullptr : &it->second;
+  }
+  const PointCloud* lidar_data() const {
+    if (!lidar) return nullptr;
+    const auto it = data.clouds.find(rig.sensor(*lidar).name);
+    return it == data.clouds.end() ? nullptr : &it->second;
   }
   const RangeImage* range_data() const {
     if (!range) return nullptr;
@@ -98,16 +107,6 @@ Display zoomed_overlay(const Display& full, const PredictedEdges& edges, double 
   return d;
 }
 
-const char* needs(const std::string& name) {
-  if (name == "color" || name == "color-overlay" || name == "color-on-model") return "color";
-  if (name == "flir" || name == "flir-overlay" || name == "flir-on-model") return "thermal";
-  if (name == "range" || name == "range-3d" || name == "range-vs-model") return "range";
-  if (name == "range-color" || name == "range-color-averaged") return "range+color";
-  if (name == "range-flir") return "range+thermal";
-  if (name == "fusion-value" || name == "fusion-saturation") return "color+thermal";
-  return "";
-}
-
 }  // namespace
 
 SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
@@ -118,7 +117,12 @@ SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
   impl_->scene = std::move(scene);
   impl_->color = impl_->rig.find_kind(SensorKind::color);
   impl_->thermal = impl_->rig.find_kind(SensorKind::thermal);
-  impl_->range = impl_->rig.find_kind(SensorKind::range);
+  for (std::size_t i = 0; i < impl_->rig.sensors().size(); ++i) {  // the first of each model
+    const RigSensor& r = impl_->rig.sensor(i);
+    if (r.kind != SensorKind::range) continue;
+    if (r.is_pinhole() && !impl_->range) impl_->range = i;
+    if (!r.is_pinhole() && !impl_->lidar) impl_->lidar = i;
+  }
   impl_->predictor = std::make_unique<FeaturePredictor>(impl_->data.models.front());
   impl_->predict();
 }
@@ -127,29 +131,190 @@ SceneViews::~SceneViews() = default;
 SceneViews::SceneViews(SceneViews&&) noexcept = default;
 SceneViews& SceneViews::operator=(SceneViews&&) noexcept = default;
 
+namespace {
+
+using Builder = std::function<Display(const SceneViews::Impl&, const ViewOptions&, const OrbitCamera&)>;
+struct CatalogEntry {
+  DisplayInfo info;
+  int viewer_rank = -1;  // the viewer's panel order; -1: not offered
+  Builder build;
+};
+
+constexpr unsigned S = kSceneInput, R = kRigInput, G = kRangeInput, F = kFusionInput, C = kCameraInput,
+                   M = kMatchedInput;
+
+Display overlay(const SceneViews::Impl& m, const ViewOptions& o, bool color) {
+  const PredictedEdges& edges = color ? m.color_edges : m.thermal_edges;
+  const Display full = model_over_image(color ? "model over color" : "model over flir",
+                                        *m.image_of(color ? m.color : m.thermal), edges,
+                                        color ? SensorKind::color : SensorKind::thermal);
+  return o.zoom_to_model ? zoomed_overlay(full, edges, o.zoom_margin) : full;
+}
+
+Display image_on_model(const SceneViews::Impl& m, const ViewOptions& o, const OrbitCamera& cam, const std::string& name,
+                       std::size_t s) {
+  return image_over_model(name, m.model(), m.world_from_model, m.rig.sensor(s).pinhole(), m.rig.sensor_from_world(s),
+                          *m.image_of(std::optional<std::size_t>(s)), cam, o.width, o.height);
+}
+
+Display range_and_model(const SceneViews::Impl& m, const ViewOptions& o, const OrbitCamera& cam, const std::string& name) {
+  const std::size_t l = *m.range;
+  RangeDisplayOptions r = m.range_options(o);
+  if (name == "range-vs-model") {
+    r.color_data_by_depth = false;
+    r.style = QuadStyle::outline;
+    r.show_model = false;
+  } else {
+    r.show_samples = false;
+  }
+  return model_and_range(name, *m.range_data(), m.rig.sensor(l).pinhole(), m.rig.sensor_from_world(l), &m.model(),
+                         m.world_from_model, &m.samples, r, cam, o.width, o.height);
+}
+
+Display range_painted(const SceneViews::Impl& m, const ViewOptions& o, const OrbitCamera& cam, const std::string& name) {
+  const std::size_t l = *m.range;
+  const std::size_t s = name == "range-flir" ? *m.thermal : *m.color;
+  const Rigid3 optical_from_range = m.rig.sensor_from_sensor(s, l);
+  const Pinhole& lk = m.rig.sensor(l).pinhole();
+  const cv::Mat& img = *m.image_of(std::optional<std::size_t>(s));
+  const RangeColors colors =
+      name == "range-color-averaged"
+          ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img,
+                                           o.fusion_depth_m.value_or(m.depth_in(s)))
+          : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img);
+  const RangeDisplayOptions window = m.range_options(o);
+  return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, window.sensor_min_m,
+                        window.sensor_max_m, cam, o.width, o.height);
+}
+
+// eq 19-21.
+Display fusion(const SceneViews::Impl& m, const ViewOptions& o, HsvMode mode, const std::string& name) {
+  const std::size_t c = *m.color, f = *m.thermal;
+  const Pinhole& ck = m.rig.sensor(c).pinhole();
+  const Pinhole& fk = m.rig.sensor(f).pinhole();
+  const Rigid3 flir_from_color = m.rig.sensor_from_sensor(f, c);
+  const double depth = o.fusion_depth_m.value_or(m.depth_in(c));
+  PixelMap map;
+  if (o.fusion_per_pixel_depth && m.range_data())
+    map = per_pixel_depth_map(
+        ck, fk, flir_from_color,
+        optical_depth_from_range(*m.range_data(), m.rig.sensor(*m.range).pinhole(), m.rig.sensor_from_sensor(c, *m.range), ck),
+        depth);
+  else
+    map = constant_depth_map(ck, fk, flir_from_color, depth);
+  return image_display(name, fuse_hsv(*m.image_of(m.color), *m.image_of(m.thermal), map, mode, o.gamma));
+}
+
+Display lidar_over_color(const SceneViews::Impl& m, const ViewOptions& o) {
+  const LidarWindow w = lidar_window(o.range_window_set, o.range.sensor_min_m, o.range.sensor_max_m, m.lidar_data()->points);
+  return image_display("lidar over color",
+                       points_over_image(*m.image_of(m.color), m.lidar_data()->points, m.rig.sensor(*m.color).pinhole(),
+                                         m.rig.sensor_from_sensor(*m.color, *m.lidar), o.range.palette, w.min_m, w.max_m));
+}
+
+Display lidar_image(const SceneViews::Impl& m, const ViewOptions& o) {
+  const SpinningLidar& l = std::get<SpinningLidar>(m.rig.sensor(*m.lidar).model);
+  const PointCloud& cloud = *m.lidar_data();
+  const LidarWindow w = lidar_window(o.range_window_set, o.range.sensor_min_m, o.range.sensor_max_m, cloud.points);
+  return image_display("lidar range image",
+                       spherical_picture(to_spherical_image(cloud, l, !cloud.ring.empty()), o.range.palette, w.min_m, w.max_m));
+}
+
+// Every display, in `modelview render`'s order.
+const std::vector<CatalogEntry>& catalog_entries() {
+  using I = const SceneViews::Impl&;
+  using O = const ViewOptions&;
+  using Cam = const OrbitCamera&;
+  static const std::vector<CatalogEntry> k = {
+      {{"model", "model", "", S | R | C, true, true}, 0,
+       [](I m, O o, Cam cam) {
+         return model_alone("model", m.model(), m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
+       }},
+      {{"color", "color", "color", S}, 7, [](I m, O, Cam) { return image_display("color", *m.image_of(m.color)); }},
+      {{"flir", "FLIR", "thermal", S}, 8, [](I m, O, Cam) { return image_display("flir", *m.image_of(m.thermal)); }},
+      {{"range", "LADAR range image", "range", S | G}, 9,
+       [](I m, O o, Cam) {
+         const RangeDisplayOptions r = m.range_options(o);
+         return image_display("range", range_picture(*m.range_data(), r.palette, r.sensor_min_m, r.sensor_max_m));
+       }},
+      {{"color-overlay", "model over color", "color", S | R | M, true, true}, 1, [](I m, O o, Cam) { return overlay(m, o, true); }},
+      {{"flir-overlay", "model over FLIR", "thermal", S | R | M, true, true}, 2, [](I m, O o, Cam) { return overlay(m, o, false); }},
+      {{"color-on-model", "color on the model", "color", S | R | C}, 10,
+       [](I m, O o, Cam cam) { return image_on_model(m, o, cam, "color-on-model", *m.color); }},
+      {{"flir-on-model", "FLIR on the model", "thermal", S | R | C}, 11,
+       [](I m, O o, Cam cam) { return image_on_model(m, o, cam, "flir-on-model", *m.thermal); }},
+      {{"range-3d", "model and LADAR in 3-D", "range", S | R | G | C | M}, 6,
+       [](I m, O o, Cam cam) { return range_and_model(m, o, cam, "range-3d"); }},
+      {{"range-vs-model", "LADAR against the model", "range", S | R | G | C | M, true, true}, 3,
+       [](I m, O o, Cam cam) { return range_and_model(m, o, cam, "range-vs-model"); }},
+      {{"range-color", "LADAR textured with color", "range+color", S | R | F | C}, 5,
+       [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-color"); }},
+      {{"range-color-averaged", "LADAR with color averaged", "range+color", S | R | F | C}, 12,
+       [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-color-averaged"); }},
+      {{"range-flir", "LADAR textured with FLIR", "range+thermal", S | R | F | C}, 13,
+       [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-flir"); }},
+      // The viewer shows these two as one panel, "fusion", whose HSV mode picks one.
+      {{"fusion-value", "FLIR fused into color (value)", "color+thermal", S | R | F | G}, 4,
+       [](I m, O o, Cam) { return fusion(m, o, HsvMode::value, "fusion-value"); }},
+      {{"fusion-saturation", "FLIR fused into color (saturation)", "color+thermal", S | R | F | G, false}, -1,
+       [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
+      {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
+      {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
+  };
+  return k;
+}
+
+const CatalogEntry* find_entry(const std::string& name) {
+  for (const CatalogEntry& e : catalog_entries())
+    if (e.info.name == name) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+const std::vector<DisplayInfo>& SceneViews::catalog() {
+  static const std::vector<DisplayInfo> k = [] {
+    std::vector<DisplayInfo> out;
+    for (const CatalogEntry& e : catalog_entries()) out.push_back(e.info);
+    return out;
+  }();
+  return k;
+}
+
+std::vector<std::string> SceneViews::viewer_panels() {
+  std::vector<std::pair<int, std::string>> ranked;
+  for (const CatalogEntry& e : catalog_entries())
+    if (e.info.in_viewer && e.viewer_rank >= 0) ranked.push_back({e.viewer_rank, e.info.name});
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<std::string> out;
+  for (const auto& [rank, name] : ranked) out.push_back(name);
+  return out;
+}
+
 const std::vector<std::string>& SceneViews::names() {
-  static const std::vector<std::string> kNames = {
-      "model",          "color",          "flir",         "range",          "color-overlay",
-      "flir-overlay",   "color-on-model", "flir-on-model", "range-3d",      "range-vs-model",
-      "range-color",    "range-color-averaged", "range-flir", "fusion-value", "fusion-saturation"};
-  return kNames;
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> out;
+    for (const CatalogEntry& e : catalog_entries()) out.push_back(e.info.name);
+    return out;
+  }();
+  return k;
 }
 
 std::string SceneViews::unavailable_reason(const std::string& name) const {
-  const auto& n = names();
-  if (std::find(n.begin(), n.end(), name) == n.end()) return "unknown display";
-  const std::string need = needs(name);
+  const CatalogEntry* entry = find_entry(name);
+  if (!entry) return "unknown display";
   const Impl& m = *impl_;
-  auto missing = [&](const char* kind) -> std::string {
-    const std::string k = kind;
+  const std::string& need = entry->info.needs;
+  std::size_t at = 0;
+  while (at < need.size()) {
+    const std::size_t plus = need.find('+', at);
+    const std::string k = need.substr(at, plus == std::string::npos ? std::string::npos : plus - at);
+    at = plus == std::string::npos ? need.size() : plus + 1;
     if (k == "color" && !m.image_of(m.color)) return "needs the color sensor's data";
     if (k == "thermal" && !m.image_of(m.thermal)) return "needs the thermal sensor's data";
-    if (k == "range" && !m.range_data()) return "needs the range sensor's data";
-    return "";
-  };
-  for (const char* k : {"color", "thermal", "range"})
-    if (need.find(k) != std::string::npos)
-      if (auto why = missing(k); !why.empty()) return why;
+    if (k == "range" && !m.range_data()) return "needs the range sensor's data (a pinhole range image)";
+    if (k == "lidar" && !m.lidar_data()) return "needs a spinning lidar's sweep";
+  }
   return "";
 }
 
@@ -159,71 +324,7 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("<view>", name, why == "unknown display" ? why + "; known: " + known : why);
   }
-  const Impl& m = *impl_;
-  const OrbitCamera cam = m.camera(o);
-  const Model& model = m.model();
-  if (name == "model") return model_alone("model", model, m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
-  if (name == "color") return image_display("color", *m.image_of(m.color));
-  if (name == "flir") return image_display("flir", *m.image_of(m.thermal));
-  if (name == "range") {
-    const RangeDisplayOptions r = m.range_options(o);
-    return image_display("range", range_picture(*m.range_data(), r.palette, r.sensor_min_m, r.sensor_max_m));
-  }
-  if (name == "color-overlay" || name == "flir-overlay") {
-    const bool color = name == "color-overlay";
-    const PredictedEdges& edges = color ? m.color_edges : m.thermal_edges;
-    const Display full = model_over_image(color ? "model over color" : "model over flir",
-                                          *m.image_of(color ? m.color : m.thermal), edges,
-                                          color ? SensorKind::color : SensorKind::thermal);
-    return o.zoom_to_model ? zoomed_overlay(full, edges, o.zoom_margin) : full;
-  }
-  if (name == "color-on-model" || name == "flir-on-model") {
-    const std::size_t s = name == "color-on-model" ? *m.color : *m.thermal;
-    return image_over_model(name, model, m.world_from_model, m.rig.sensor(s).pinhole(), m.rig.sensor_from_world(s),
-                            *m.image_of(std::optional<std::size_t>(s)), cam, o.width, o.height);
-  }
-  const std::size_t l = m.range.value_or(0);
-  if (name == "range-3d" || name == "range-vs-model") {
-    RangeDisplayOptions r = m.range_options(o);
-    if (name == "range-vs-model") {
-      r.color_data_by_depth = false;
-      r.style = QuadStyle::outline;
-      r.show_model = false;
-    } else {
-      r.show_samples = false;
-    }
-    return model_and_range(name, *m.range_data(), m.rig.sensor(l).pinhole(), m.rig.sensor_from_world(l), &model,
-                           m.world_from_model, &m.samples, r, cam, o.width, o.height);
-  }
-  if (name == "range-color" || name == "range-color-averaged" || name == "range-flir") {
-    const std::size_t s = name == "range-flir" ? *m.thermal : *m.color;
-    const Rigid3 optical_from_range = m.rig.sensor_from_sensor(s, l);
-    const Pinhole& lk = m.rig.sensor(l).pinhole();
-    const cv::Mat& img = *m.image_of(std::optional<std::size_t>(s));
-    const RangeColors colors =
-        name == "range-color-averaged"
-            ? color_range_by_pixel_averaging(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img,
-                                             o.fusion_depth_m.value_or(m.depth_in(s)))
-            : color_range_by_back_projection(*m.range_data(), lk, optical_from_range, m.rig.sensor(s).pinhole(), img);
-    const RangeDisplayOptions window = m.range_options(o);
-    return range_textured(name, *m.range_data(), lk, m.rig.sensor_from_world(l), colors, window.sensor_min_m,
-                          window.sensor_max_m, cam, o.width, o.height);
-  }
-  // fusion-value / fusion-saturation (eq 19-21).
-  const std::size_t c = *m.color, f = *m.thermal;
-  const Pinhole& ck = m.rig.sensor(c).pinhole();
-  const Pinhole& fk = m.rig.sensor(f).pinhole();
-  const Rigid3 flir_from_color = m.rig.sensor_from_sensor(f, c);
-  const double depth = o.fusion_depth_m.value_or(m.depth_in(c));
-  PixelMap map;
-  if (o.fusion_per_pixel_depth && m.range_data())
-    map = per_pixel_depth_map(ck, fk, flir_from_color,
-                              optical_depth_from_range(*m.range_data(), m.rig.sensor(l).pinhole(), m.rig.sensor_from_sensor(c, l), ck),
-                              depth);
-  else
-    map = constant_depth_map(ck, fk, flir_from_color, depth);
-  const HsvMode mode = name == "fusion-value" ? HsvMode::value : HsvMode::saturation;
-  return image_display(name, fuse_hsv(*m.image_of(m.color), *m.image_of(m.thermal), map, mode, o.gamma));
+  return find_entry(name)->build(*impl_, o, impl_->camera(o));
 }
 
 void SceneViews::set_rig(const Rig& rig) {

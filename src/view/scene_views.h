@@ -16,6 +16,7 @@
 #include "fusion/hsv_fusion.h"
 #include "predict/features.h"
 #include "scene/scene.h"
+#include "view/display_catalog.h"
 #include "view/displays.h"
 
 namespace mv {
@@ -50,10 +51,14 @@ class SceneViews {
   SceneViews(SceneViews&&) noexcept;
   SceneViews& operator=(SceneViews&&) noexcept;
 
-  // Every display name: model, color, flir, range, color-overlay, flir-overlay,
-  // color-on-model, flir-on-model, range-3d, range-vs-model, range-color,
-  // range-color-averaged, range-flir, fusion-value, fusion-saturation.
-  static const std::vector<std::string>& names();
+  // Every display (view/display_catalog.h), in `modelview render`'s order: model,
+  // color, flir, range, color-overlay, flir-overlay, color-on-model, flir-on-model,
+  // range-3d, range-vs-model, range-color, range-color-averaged, range-flir,
+  // fusion-value, fusion-saturation, lidar-over-color, lidar-image. The one list.
+  static const std::vector<DisplayInfo>& catalog();
+  static const std::vector<std::string>& names();  // the catalog's names
+  // The displays the viewer offers, in its panel order (Figure 7's first).
+  static std::vector<std::string> viewer_panels();
   // Why a display cannot be built from this scene ("needs the color sensor's data"),
   // or empty when it can.
   std::string unavailable_reason(const std::string& name) const;
@@ -76,8 +81,9 @@ class SceneViews {
   // Depth of the primary model's centre in the color sensor's frame (metres).
   double model_depth() const;
 
+  struct Impl;  // opaque: what the catalog's builders (scene_views.cc) work on
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,43 @@
+// `modelview import kitti DIR --frame ID`: a recording as a scene (docs/recordings.md).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "geometry/error.h"
+#include "io/kitti_scene.h"
+
+namespace mv::app {
+
+Command add_import_command(CLI::App& modelview) {
+  struct Args {
+    std::string dir, frame = "000000", out;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI)");
+  import->require_subcommand(1);
+  CLI::App* kitti = import->add_subcommand(
+      "kitti", "A KITTI object-benchmark frame: camera 2, the HDL-64E sweep, the calibration and the labelled vehicles");
+  kitti->add_option("dir", a->dir, "the KITTI object folder (with calib/, image_2/, velodyne/, label_2/, or training/)")
+      ->required();
+  kitti->add_option("--frame", a->frame, "the frame id")->capture_default_str();
+  kitti->add_option("--out", a->out, "the scene file to write (default out/kitti-<frame>/scene.yaml)");
+  return {import, [a] {
+            const std::string out = a->out.empty() ? "out/kitti-" + a->frame + "/scene.yaml" : a->out;
+            std::error_code ec;
+            std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
+            const auto t0 = std::chrono::steady_clock::now();
+            KittiImportReport r;
+            const Scene s = import_kitti_frame(a->dir, a->frame, out, &r);
+            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::cout << "wrote " << out << " (" << ms << " ms): cameras 1, lidar sweep of " << r.points << " points, "
+                      << r.vehicles << " labelled vehicles as models (" << r.skipped_labels
+                      << " other labels skipped), rig mode full\n";
+            for (const std::string& f : r.box_files) std::cout << "  box " << f << "\n";
+            (void)s;
+            return 0;
+          }};
+}
+
+}  // namespace mv::app

@@ -1,0 +1,37 @@
+// view/lidar_displays.h
+// The lidar displays of the catalog (view/display_catalog.h): a sweep's points over a
+// camera image coloured by range, and the spherical range image.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "geometry/pinhole.h"
+#include "geometry/rigid3.h"
+#include "sensor/point_cloud.h"
+#include "view/palette.h"
+
+namespace mv {
+
+// The range window a palette spans (metres from the lidar).
+struct LidarWindow {
+  double min_m = 0, max_m = 1;
+};
+// The window `given` when set, else the 2nd to 98th percentile of the points' ranges
+// (a sweep's few very near and very far returns would flatten the palette).
+LidarWindow lidar_window(bool given, double given_min_m, double given_max_m, const std::vector<Eigen::Vector3f>& points);
+
+// The image (RGB8 or grey, converted to RGB8) with every point that projects onto it
+// (camera_from_lidar: metres; the pinhole's distortion applied) drawn as a 3 x 3 dot
+// coloured by its range over [min_m, max_m], nearer points over farther ones.
+cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3f>& points_in_lidar,
+                          const Pinhole& camera, const Rigid3& camera_from_lidar, const Palette& palette, double min_m,
+                          double max_m);
+
+// The spherical range image as a picture, one pixel wide per cell and each beam as
+// many pixels tall as its spacing is azimuth steps (1-8), row 0 the top beam; cells
+// without a return black.
+cv::Mat spherical_picture(const SphericalRangeImage& image, const Palette& palette, double min_m, double max_m);
+
+}  // namespace mv
