@@ -211,8 +211,11 @@ struct ViewerApp::Impl {
       auto p = std::make_unique<Panel>();
       p->name = n;
       const auto vis = default_visible_panels();
-      p->visible = opt.all_panels ? model.unavailable_reason(n).empty()
-                                  : std::find(vis.begin(), vis.end(), n) != vis.end();
+      // Figure 7's panels, less those the open scene has no data for (a KITTI scene has
+      // no FLIR): an empty "needs ..." panel is not worth a quarter of the window.
+      const bool available = model.unavailable_reason(n).empty();
+      p->visible = opt.all_panels ? available
+                                  : std::find(vis.begin(), vis.end(), n) != vis.end() && (available || !model.has_scene());
       panels.push_back(std::move(p));
     }
     IMGUI_CHECKVERSION();

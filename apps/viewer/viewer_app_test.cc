@@ -87,7 +87,12 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   const auto panels = r.app->panels();
   for (const std::string& name : default_visible_panels()) {
     const PanelInfo* p = panel(panels, name);
-    ASSERT_TRUE(p && p->visible) << name;
+    ASSERT_TRUE(p) << name;
+    if (!r.model.unavailable_reason(name).empty()) {  // lidar-over-color: a simulated frame has no lidar
+      EXPECT_FALSE(p->visible) << name;
+      continue;
+    }
+    ASSERT_TRUE(p->visible) << name;
     EXPECT_TRUE(p->error.empty()) << name << ": " << p->error;
     ASSERT_GT(p->width, 100) << name;
     ASSERT_GT(p->height, 100) << name;

@@ -258,7 +258,7 @@ const std::vector<CatalogEntry>& catalog_entries() {
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::value, "fusion-value"); }},
       {{"fusion-saturation", "FLIR fused into color (saturation)", "color+thermal", S | R | F | G, false}, -1,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
-      {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
+      {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G, true, true}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
       {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
   };
   return k;
