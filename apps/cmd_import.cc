@@ -7,15 +7,16 @@
 #include "apps/commands.h"
 #include "geometry/error.h"
 #include "io/kitti_scene.h"
+#include "io/nuscenes_scene.h"
 
 namespace mv::app {
 
 Command add_import_command(CLI::App& modelview) {
   struct Args {
-    std::string dir, frame = "000000", out;
+    std::string dir, frame = "000000", out, info, nu_out;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI)");
+  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI, nuScenes)");
   import->require_subcommand(1);
   CLI::App* kitti = import->add_subcommand(
       "kitti", "A KITTI object-benchmark frame: camera 2, the HDL-64E sweep, the calibration and the labelled vehicles");
@@ -23,7 +24,24 @@ Command add_import_command(CLI::App& modelview) {
       ->required();
   kitti->add_option("--frame", a->frame, "the frame id")->capture_default_str();
   kitti->add_option("--out", a->out, "the scene file to write (default out/kitti-<frame>/scene.yaml)");
-  return {import, [a] {
+  CLI::App* nuscenes = import->add_subcommand(
+      "nuscenes", "A nuScenes sample from its mmdetection3d info (JSON): six cameras, LIDAR_TOP, the vehicle boxes");
+  nuscenes->add_option("info", a->info, "the sample's info file (JSON; its image and sweep files beside it)")->required();
+  nuscenes->add_option("--out", a->nu_out, "the scene file to write (default out/nuscenes/scene.yaml)");
+  return {import, [a, nuscenes] {
+            if (nuscenes->parsed()) {
+              const std::string out = a->nu_out.empty() ? "out/nuscenes/scene.yaml" : a->nu_out;
+              std::error_code ec;
+              std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
+              const auto t0 = std::chrono::steady_clock::now();
+              NuScenesImportReport r;
+              import_nuscenes_sample(a->info, out, &r);
+              const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+              std::cout << "wrote " << out << " (" << ms << " ms): cameras " << r.cameras << ", lidar sweep of " << r.points
+                        << " points, " << r.vehicles << " vehicle boxes as models (" << r.skipped_boxes
+                        << " other boxes skipped), rig mode full\n";
+              return 0;
+            }
             const std::string out = a->out.empty() ? "out/kitti-" + a->frame + "/scene.yaml" : a->out;
             std::error_code ec;
             std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);

@@ -1,7 +1,8 @@
 #include "io/kitti_scene.h"
 
+#include "io/box_models.h"
+
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include <opencv2/imgcodecs.hpp>
@@ -83,22 +84,12 @@ bool is_vehicle(const std::string& type) {
   return kVehicles.count(type) > 0;
 }
 
-// A closed box, length along +x, height along +y, width along +z, centred (OBJ, metres).
-std::string box_obj(double length, double height, double width) {
-  std::string out = "# a KITTI label's 3-D box (modelview import kitti)\n";
-  for (int i = 0; i < 8; ++i)
-    out += "v " + std::to_string((i & 1 ? 0.5 : -0.5) * length) + " " + std::to_string((i & 2 ? 0.5 : -0.5) * height) +
-           " " + std::to_string((i & 4 ? 0.5 : -0.5) * width) + "\n";
-  // Counter-clockwise seen from outside (1-based vertex numbers).
-  out += "f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n";
-  return out;
-}
-
 }  // namespace
 
 Scene import_kitti_frame(const std::string& dir, const std::string& frame, const std::string& scene_path,
                          KittiImportReport* report) {
   const KittiFrameFiles files = kitti_frame_files(dir, frame);
+  require_not_an_input(scene_path, {files.calib, files.image, files.velodyne, files.label});  // before anything is written
   KittiImportReport local;
   KittiImportReport& r = report ? *report : local;
   r = {};
@@ -137,12 +128,7 @@ Scene import_kitti_frame(const std::string& dir, const std::string& frame, const
     const std::string name = std::to_string(r.vehicles) + "_" + o.type;
     const std::string relative = "boxes/" + name + ".obj";
     const std::string path = (out_dir / relative).string();
-    for (const std::string& in : inputs)
-      if (!in.empty() && fs::exists(path) && fs::equivalent(path, in)) throw InputError(path, "is an input of the import");
-    fs::create_directories(out_dir / "boxes");
-    write_atomically(path, [&](const std::string& tmp) {
-      std::ofstream(tmp, std::ios::binary) << box_obj(o.size_hwl[2], o.size_hwl[0], o.size_hwl[1]);
-    });
+    write_box_model(path, o.size_hwl[2], o.size_hwl[0], o.size_hwl[1], inputs);
     r.box_files.push_back(path);
     ModelEntry m;
     m.name = name;
@@ -156,9 +142,7 @@ Scene import_kitti_frame(const std::string& dir, const std::string& frame, const
     ++r.vehicles;
   }
   scene.truth = truth;
-  for (const std::string& in : inputs)
-    if (!in.empty() && fs::exists(scene_path) && fs::equivalent(scene_path, in))
-      throw InputError(scene_path, "is an input of the import: give another --out");
+  require_not_an_input(scene_path, inputs);
   save_scene(scene, scene_path);
   return scene;
 }

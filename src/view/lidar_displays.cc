@@ -39,7 +39,8 @@ cv::Mat as_rgb8(const cv::Mat& image) {
 }  // namespace
 
 cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3f>& points, const Pinhole& camera,
-                          const Rigid3& camera_from_lidar, const Palette& palette, double min_m, double max_m) {
+                          const Rigid3& camera_from_lidar, const Palette& palette, double min_m, double max_m,
+                          int dot_radius) {
   cv::Mat out = as_rgb8(image);
   struct Dot {
     float range;
@@ -59,8 +60,8 @@ cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3
   const double span = max_m > min_m ? max_m - min_m : 1.0;
   for (const Dot& d : dots) {
     const cv::Vec3b c = to_rgb8(palette.at((d.range - min_m) / span));
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
+    for (int dv = -dot_radius; dv <= dot_radius; ++dv)
+      for (int du = -dot_radius; du <= dot_radius; ++du) {
         const int u = d.u + du, v = d.v + dv;
         if (u >= 0 && v >= 0 && u < out.cols && v < out.rows) out.at<cv::Vec3b>(v, u) = c;
       }

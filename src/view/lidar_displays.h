@@ -24,10 +24,11 @@ LidarWindow lidar_window(bool given, double given_min_m, double given_max_m, con
 
 // The image (RGB8 or grey, converted to RGB8) with every point that projects onto it
 // (camera_from_lidar: metres; the pinhole's distortion applied) drawn as a 3 x 3 dot
-// coloured by its range over [min_m, max_m], nearer points over farther ones.
+// coloured by its range over [min_m, max_m], nearer points over farther ones; the dot
+// is 2 dot_radius + 1 pixels wide (1: 3 x 3).
 cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3f>& points_in_lidar,
                           const Pinhole& camera, const Rigid3& camera_from_lidar, const Palette& palette, double min_m,
-                          double max_m);
+                          double max_m, int dot_radius = 1);
 
 // The spherical range image as a picture, one pixel wide per cell and each beam as
 // many pixels tall as its spacing is azimuth steps (1-8), row 0 the top beam; cells

@@ -212,6 +212,36 @@ Display lidar_over_color(const SceneViews::Impl& m, const ViewOptions& o) {
                                          m.rig.sensor_from_sensor(*m.color, *m.lidar), o.range.palette, w.min_m, w.max_m));
 }
 
+// Every color camera with its image, the sweep over each, three to a row in the
+// scene's sensor order (nuScenes': front left, front, front right; then the back row).
+Display lidar_over_cameras(const SceneViews::Impl& m, const ViewOptions& o) {
+  const LidarWindow w = lidar_window(o.range_window_set, o.range.sensor_min_m, o.range.sensor_max_m, m.lidar_data()->points);
+  std::vector<cv::Mat> tiles;
+  for (std::size_t i = 0; i < m.rig.sensors().size(); ++i) {
+    const RigSensor& s = m.rig.sensor(i);
+    if (s.kind != SensorKind::color || !s.is_pinhole()) continue;
+    const cv::Mat* image = m.image_of(std::optional<std::size_t>(i));
+    if (!image) continue;
+    // Dots sized to stay 3 pixels wide once the tile is scaled down to 640 columns.
+    const int radius = std::max(1, static_cast<int>(std::lround(1.5 * image->cols / 640.0)));
+    cv::Mat tile = points_over_image(*image, m.lidar_data()->points, s.pinhole(), m.rig.sensor_from_sensor(i, *m.lidar),
+                                     o.range.palette, w.min_m, w.max_m, radius);
+    const int tile_w = 640, tile_h = std::max(1, tile.rows * tile_w / std::max(1, tile.cols));
+    cv::resize(tile, tile, cv::Size(tile_w, tile_h), 0, 0, cv::INTER_AREA);
+    cv::putText(tile, s.name, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::putText(tile, s.name, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(240, 240, 240), 1, cv::LINE_AA);
+    tiles.push_back(tile);
+  }
+  const int per_row = std::min<int>(3, static_cast<int>(tiles.size()));
+  const int rows = (static_cast<int>(tiles.size()) + per_row - 1) / per_row;
+  int tile_h = 0;
+  for (const cv::Mat& t : tiles) tile_h = std::max(tile_h, t.rows);
+  cv::Mat out(rows * tile_h, per_row * 640, CV_8UC3, cv::Scalar(20, 22, 28));
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    tiles[k].copyTo(out(cv::Rect(static_cast<int>(k % per_row) * 640, static_cast<int>(k / per_row) * tile_h, 640, tiles[k].rows)));
+  return image_display("lidar over every camera", out);
+}
+
 Display lidar_image(const SceneViews::Impl& m, const ViewOptions& o) {
   const SpinningLidar& l = std::get<SpinningLidar>(m.rig.sensor(*m.lidar).model);
   const PointCloud& cloud = *m.lidar_data();
@@ -260,6 +290,8 @@ const std::vector<CatalogEntry>& catalog_entries() {
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
       {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G, true, true}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
       {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
+      {{"lidar-over-cameras", "lidar over every camera", "lidar+color", S | R | G}, 16,
+       [](I m, O o, Cam) { return lidar_over_cameras(m, o); }},
   };
   return k;
 }

@@ -54,7 +54,8 @@ class SceneViews {
   // Every display (view/display_catalog.h), in `modelview render`'s order: model,
   // color, flir, range, color-overlay, flir-overlay, color-on-model, flir-on-model,
   // range-3d, range-vs-model, range-color, range-color-averaged, range-flir,
-  // fusion-value, fusion-saturation, lidar-over-color, lidar-image. The one list.
+  // fusion-value, fusion-saturation, lidar-over-color, lidar-image, lidar-over-cameras.
+  // The one list.
   static const std::vector<DisplayInfo>& catalog();
   static const std::vector<std::string>& names();  // the catalog's names
   // The displays the viewer offers, in its panel order (Figure 7's first).

@@ -1,0 +1,32 @@
+#include "io/box_models.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "geometry/error.h"
+#include "geometry/file_io.h"
+
+namespace mv {
+namespace fs = std::filesystem;
+
+void require_not_an_input(const std::string& path, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const std::string& in : inputs)
+    if (!in.empty() && fs::exists(path, ec) && fs::equivalent(path, in, ec))
+      throw InputError(path, "is an input of the import: give another --out");
+}
+
+void write_box_model(const std::string& path, double length, double height, double width,
+                     const std::vector<std::string>& inputs) {
+  require_not_an_input(path, inputs);
+  std::string out = "# a labelled 3-D box (modelview import)\n";
+  for (int i = 0; i < 8; ++i)
+    out += "v " + std::to_string((i & 1 ? 0.5 : -0.5) * length) + " " + std::to_string((i & 2 ? 0.5 : -0.5) * height) +
+           " " + std::to_string((i & 4 ? 0.5 : -0.5) * width) + "\n";
+  // Counter-clockwise seen from outside (1-based vertex numbers).
+  out += "f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n";
+  fs::create_directories(fs::path(path).parent_path());
+  write_atomically(path, [&](const std::string& tmp) { std::ofstream(tmp, std::ios::binary) << out; });
+}
+
+}  // namespace mv
