@@ -547,6 +547,21 @@ def kitti():
     put("kitti", "label.txt", b"\x01" + labels.encode())
 
 
+def nuscenes():
+    """An info file as fuzz_nuscenes.cc expects it: naming the harness's sweep.pcd.bin
+    and cam.png, one camera, two boxes (a car and a pedestrian), and NaN as Python writes it."""
+    ident = "[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]"
+    info = ('{"metainfo": {"categories": {"car": 0, "pedestrian": 7}},\n'
+            ' "lidar_points": {"num_pts_feats": 5, "lidar_path": "sweep.pcd.bin",\n'
+            '   "lidar2ego": [[0, 1, 0, 0.94], [-1, 0, 0, 0], [0, 0, 1, 1.84], [0, 0, 0, 1]]},\n'
+            ' "images": {"CAM_FRONT": {"img_path": "cam.png", "cam2img": [[10, 0, 7.5], [0, 10, 3.5], [0, 0, 1]],\n'
+            '   "cam2ego": [[0, 0, 1, 1.7], [-1, 0, 0, 0], [0, -1, 0, 1.5], [0, 0, 0, 1]], "lidar2cam": ' + ident + '}},\n'
+            ' "instances": [{"bbox_3d": [5, 1, 0.5, 4.2, 1.8, 1.5, 0.3], "bbox_label_3d": 0, "num_lidar_pts": 1.0,\n'
+            '   "velocity": [NaN, NaN]},\n'
+            '  {"bbox_3d": [8, -2, 0.8, 0.6, 0.6, 1.7, 1.2], "bbox_label_3d": 7, "num_lidar_pts": 0.0}]}\n')
+    put("nuscenes", "sample_info.json", info)
+
+
 if __name__ == "__main__":
     obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()
-    csg_cache(); point_clouds(); kitti()
+    csg_cache(); point_clouds(); kitti(); nuscenes()

@@ -61,6 +61,7 @@ harnesses=(
   "csg_cache 16384"
   "point_cloud 16384"
   "kitti 4096"
+  "nuscenes 8192"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <optional>
 
@@ -43,6 +44,41 @@ std::map<int, int> rows_of_rings(const PointCloud& cloud) {
 }
 
 }  // namespace
+
+bool recover_rings_from_scan_order(PointCloud& cloud, int rings) {
+  if (!cloud.ring.empty() || cloud.size() < static_cast<std::size_t>(rings) || rings < 1) return false;
+  constexpr double kTurn = 2 * std::numbers::pi, kSlack = 2 * std::numbers::pi / 180;
+  std::vector<int> ring(cloud.size());
+  double unwrapped = 0, previous = std::atan2(cloud.points[0].y(), cloud.points[0].x());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const double azimuth = std::atan2(cloud.points[i].y(), cloud.points[i].x());
+    double step = azimuth - previous;
+    if (step > std::numbers::pi) step -= kTurn;
+    if (step < -std::numbers::pi) step += kTurn;
+    unwrapped += i == 0 ? 0 : step;
+    previous = azimuth;
+    const double turns = std::floor((unwrapped + kSlack) / kTurn);
+    if (!(turns >= 0 && turns < rings)) return false;
+    ring[i] = static_cast<int>(turns);
+  }
+  if (ring.back() != rings - 1) return false;
+  // Each ring's median elevation must fall from one to the next.
+  std::vector<std::vector<float>> elevations(static_cast<std::size_t>(rings));
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    elevations[static_cast<std::size_t>(ring[i])].push_back(std::atan2(p.z(), std::hypot(p.x(), p.y())));
+  }
+  float last = std::numeric_limits<float>::infinity();
+  for (std::vector<float>& e : elevations) {
+    if (e.empty()) return false;
+    std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+    const float median = e[e.size() / 2];
+    if (!(median < last)) return false;
+    last = median;
+  }
+  cloud.ring = std::move(ring);
+  return true;
+}
 
 SphericalRangeImage to_spherical_image(const PointCloud& cloud, const SpinningLidar& lidar, bool use_ring,
                                        SphericalProjectionReport* report) {

@@ -30,6 +30,14 @@ struct PointCloud {
   void check_fields(const std::string& name) const;
 };
 
+// Gives a sweep stored laser after laser (KITTI's velodyne files: each laser's turn in
+// azimuth order, one after another, no ring field) its ring indices: a new ring each
+// time the azimuth, unwrapped from the first point, completes another turn (with 2
+// degrees of slack for the seam). Kept only when that makes exactly `rings` rings
+// whose median elevations fall from each to the next (the points really were stored
+// that way); returns whether it was kept. Leaves a cloud that has rings alone.
+bool recover_rings_from_scan_order(PointCloud& cloud, int rings);
+
 // A sweep on a spinning lidar's grid: range in metres per cell (0: no return), and
 // which point of the cloud it came from (-1: none).
 struct SphericalRangeImage {

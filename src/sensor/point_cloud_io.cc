@@ -397,6 +397,7 @@ PointCloud parse_float_records(std::string_view bytes, const std::string& name, 
     if (format == CloudFormat::nuscenes_bin)
       cloud.ring.push_back(std::isfinite(v[4]) && std::abs(v[4]) < 1e6 ? static_cast<int>(v[4]) : -1);
   }
+  if (format == CloudFormat::kitti_bin) recover_rings_from_scan_order(cloud, 64);  // the HDL-64E, stored laser by laser
   return cloud;
 }
 

@@ -3,7 +3,9 @@
 //  - PCD (Point Cloud Library) v0.7: DATA ascii, binary and binary_compressed (LZF,
 //    through Debian's liblzf); fields x y z required, intensity (or i, reflectance),
 //    ring and timestamp (or time, t) read when present, other fields skipped;
-//  - KITTI velodyne .bin: float32 x y z reflectance per point;
+//  - KITTI velodyne .bin: float32 x y z reflectance per point; its 64 rings recovered
+//    from the order the points are stored in when that order is laser by laser
+//    (sensor/point_cloud.h recover_rings_from_scan_order), else none;
 //  - nuScenes .pcd.bin: float32 x y z intensity ring per point.
 // Coordinates as the file has them (metres, the sensor's frame). Points with a NaN or
 // infinite coordinate (an organised PCD's holes) are left out and counted.

@@ -177,6 +177,21 @@ TEST(SharedClouds, RealSweepsRead) {
   EXPECT_EQ(packed.time_s.size(), packed.size());
   const PointCloud kitti = read_point_cloud((data / "kitti-object-vis/training/velodyne/000001.bin").string());
   EXPECT_EQ(kitti.size(), 1924288u / 16);
+  // Its rings, recovered from the storage order: 64, and on the HDL-64E's grid fewer
+  // points collide than when rows come from an even beam table.
+  ASSERT_EQ(kitti.ring.size(), kitti.size());
+  EXPECT_EQ(std::set<int>(kitti.ring.begin(), kitti.ring.end()).size(), 64u);
+  const SpinningLidar hdl64 = SpinningLidar::full_turn(SpinningLidar::even_beams(64, 2.0, -24.9), 2048);
+  SphericalProjectionReport by_ring, by_elevation;
+  (void)to_spherical_image(kitti, hdl64, true, &by_ring);
+  (void)to_spherical_image(kitti, hdl64, false, &by_elevation);
+  EXPECT_LT(by_ring.occluded, by_elevation.occluded / 2) << by_ring.occluded << " vs " << by_elevation.occluded;
+  PointCloud shuffled = kitti;  // not stored laser by laser: no rings
+  shuffled.ring.clear();
+  std::swap(shuffled.points[10], shuffled.points[shuffled.size() / 2]);
+  std::reverse(shuffled.points.begin(), shuffled.points.begin() + shuffled.size() / 3);
+  EXPECT_FALSE(recover_rings_from_scan_order(shuffled, 64));
+  EXPECT_TRUE(shuffled.ring.empty());
   for (const PointCloud* c : {&ascii, &packed, &kitti}) {
     float far = 0;
     for (const Eigen::Vector3f& p : c->points) far = std::max(far, p.norm());
