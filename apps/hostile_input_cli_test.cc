@@ -352,3 +352,33 @@ TEST(MatchOptionsCli, FileSetAndFlagsApplyInOrderAndBadOnesAreNamed) {
 }
 
 }  // namespace
+
+namespace mv {
+namespace {
+
+// Recordings: a damaged sweep in a lidar scene, a PCD bomb header, a KITTI folder with
+// a broken label: one clear line each, exit 2.
+TEST(HostileInput, DamagedRecordingsAreRefusedByName) {
+  const TempDir& d = frame_dir();
+  std::filesystem::create_directories(d.file("R"));
+  d.write("R/sweep.bin", std::string(17, '\x01'));
+  d.write("R/bomb.pcd",
+          "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 300000000\nHEIGHT 1\nPOINTS 300000000\n"
+          "DATA binary_compressed\nabcdefgh");
+  const std::string lidar = "modelview_scene: 2\nrig:\n  mode: full\n  platform_from_world: {translation: [0, 0, 10]}\n"
+                            "sensors:\n  - name: velo\n    kind: range\n    lidar: {beams: {count: 64, top_deg: 2, bottom_deg: -24.9}, columns: 2048}\n"
+                            "    data: DATA\nmodels:\n  - name: apc\n    source: builtin:apc\n";
+  d.write("R/a.yaml", replaced(lidar, "DATA", "sweep.bin"));
+  expect_clear_error(run(d, "info R/a.yaml"), "17 bytes is not a whole number of 16-byte points");
+  d.write("R/b.yaml", replaced(lidar, "DATA", "bomb.pcd"));
+  expect_clear_error(run(d, "info R/b.yaml"), "point limit");
+  for (const char* sub : {"calib", "image_2", "velodyne", "label_2"}) std::filesystem::create_directories(d.file(std::string("K/") + sub));
+  d.write("K/calib/000000.txt", "P0: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  d.write("K/image_2/000000.png", slurp(d.file("F/color.png")));
+  d.write("K/velodyne/000000.bin", std::string(32, '\0'));
+  expect_clear_error(run(d, "import kitti K --frame 000000 --out K/out/scene.yaml"), "P1: missing");
+  expect_clear_error(run(d, "import kitti K --frame ../../etc --out K/out/scene.yaml"), "--frame");
+}
+
+}  // namespace
+}  // namespace mv
