@@ -8,15 +8,17 @@
 #include "geometry/error.h"
 #include "io/kitti_scene.h"
 #include "io/nuscenes_scene.h"
+#include "io/opencalib_scene.h"
 
 namespace mv::app {
 
 Command add_import_command(CLI::App& modelview) {
   struct Args {
-    std::string dir, frame = "000000", out, info, nu_out;
+    std::string dir, frame = "000000", out, info, nu_out, pcd_out;
+    CloudCameraFiles cloud;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI, nuScenes)");
+  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI, nuScenes, a cloud with a camera)");
   import->require_subcommand(1);
   CLI::App* kitti = import->add_subcommand(
       "kitti", "A KITTI object-benchmark frame: camera 2, the HDL-64E sweep, the calibration and the labelled vehicles");
@@ -28,7 +30,24 @@ Command add_import_command(CLI::App& modelview) {
       "nuscenes", "A nuScenes sample from its mmdetection3d info (JSON): six cameras, LIDAR_TOP, the vehicle boxes");
   nuscenes->add_option("info", a->info, "the sample's info file (JSON; its image and sweep files beside it)")->required();
   nuscenes->add_option("--out", a->nu_out, "the scene file to write (default out/nuscenes/scene.yaml)");
-  return {import, [a, nuscenes] {
+  CLI::App* pcd = import->add_subcommand(
+      "pcd", "A point cloud and a camera image with OpenCalib calibration files (PJLab's SensorsCalibration)");
+  pcd->add_option("cloud", a->cloud.cloud, "the cloud (.pcd, KITTI .bin, nuScenes .pcd.bin)")->required();
+  pcd->add_option("--image", a->cloud.image, "the camera's image")->required();
+  pcd->add_option("--intrinsics", a->cloud.intrinsics_json, "the camera's intrinsics JSON (cam_K, cam_dist)")->required();
+  pcd->add_option("--extrinsic", a->cloud.extrinsic_json, "the lidar-to-camera extrinsic JSON (sensor_calib, 4x4)")->required();
+  pcd->add_option("--out", a->pcd_out, "the scene file to write (default out/cloud/scene.yaml)");
+  return {import, [a, nuscenes, pcd] {
+            if (pcd->parsed()) {
+              const std::string out = a->pcd_out.empty() ? "out/cloud/scene.yaml" : a->pcd_out;
+              std::error_code ec;
+              std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
+              CloudImportReport r;
+              import_cloud_with_camera(a->cloud, out, &r);
+              std::cout << "wrote " << out << ": a camera (" << r.image_width << "x" << r.image_height << ") and a cloud of "
+                        << r.points << " points, rig mode full" << (r.note.empty() ? "" : "; note: " + r.note) << "\n";
+              return 0;
+            }
             if (nuscenes->parsed()) {
               const std::string out = a->nu_out.empty() ? "out/nuscenes/scene.yaml" : a->nu_out;
               std::error_code ec;

@@ -177,6 +177,15 @@ TEST(RenderedViews, LidarDisplaysOfAKittiFrame) {
   cv::Mat grey;
   cv::cvtColor(sphere.images[0], grey, cv::COLOR_RGB2GRAY);
   EXPECT_GT(cv::countNonZero(grey), 0.6 * grey.total());
+  // Recordings alone (no model): the images and lidar displays, nothing that needs one.
+  Scene bare = load_scene((out / "scene.yaml").string());
+  bare.models.clear();
+  bare.truth.reset();
+  const SceneViews recordings(bare);
+  EXPECT_EQ(recordings.unavailable_reason("model"), "needs a model in the scene");
+  EXPECT_EQ(recordings.unavailable_reason("color-overlay"), "needs a model in the scene");
+  EXPECT_EQ(recordings.unavailable_reason("lidar-over-color"), "");
+  EXPECT_EQ(recordings.build("lidar-over-color", o).images[0].cols, picture.cols);
   fs::remove_all(out);
 }
 

@@ -43,6 +43,7 @@ struct SceneViews::Impl {
   }
 
   void predict() {
+    if (!predictor) return;  // no model
     if (color)
       color_edges = predictor->predict_edges(rig.sensor(*color).pinhole(), rig.sensor_from_world(*color), world_from_model);
     if (thermal)
@@ -55,6 +56,7 @@ struct SceneViews::Impl {
   std::size_t reference_sensor() const { return color ? *color : (thermal ? *thermal : 0); }
 
   OrbitCamera camera(const ViewOptions& o) const {
+    if (data.models.empty()) return OrbitCamera{};
     OrbitCamera cam = orbit_camera_for(model(), world_from_model, rig.sensor_from_world(reference_sensor()));
     if (o.azimuth) cam.azimuth = *o.azimuth;
     if (o.elevation) cam.elevation = *o.elevation;
@@ -64,6 +66,7 @@ struct SceneViews::Impl {
   }
 
   double depth_in(std::size_t sensor) const {
+    if (data.models.empty()) return 0;
     return (rig.sensor_from_world(sensor) * (world_from_model * (0.5 * (model().bbox_min() + model().bbox_max())))).z();
   }
 
@@ -110,10 +113,9 @@ Display zoomed_overlay(const Display& full, const PredictedEdges& edges, double 
 }  // namespace
 
 SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
-  if (scene.models.empty()) throw InputError(scene.path.empty() ? "<scene>" : scene.path, "models", "the scene has no model");
   impl_->data = load_scene_data(scene);
   impl_->rig = scene.rig();
-  impl_->world_from_model = scene.models.front().world_from_model;
+  if (!scene.models.empty()) impl_->world_from_model = scene.models.front().world_from_model;
   impl_->scene = std::move(scene);
   impl_->color = impl_->rig.find_kind(SensorKind::color);
   impl_->thermal = impl_->rig.find_kind(SensorKind::thermal);
@@ -123,8 +125,10 @@ SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
     if (r.is_pinhole() && !impl_->range) impl_->range = i;
     if (!r.is_pinhole() && !impl_->lidar) impl_->lidar = i;
   }
-  impl_->predictor = std::make_unique<FeaturePredictor>(impl_->data.models.front());
-  impl_->predict();
+  if (!impl_->data.models.empty()) {  // a scene of recordings alone has no model to predict
+    impl_->predictor = std::make_unique<FeaturePredictor>(impl_->data.models.front());
+    impl_->predict();
+  }
 }
 
 SceneViews::~SceneViews() = default;
@@ -256,37 +260,37 @@ const std::vector<CatalogEntry>& catalog_entries() {
   using O = const ViewOptions&;
   using Cam = const OrbitCamera&;
   static const std::vector<CatalogEntry> k = {
-      {{"model", "model", "", S | R | C, true, true}, 0,
+      {{"model", "model", "model", S | R | C, true, true}, 0,
        [](I m, O o, Cam cam) {
          return model_alone("model", m.model(), m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
        }},
       {{"color", "color", "color", S}, 7, [](I m, O, Cam) { return image_display("color", *m.image_of(m.color)); }},
       {{"flir", "FLIR", "thermal", S}, 8, [](I m, O, Cam) { return image_display("flir", *m.image_of(m.thermal)); }},
-      {{"range", "LADAR range image", "range", S | G}, 9,
+      {{"range", "LADAR range image", "model+range", S | G}, 9,
        [](I m, O o, Cam) {
          const RangeDisplayOptions r = m.range_options(o);
          return image_display("range", range_picture(*m.range_data(), r.palette, r.sensor_min_m, r.sensor_max_m));
        }},
-      {{"color-overlay", "model over color", "color", S | R | M, true, true}, 1, [](I m, O o, Cam) { return overlay(m, o, true); }},
-      {{"flir-overlay", "model over FLIR", "thermal", S | R | M, true, true}, 2, [](I m, O o, Cam) { return overlay(m, o, false); }},
-      {{"color-on-model", "color on the model", "color", S | R | C}, 10,
+      {{"color-overlay", "model over color", "model+color", S | R | M, true, true}, 1, [](I m, O o, Cam) { return overlay(m, o, true); }},
+      {{"flir-overlay", "model over FLIR", "model+thermal", S | R | M, true, true}, 2, [](I m, O o, Cam) { return overlay(m, o, false); }},
+      {{"color-on-model", "color on the model", "model+color", S | R | C}, 10,
        [](I m, O o, Cam cam) { return image_on_model(m, o, cam, "color-on-model", *m.color); }},
-      {{"flir-on-model", "FLIR on the model", "thermal", S | R | C}, 11,
+      {{"flir-on-model", "FLIR on the model", "model+thermal", S | R | C}, 11,
        [](I m, O o, Cam cam) { return image_on_model(m, o, cam, "flir-on-model", *m.thermal); }},
-      {{"range-3d", "model and LADAR in 3-D", "range", S | R | G | C | M}, 6,
+      {{"range-3d", "model and LADAR in 3-D", "model+range", S | R | G | C | M}, 6,
        [](I m, O o, Cam cam) { return range_and_model(m, o, cam, "range-3d"); }},
-      {{"range-vs-model", "LADAR against the model", "range", S | R | G | C | M, true, true}, 3,
+      {{"range-vs-model", "LADAR against the model", "model+range", S | R | G | C | M, true, true}, 3,
        [](I m, O o, Cam cam) { return range_and_model(m, o, cam, "range-vs-model"); }},
-      {{"range-color", "LADAR textured with color", "range+color", S | R | F | C}, 5,
+      {{"range-color", "LADAR textured with color", "model+range+color", S | R | F | C}, 5,
        [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-color"); }},
-      {{"range-color-averaged", "LADAR with color averaged", "range+color", S | R | F | C}, 12,
+      {{"range-color-averaged", "LADAR with color averaged", "model+range+color", S | R | F | C}, 12,
        [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-color-averaged"); }},
-      {{"range-flir", "LADAR textured with FLIR", "range+thermal", S | R | F | C}, 13,
+      {{"range-flir", "LADAR textured with FLIR", "model+range+thermal", S | R | F | C}, 13,
        [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-flir"); }},
       // The viewer shows these two as one panel, "fusion", whose HSV mode picks one.
-      {{"fusion-value", "FLIR fused into color (value)", "color+thermal", S | R | F | G}, 4,
+      {{"fusion-value", "FLIR fused into color (value)", "model+color+thermal", S | R | F | G}, 4,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::value, "fusion-value"); }},
-      {{"fusion-saturation", "FLIR fused into color (saturation)", "color+thermal", S | R | F | G, false}, -1,
+      {{"fusion-saturation", "FLIR fused into color (saturation)", "model+color+thermal", S | R | F | G, false}, -1,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
       {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G, true, true}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
       {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
@@ -342,6 +346,7 @@ std::string SceneViews::unavailable_reason(const std::string& name) const {
     const std::size_t plus = need.find('+', at);
     const std::string k = need.substr(at, plus == std::string::npos ? std::string::npos : plus - at);
     at = plus == std::string::npos ? need.size() : plus + 1;
+    if (k == "model" && m.data.models.empty()) return "needs a model in the scene";
     if (k == "color" && !m.image_of(m.color)) return "needs the color sensor's data";
     if (k == "thermal" && !m.image_of(m.thermal)) return "needs the thermal sensor's data";
     if (k == "range" && !m.range_data()) return "needs the range sensor's data (a pinhole range image)";
@@ -356,7 +361,9 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("<view>", name, why == "unknown display" ? why + "; known: " + known : why);
   }
-  return find_entry(name)->build(*impl_, o, impl_->camera(o));
+  // Displays without the model (images, lidar) have no orbit camera to frame.
+  const OrbitCamera cam = impl_->data.models.empty() ? OrbitCamera{} : impl_->camera(o);
+  return find_entry(name)->build(*impl_, o, cam);
 }
 
 void SceneViews::set_rig(const Rig& rig) {

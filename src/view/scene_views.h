@@ -44,8 +44,9 @@ struct ViewOptions {
 
 class SceneViews {
  public:
-  // Loads the scene's models and data (InputError from scene/ for bad files). Throws
-  // InputError(scene.path, "models", "the scene has no model") when there is none.
+  // Loads the scene's models and data (InputError from scene/ for bad files). A scene
+  // without a model (recordings alone) has the displays that need none: the images
+  // and the lidar displays (unavailable_reason says so for the rest).
   explicit SceneViews(Scene scene);
   ~SceneViews();
   SceneViews(SceneViews&&) noexcept;
