@@ -27,6 +27,7 @@ void BM_ReadBytesBaseline(benchmark::State& state, const std::string& path) {
 
 void BM_ImportKittiFrame(benchmark::State& state, const std::string& dir, const std::string& frame) {
   const fs::path out = fs::temp_directory_path() / "mv_bench_kitti" / frame / "scene.yaml";
+  fs::create_directories(out.parent_path());
   for (auto _ : state) benchmark::DoNotOptimize(mv::import_kitti_frame(dir, frame, out.string()).models.size());
   fs::remove_all(out.parent_path());
 }

@@ -562,6 +562,19 @@ def nuscenes():
     put("nuscenes", "sample_info.json", info)
 
 
+def opencalib():
+    """The first byte picks the file the input stands for (0: intrinsics, 1: extrinsic),
+    as fuzz_opencalib.cc reads it: OpenCalib's layout, as PJLab's files have it."""
+    intr = ('{"center_camera-intrinsic": {"sensor_name": "center_camera", "param": {"img_dist_w": 16, "img_dist_h": 8,\n'
+            ' "cam_K": {"rows": 3, "cols": 3, "type": 6, "continuous": true, "data": [[20, 0, 7.5], [0, 20, 3.5], [0, 0, 1]]},\n'
+            ' "cam_dist": {"rows": 1, "cols": 5, "type": 6, "continuous": true, "data": [[-0.1, 0.01, 0.001, -0.002, 0.0]]}}}}\n')
+    extr = ('{"top_center_lidar-to-center_camera-extrinsic": {"param": {"time_lag": 0, "sensor_calib": {"rows": 4, "cols": 4,\n'
+            ' "type": 6, "continuous": true, "data": [[0.0126, -0.9999, -0.0071, -0.032], [0.0119, 0.0073, -0.9999, -0.352],\n'
+            ' [0.9998, 0.0125, 0.0120, -0.574], [0, 0, 0, 1]]}}}}\n')
+    put("opencalib", "intrinsics.json", b"\x00" + intr.encode())
+    put("opencalib", "extrinsic.json", b"\x01" + extr.encode())
+
+
 if __name__ == "__main__":
     obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()
-    csg_cache(); point_clouds(); kitti(); nuscenes()
+    csg_cache(); point_clouds(); kitti(); nuscenes(); opencalib()

@@ -62,6 +62,7 @@ harnesses=(
   "point_cloud 16384"
   "kitti 4096"
   "nuscenes 8192"
+  "opencalib 4096"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do
