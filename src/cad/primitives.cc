@@ -12,6 +12,7 @@
 
 #include "cad/primitives_internal.h"
 #include "geometry/error.h"
+#include "geometry/text_words.h"
 
 namespace mv::brlcad {
 
@@ -316,13 +317,6 @@ TriangleMesh tessellate_half(const Solid& solid, const HalfSpace& half, const Ei
   }
   return hull_or_fail(solid, pts, "the half-space does not overlap the bounds (empty)");
 }
-
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;
 
 }  // namespace
 

@@ -4,19 +4,9 @@
 #include <numbers>
 
 #include "geometry/error.h"
+#include "geometry/text_words.h"
 
 namespace mv {
-namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
-}  // namespace
-
 const char* model_name(const SensorModel& model) {
   return std::holds_alternative<Pinhole>(model) ? "pinhole" : "spinning_lidar";
 }

@@ -16,6 +16,17 @@ void require_not_an_input(const std::string& path, const std::vector<std::string
       throw InputError(path, "is an input of the import: give another --out");
 }
 
+ModelEntry box_model_entry(const std::string& name, const std::string& source, const Rigid3& world_from_model) {
+  ModelEntry m;
+  m.name = name;
+  m.source = source;
+  m.import.up = Axis::pos_y;
+  m.import.forward = Axis::pos_x;
+  m.import.recentre = true;
+  m.world_from_model = world_from_model;
+  return m;
+}
+
 void write_box_model(const std::string& path, double length, double height, double width,
                      const std::vector<std::string>& inputs) {
   require_not_an_input(path, inputs);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/scene.h"
+
 namespace mv {
 
 // Writes a closed box mesh (OBJ, metres): length along +x, height along +y, width along
@@ -13,6 +15,11 @@ namespace mv {
 // replace any of `inputs`.
 void write_box_model(const std::string& path, double length, double height, double width,
                      const std::vector<std::string>& inputs);
+
+// The scene's entry for a box written by write_box_model: `source` relative to the
+// scene's folder, axes as written (+y up, +x the nose), origin the box's centre, at
+// `world_from_model` (metres).
+ModelEntry box_model_entry(const std::string& name, const std::string& source, const Rigid3& world_from_model);
 
 // Throws InputError(path, "is an input of the import ...") when `path` names one of
 // `inputs` (the same file, through any path).

@@ -6,21 +6,10 @@
 #include <map>
 
 #include "geometry/error.h"
+#include "geometry/text_words.h"
 
 namespace mv {
 namespace {
-
-std::vector<std::string_view> split_words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
 
 bool to_double(std::string_view s, double& out) {
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
@@ -60,7 +49,7 @@ std::optional<Eigen::Vector2d> KittiCalib::project_velo(int camera, const Eigen:
 KittiCalib parse_kitti_calib(std::string_view text, const std::string& name) {
   std::map<std::string, std::pair<int, std::vector<double>>> values;  // key -> (line, numbers)
   for_each_line(text, [&](int line_no, std::string_view line) {
-    const std::vector<std::string_view> w = split_words(line);
+    const std::vector<std::string_view> w = words_of(line);
     if (w.empty()) return;
     const std::string where = "line " + std::to_string(line_no);
     std::string key(w[0]);
@@ -129,7 +118,7 @@ std::array<Eigen::Vector3d, 8> KittiObject::corners_in_rect() const {
 std::vector<KittiObject> parse_kitti_labels(std::string_view text, const std::string& name) {
   std::vector<KittiObject> out;
   for_each_line(text, [&](int line_no, std::string_view line) {
-    const std::vector<std::string_view> w = split_words(line);
+    const std::vector<std::string_view> w = words_of(line);
     if (w.empty()) return;
     const std::string where = "line " + std::to_string(line_no);
     if (w.size() != 15 && w.size() != 16)

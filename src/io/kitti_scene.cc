@@ -130,13 +130,7 @@ Scene import_kitti_frame(const std::string& dir, const std::string& frame, const
     const std::string path = (out_dir / relative).string();
     write_box_model(path, o.size_hwl[2], o.size_hwl[0], o.size_hwl[1], inputs);
     r.box_files.push_back(path);
-    ModelEntry m;
-    m.name = name;
-    m.source = relative;
-    m.import.up = Axis::pos_y;
-    m.import.forward = Axis::pos_x;
-    m.import.recentre = true;
-    m.world_from_model = world_from_box(calib, o);
+    ModelEntry m = box_model_entry(name, relative, world_from_box(calib, o));
     truth.world_from_model.push_back(m.world_from_model);
     scene.models.push_back(std::move(m));
     ++r.vehicles;

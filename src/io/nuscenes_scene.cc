@@ -246,13 +246,7 @@ Scene import_nuscenes_sample(const std::string& info_json, const std::string& sc
     const std::string path = (fs::path(scene_path).parent_path() / relative).string();
     write_box_model(path, b.length, b.height, b.width, inputs);
     r.box_files.push_back(path);
-    ModelEntry m;
-    m.name = name;
-    m.source = relative;
-    m.import.up = Axis::pos_y;
-    m.import.forward = Axis::pos_x;
-    m.import.recentre = true;
-    m.world_from_model = world_from_lidar * lidar_from_box(b);
+    ModelEntry m = box_model_entry(name, relative, world_from_lidar * lidar_from_box(b));
     truth.world_from_model.push_back(m.world_from_model);
     scene.models.push_back(std::move(m));
     ++r.vehicles;

@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "geometry/text_words.h"
 
 namespace mv {
 namespace {
@@ -43,18 +44,6 @@ struct Element {
   std::uint64_t count = 0;
   std::vector<Property> properties;
 };
-
-std::vector<std::string_view> words_of(std::string_view line) {
-  std::vector<std::string_view> w;
-  std::size_t at = 0;
-  while (at < line.size()) {
-    while (at < line.size() && (line[at] == ' ' || line[at] == '\t' || line[at] == '\r')) ++at;
-    const std::size_t start = at;
-    while (at < line.size() && line[at] != ' ' && line[at] != '\t' && line[at] != '\r') ++at;
-    if (at > start) w.push_back(line.substr(start, at - start));
-  }
-  return w;
-}
 
 bool is_index_list(const Property& p) { return p.count && (p.name == "vertex_indices" || p.name == "vertex_index"); }
 

@@ -12,6 +12,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "geometry/text_words.h"
 
 namespace mv {
 
@@ -71,18 +72,6 @@ struct PcdHeader {
   int data_line = 0;
 };
 
-std::vector<std::string_view> words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
 template <typename T>
 bool parse_number(std::string_view s, T& out) {
   const char* end = s.data() + s.size();
@@ -106,7 +95,7 @@ PcdHeader parse_pcd_header(std::string_view bytes, const std::string& name, cons
     ++line_no;
     const std::string key = "line " + std::to_string(line_no);
     if (line.find('\0') != std::string_view::npos) throw InputError(name, key, "a NUL byte in the header");
-    const std::vector<std::string_view> w = words(line);
+    const std::vector<std::string_view> w = words_of(line);
     if (w.empty() || w[0][0] == '#') continue;
     const std::string_view k = w[0];
     const auto count_field = [&](std::size_t& out, const char* what) {
@@ -279,7 +268,7 @@ PointCloud read_ascii(std::string_view data, const PcdHeader& h, const std::stri
     const std::string_view line = data.substr(pos, end - pos);
     pos = end + 1;
     ++line_no;
-    const std::vector<std::string_view> w = words(line);
+    const std::vector<std::string_view> w = words_of(line);
     if (w.empty()) continue;
     const std::string key = "line " + std::to_string(line_no);
     if (w.size() != values_per_point)
