@@ -4,6 +4,8 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <set>
+#include <algorithm>
 
 #include <chrono>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "geometry/error.h"
 #include "geometry/fort_carson.h"
 #include "geometry/pinhole.h"
+#include "sensor/point_cloud_io.h"
 #include "model/reduce.h"
 
 namespace mv::app {
@@ -64,6 +67,33 @@ void print_lidar(std::ostream& out, const RigSensor& s, const SpinningLidar& l, 
         << r.occluded << " points behind a nearer one, " << r.outside << " outside)";
   }
   out << "\n";
+}
+
+// A point cloud file: its points, fields, bounds and ranges (docs/recordings.md).
+void print_cloud_info(std::ostream& out, const std::string& path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PointCloud c = read_point_cloud(path);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out << "point cloud: " << path << "\n";
+  out << "  read in " << fmt("%.1f", ms) << " ms: " << c.size() << " points";
+  if (c.dropped_non_finite) out << " (" << c.dropped_non_finite << " not finite, left out)";
+  out << "\n  fields: x y z" << (c.intensity.empty() ? "" : " intensity") << (c.ring.empty() ? "" : " ring")
+      << (c.time_s.empty() ? "" : " time") << "\n";
+  if (c.points.empty()) return;
+  Eigen::AlignedBox3f box;
+  std::vector<float> range;
+  for (const Eigen::Vector3f& p : c.points) box.extend(p), range.push_back(p.norm());
+  std::sort(range.begin(), range.end());
+  const auto at = [&](double q) { return range[static_cast<std::size_t>(q * static_cast<double>(range.size() - 1))]; };
+  out << "  bounds (m, the cloud's frame): x " << fmt("%.2f", box.min().x()) << " .. " << fmt("%.2f", box.max().x())
+      << ", y " << fmt("%.2f", box.min().y()) << " .. " << fmt("%.2f", box.max().y()) << ", z "
+      << fmt("%.2f", box.min().z()) << " .. " << fmt("%.2f", box.max().z()) << "\n";
+  out << "  range from the origin (m): median " << fmt("%.2f", at(0.5)) << ", 2% " << fmt("%.2f", at(0.02)) << ", 98% "
+      << fmt("%.2f", at(0.98)) << ", max " << fmt("%.2f", range.back()) << "\n";
+  if (!c.ring.empty()) {
+    const std::set<int> rings(c.ring.begin(), c.ring.end());
+    out << "  rings: " << rings.size() << " (" << *rings.begin() << " .. " << *rings.rbegin() << ")\n";
+  }
 }
 
 void print_sensors(std::ostream& out, const Scene& scene, const SceneData& data) {
@@ -249,7 +279,8 @@ Command add_info_command(CLI::App& modelview) {
       "size and reduced levels (a BRL-CAD database's top-level objects and regions too)");
   CLI::App* source = info->add_option_group("scene", "where the scene comes from: give one");
   source->add_option("scene", options->scene,
-                     "scene file (YAML, docs/scene-format.md), or a model file (mesh, BRL-CAD .asc)");
+                     "scene file (YAML, docs/scene-format.md), a model file (mesh, BRL-CAD .asc), or a point cloud "
+                     "(.pcd, KITTI .bin, nuScenes .pcd.bin)");
   source->add_option("--preset", options->preset, "a built-in scene: fort-carson");
   source->require_option(1);
   info->add_option("--object", options->object, "with a BRL-CAD database: the object to import (default: every top)");
@@ -258,6 +289,10 @@ Command add_info_command(CLI::App& modelview) {
                  "evaluated regions (docs/brlcad.md)");
   options->tolerance.add_to(info);
   return {info, [options] {
+            if (!options->scene.empty() && cloud_format_of(options->scene)) {
+              print_cloud_info(std::cout, options->scene);
+              return 0;
+            }
             if (!options->scene.empty() && !is_scene_file(options->scene))
               return print_model_info(std::cout, options->scene, options->object, !options->no_cache,
                                       options->tolerance);

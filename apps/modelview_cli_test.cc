@@ -54,6 +54,20 @@ TEST(ModelviewCli, InfoOnABrlcadDatabaseListsTopsAndTheModel) {
   expect_input_error(o, db);
 }
 
+TEST(ModelviewCli, InfoOnAPointCloudCountsItsPointsAndRanges) {
+  TempDir dir;
+  std::string sweep;  // two KITTI points, 5 m and 13 m from the origin, one not finite
+  for (float v : {3.f, 4.f, 0.f, 0.5f, 5.f, 12.f, 0.f, 0.25f, NAN, 0.f, 0.f, 0.f}) sweep.append(reinterpret_cast<const char*>(&v), 4);
+  const std::string path = dir.write("sweep.bin", sweep);
+  const Result r = run(dir, "info " + quote(path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 points (1 not finite, left out)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fields: x y z intensity\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max 13.00"), std::string::npos) << r.out;
+  const std::string cut = dir.write("cut.bin", sweep.substr(0, 20));
+  expect_input_error(run(dir, "info " + quote(cut)), cut);
+}
+
 TEST(ModelviewCli, InfoOnPresetPrintsTable1FieldsOfView) {
   TempDir dir;
   const Result r = run(dir, "info --preset fort-carson");
