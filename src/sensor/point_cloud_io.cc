@@ -39,6 +39,9 @@ namespace {
 // max_points anyway.
 constexpr std::uintmax_t kMaxCloudFileBytes = std::uintmax_t{2} << 30;
 constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
+// A compressed cloud decompresses into one buffer: at most 1 GiB (20 M points of 48
+// bytes), however small the file claiming more.
+constexpr std::uint32_t kMaxDecompressedBytes = std::uint32_t{1} << 30;
 
 // One PCD field: name, bytes per value, type (I signed, U unsigned, F float), count.
 struct PcdField {
@@ -338,6 +341,9 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& name, const Clou
                                  std::to_string(data.size() - sizeof sizes) + " in the file");
     // LZF's longest back-reference copies 264 bytes for 3: nothing it wrote expands
     // more than 88 times, so a larger claim is refused before any allocation.
+    if (sizes[1] > kMaxDecompressedBytes)
+      throw InputError(name, "binary_compressed: " + std::to_string(sizes[1]) + " bytes uncompressed, more than the " +
+                                 size_text(kMaxDecompressedBytes) + " limit");
     if (static_cast<std::uint64_t>(sizes[1]) > 88ull * sizes[0] + 64)
       throw InputError(name, "binary_compressed: " + std::to_string(sizes[1]) + " bytes cannot come from " +
                                  std::to_string(sizes[0]) + " bytes of LZF");

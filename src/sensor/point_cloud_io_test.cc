@@ -116,7 +116,13 @@ TEST(Pcd, BinaryCompressedFieldAfterField) {
   put(bomb, std::uint32_t{4});
   put(bomb, std::uint32_t{4000000000u});
   bomb += "abcd";
-  EXPECT_NE(error_of([&] { parse_pcd(bomb, "c.pcd"); }).find("cannot come from"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_pcd(bomb, "c.pcd"); }).find("more than the 1.0 GB limit"), std::string::npos)
+      << error_of([&] { parse_pcd(bomb, "c.pcd"); });
+  std::string small_bomb = head;  // 100 kB from 4 bytes: more than LZF can expand
+  put(small_bomb, std::uint32_t{4});
+  put(small_bomb, std::uint32_t{100000});
+  small_bomb += "abcd";
+  EXPECT_NE(error_of([&] { parse_pcd(small_bomb, "c.pcd"); }).find("cannot come from"), std::string::npos);
   std::string corrupt = f;
   corrupt[head.size() + 8] = static_cast<char>(0xff);  // a back-reference before the start
   EXPECT_NE(error_of([&] { parse_pcd(corrupt, "c.pcd"); }).find("does not decompress"), std::string::npos);
