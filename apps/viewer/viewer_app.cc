@@ -398,7 +398,7 @@ struct ViewerApp::Impl {
       if (p.name.rfind("color", 0) == 0 || p.name.rfind("fusion", 0) == 0) s = rig.find_kind(SensorKind::color);
       if (p.name.rfind("flir", 0) == 0) s = rig.find_kind(SensorKind::thermal);
       if (p.name == "range") s = rig.find_kind(SensorKind::range), source = "range-3d";
-      if (!s) return;
+      if (!s || !rig.sensor(*s).is_pinhole()) return;  // a lidar's panels are not picked through yet
       const Display& d = *p.display;
       const Viewport vp = fit_viewport(d.width, d.height, Viewport{0, 0, w, h});
       const double top = h - vp.y - vp.height;  // fit_viewport's y is from the bottom
@@ -733,6 +733,7 @@ struct ViewerApp::Impl {
     if (ImGui::CollapsingHeader("Calibration refinement")) {
       const Rig& rig = model.rig();
       for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
+        if (!rig.sensor(i).is_pinhole()) continue;  // a lidar has no su, sv, tu, tv to refine
         ImGui::PushID(100 + static_cast<int>(i));
         Pinhole k = rig.sensor(i).pinhole();
         const Pinhole& k0 = model.opened_rig().sensor(i).pinhole();

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -186,6 +188,43 @@ TEST(ViewerApp, NoDisplayIsAnInputErrorNotACrash) {
   EXPECT_THROW(ViewerApp(m, ViewerAppOptions{}), InputError);
   if (old) ::setenv("DISPLAY", saved.c_str(), 1);
   else ::unsetenv("DISPLAY");
+}
+
+}  // namespace
+}  // namespace mv::viewer
+
+namespace mv::viewer {
+namespace {
+
+// A scene of recordings alone (a camera and a lidar sweep, no model) opens, draws and
+// takes picks without a model to frame or predict.
+TEST(ViewerApp, RecordingsWithoutAModelOpenAndDraw) {
+  testing::Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("mv_viewer_lidar_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  cv::imwrite((dir / "cam.png").string(), cv::Mat(120, 160, CV_8UC3, cv::Scalar(40, 90, 140)));
+  std::string sweep;
+  for (int i = 0; i < 200; ++i)
+    for (float v : {10.0f, -2.0f + 0.02f * i, -1.0f, 0.5f}) sweep.append(reinterpret_cast<const char*>(&v), 4);
+  std::ofstream(dir / "sweep.bin", std::ios::binary) << sweep;
+  std::ofstream(dir / "scene.yaml") << "modelview_scene: 2\nrig:\n  mode: full\n  platform_from_world: {translation: [0, 0, 0]}\n"
+                                       "sensors:\n  - name: cam\n    kind: color\n"
+                                       "    intrinsics: {su: 100, sv: 100, tu: 79.5, tv: 59.5, width: 160, height: 120}\n"
+                                       "    sensor_from_platform: {rotation: {quaternion_wxyz: [0.5, -0.5, 0.5, -0.5]}}\n"
+                                       "    data: cam.png\n"
+                                       "  - name: velo\n    kind: range\n    lidar: {beams: {count: 16, top_deg: 5, bottom_deg: -15}, columns: 512}\n"
+                                       "    data: sweep.bin\n";
+  ViewerRun r("open " + (dir / "scene.yaml").string() + "; show lidar-over-color; frames 3; pick model 0.5 0.5; frames 2; quit",
+              "", 1280, 800);
+  EXPECT_TRUE(r.model.has_scene());
+  EXPECT_EQ(r.model.path(), (dir / "scene.yaml").string()) << r.model.error();
+  const auto panels = r.app->panels();
+  const PanelInfo* lidar = panel(panels, "lidar-over-color");
+  ASSERT_TRUE(lidar);
+  EXPECT_TRUE(lidar->error.empty()) << lidar->error;
+  EXPECT_GE(lidar->renders, 1u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

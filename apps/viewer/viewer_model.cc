@@ -137,8 +137,10 @@ void ViewerModel::reset_camera() {
   if (!views_) return;
   const Rig& r = views_->rig();
   const auto ref = r.find_kind(SensorKind::color) ? r.find_kind(SensorKind::color) : r.find_kind(SensorKind::thermal);
-  camera_ = orbit_camera_for(views_->data().models.front(), views_->scene().models.front().world_from_model,
-                             r.sensor_from_world(ref.value_or(0)));
+  camera_ = views_->data().models.empty()  // recordings alone: the catalog's default camera
+                ? views_->camera()
+                : orbit_camera_for(views_->data().models.front(), views_->scene().models.front().world_from_model,
+                                   r.sensor_from_world(ref.value_or(0)));
   touch(kCameraInput);
 }
 
@@ -281,14 +283,16 @@ PointReport ViewerModel::describe(const Eigen::Vector3d& p) const {
   PointReport r;
   r.p_in_world = p;
   if (!views_) return r;
-  r.p_in_model = views_->scene().models.front().world_from_model.inverse() * p;
+  if (!views_->scene().models.empty()) r.p_in_model = views_->scene().models.front().world_from_model.inverse() * p;
   const Rig& rig = views_->rig();
   for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
     PointReport::InSensor s;
     s.name = rig.sensor(i).name;
     s.p_in_sensor = rig.sensor_from_world(i) * p;
-    s.pixel = project(rig.sensor(i).pinhole(), s.p_in_sensor);
-    s.on_image = s.pixel && rig.sensor(i).pinhole().contains(*s.pixel);
+    s.pixel = project(rig.sensor(i).model, s.p_in_sensor);  // a lidar's: (azimuth step, beam)
+    const Eigen::Vector2i size = image_size(rig.sensor(i).model);
+    s.on_image = s.pixel && s.pixel->x() >= -0.5 && s.pixel->y() >= -0.5 && s.pixel->x() < size.x() - 0.5 &&
+                 s.pixel->y() < size.y() - 0.5;
     r.sensors.push_back(std::move(s));
   }
   return r;
