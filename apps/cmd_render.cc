@@ -21,6 +21,8 @@ namespace fs = std::filesystem;
 
 struct RenderArgs {
   std::string scene_path, view, out, all_dir, size = "1280x720", palette = "pseudo", style = "filled";
+  std::string thermal_palette = "ironbow";
+  std::vector<double> thermal_range;
   std::optional<double> az_deg, el_deg, dist_m, fusion_depth_m, gamma;
   std::vector<double> poi, sensor_depth, viewer_depth;
   bool constant_depth = false;
@@ -49,6 +51,13 @@ ViewOptions view_options(const RenderArgs& a) {
   }
   o.fusion_per_pixel_depth = !a.constant_depth;
   o.range.palette = load_palette_argument(a.palette);
+  o.thermal_palette = load_palette_argument(a.thermal_palette);
+  if (!a.thermal_range.empty()) {
+    if (!(std::isfinite(a.thermal_range[0]) && std::isfinite(a.thermal_range[1]) && a.thermal_range[0] < a.thermal_range[1]))
+      throw InputError("<command line>", "--thermal-range", "expected MIN,MAX counts with MIN < MAX, both finite");
+    o.thermal_min_counts = a.thermal_range[0];
+    o.thermal_max_counts = a.thermal_range[1];
+  }
   o.range.style = a.style == "outline" ? QuadStyle::outline : QuadStyle::filled;
   for (const auto& [values, flag] : {std::pair{&a.sensor_depth, "--sensor-depth"}, std::pair{&a.viewer_depth, "--viewer-depth"}})
     if (!values->empty() && !(std::isfinite((*values)[0]) && std::isfinite((*values)[1]) && (*values)[0] >= 0 &&
@@ -77,6 +86,7 @@ int run_render(const RenderArgs& a) {
   std::vector<std::string> inputs = scene.input_files();
   if (!a.trace.empty()) inputs.push_back(a.trace);
   if (options.range.palette.name == a.palette) inputs.push_back(a.palette);  // a palette file, not a built-in
+  if (options.thermal_palette.name == a.thermal_palette) inputs.push_back(a.thermal_palette);
   if (!a.view.empty()) require_output_distinct(a.out, inputs, "--out");
   else
     for (const std::string& name : all_output_files(a.all_dir)) require_output_distinct(name, inputs, "--all");
@@ -135,6 +145,12 @@ Command add_render_command(CLI::App& modelview) {
   c->add_flag("--constant-depth", a->constant_depth, "map color to FLIR at the constant depth D even when range data exists");
   c->add_option("--palette", a->palette, "range palette: gray, pseudo, hot, terrain, or a palette file (docs/palette-format.md)")
       ->capture_default_str();
+  c->add_option("--thermal-palette", a->thermal_palette,
+                "flir-palette's palette: ironbow, white-hot, black-hot, any range palette, or a palette file")
+      ->capture_default_str();
+  c->add_option("--thermal-range", a->thermal_range, "flir-palette: the counts MIN,MAX the palette spans (default: 1st-99th percentile)")
+      ->expected(2)
+      ->delimiter(',');
   c->add_option("--style", a->style, "range rectangles: filled or outline")->check(CLI::IsMember({"filled", "outline"}))->capture_default_str();
   c->add_option("--sensor-depth", a->sensor_depth, "show range pixels with range MIN,MAX metres from the sensor")->expected(2)->delimiter(',');
   c->add_option("--trace", a->trace, "a search trace (modelview match --trace): draw the scene as it stood at --step");

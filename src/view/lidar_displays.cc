@@ -89,4 +89,39 @@ cv::Mat spherical_picture(const SphericalRangeImage& image, const Palette& palet
   return out;
 }
 
+ThermalWindow thermal_window(const cv::Mat& thermal, std::optional<double> min_counts, std::optional<double> max_counts) {
+  cv::Mat one;
+  if (thermal.channels() == 1) one = thermal;
+  else cv::cvtColor(thermal, one, cv::COLOR_RGB2GRAY);
+  std::vector<double> v;
+  if (!min_counts || !max_counts) {
+    v.reserve(one.total());
+    for (int r = 0; r < one.rows; ++r)
+      for (int c = 0; c < one.cols; ++c) v.push_back(one.depth() == CV_16U ? one.at<std::uint16_t>(r, c) : one.at<std::uint8_t>(r, c));
+  }
+  const auto at = [&](double q) {
+    if (v.empty()) return 0.0;
+    const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[static_cast<std::size_t>(k)];
+  };
+  ThermalWindow w{min_counts ? *min_counts : at(0.01), max_counts ? *max_counts : at(0.99)};
+  if (!(w.max_counts > w.min_counts)) w.max_counts = w.min_counts + 1;
+  return w;
+}
+
+cv::Mat thermal_picture(const cv::Mat& thermal, const Palette& palette, const ThermalWindow& w) {
+  cv::Mat one;
+  if (thermal.channels() == 1) one = thermal;
+  else cv::cvtColor(thermal, one, cv::COLOR_RGB2GRAY);
+  cv::Mat out(one.rows, one.cols, CV_8UC3);
+  const double span = w.max_counts - w.min_counts;
+  for (int r = 0; r < one.rows; ++r)
+    for (int c = 0; c < one.cols; ++c) {
+      const double counts = one.depth() == CV_16U ? one.at<std::uint16_t>(r, c) : one.at<std::uint8_t>(r, c);
+      out.at<cv::Vec3b>(r, c) = to_rgb8(palette.at((counts - w.min_counts) / span));
+    }
+  return out;
+}
+
 }  // namespace mv

@@ -1,10 +1,12 @@
 // view/lidar_displays.h
-// The lidar displays of the catalog (view/display_catalog.h): a sweep's points over a
-// camera image coloured by range, and the spherical range image.
+// Displays of recorded data in the catalog (view/display_catalog.h): a lidar sweep's
+// points over a camera image coloured by range, the spherical range image, and
+// radiometric thermal through a palette.
 #pragma once
 
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <vector>
 
 #include "geometry/pinhole.h"
@@ -34,5 +36,15 @@ cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3
 // many pixels tall as its spacing is azimuth steps (1-8), row 0 the top beam; cells
 // without a return black.
 cv::Mat spherical_picture(const SphericalRangeImage& image, const Palette& palette, double min_m, double max_m);
+
+// A thermal image (8- or 16-bit counts, as recorded: MS2's raw counts run ~3200-5900)
+// through a thermal palette (white-hot, black-hot, ironbow; entry 0 the cold end) over
+// [min_counts, max_counts]; when not given (nullopt), the 1st to 99th percentile of
+// the image's counts. RGB8.
+struct ThermalWindow {
+  double min_counts = 0, max_counts = 1;
+};
+ThermalWindow thermal_window(const cv::Mat& thermal, std::optional<double> min_counts, std::optional<double> max_counts);
+cv::Mat thermal_picture(const cv::Mat& thermal, const Palette& palette, const ThermalWindow& window);
 
 }  // namespace mv

@@ -21,7 +21,9 @@ Rgba Palette::at(double t) const {
   return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b), a.a + f * (b.a - a.a)};
 }
 
-std::vector<std::string> builtin_palette_names() { return {"gray", "pseudo", "hot", "terrain"}; }
+std::vector<std::string> builtin_palette_names() {
+  return {"gray", "pseudo", "hot", "terrain", "white-hot", "black-hot", "ironbow"};
+}
 
 Palette builtin_palette(std::string_view name) {
   if (name == "gray") return {"gray", {{1, 1, 1, 1}, {0.1f, 0.1f, 0.1f, 1}}};
@@ -31,6 +33,14 @@ Palette builtin_palette(std::string_view name) {
   if (name == "hot") return {"hot", {{1, 1, 1, 1}, {1, 1, 0, 1}, {1, 0, 0, 1}, {0.2f, 0, 0, 1}}};
   if (name == "terrain")
     return {"terrain", {{0.95f, 0.95f, 0.85f, 1}, {0.6f, 0.45f, 0.3f, 1}, {0.3f, 0.6f, 0.25f, 1}, {0.1f, 0.25f, 0.5f, 1}}};
+  // Thermal palettes, entry 0 the cold end: white-hot and black-hot as thermal cameras
+  // show counts, ironbow (black, indigo, magenta, orange, yellow, white) as FLIR's.
+  if (name == "white-hot") return {"white-hot", {{0, 0, 0, 1}, {1, 1, 1, 1}}};
+  if (name == "black-hot") return {"black-hot", {{1, 1, 1, 1}, {0, 0, 0, 1}}};
+  if (name == "ironbow")
+    return {"ironbow",
+            {{0, 0, 0, 1}, {0.13f, 0.04f, 0.45f, 1}, {0.55f, 0.05f, 0.58f, 1}, {0.85f, 0.25f, 0.25f, 1},
+             {0.98f, 0.55f, 0.05f, 1}, {1, 0.85f, 0.2f, 1}, {1, 1, 1, 1}}};
   std::string known;
   for (const auto& n : builtin_palette_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("<palette>", std::string(name), "unknown palette; known: " + known);

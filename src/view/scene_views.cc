@@ -265,7 +265,13 @@ const std::vector<CatalogEntry>& catalog_entries() {
          return model_alone("model", m.model(), m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
        }},
       {{"color", "color", "color", S}, 7, [](I m, O, Cam) { return image_display("color", *m.image_of(m.color)); }},
-      {{"flir", "FLIR", "thermal", S}, 8, [](I m, O, Cam) { return image_display("flir", *m.image_of(m.thermal)); }},
+      {{"flir", "FLIR", "thermal", S}, 8,
+       [](I m, O, Cam) {
+         // 16-bit counts (radiometric thermal) shown white-hot over their 1st-99th percentile.
+         const cv::Mat& t = *m.image_of(m.thermal);
+         if (t.depth() == CV_8U) return image_display("flir", t);
+         return image_display("flir", thermal_picture(t, builtin_palette("white-hot"), thermal_window(t, {}, {})));
+       }},
       {{"range", "LADAR range image", "model+range", S | G}, 9,
        [](I m, O o, Cam) {
          const RangeDisplayOptions r = m.range_options(o);
@@ -292,6 +298,12 @@ const std::vector<CatalogEntry>& catalog_entries() {
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::value, "fusion-value"); }},
       {{"fusion-saturation", "FLIR fused into color (saturation)", "model+color+thermal", S | R | F | G, false}, -1,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
+      {{"flir-palette", "FLIR through a thermal palette", "thermal", S | G}, 17,
+       [](I m, O o, Cam) {
+         const cv::Mat& t = *m.image_of(m.thermal);
+         return image_display("flir (palette)",
+                              thermal_picture(t, o.thermal_palette, thermal_window(t, o.thermal_min_counts, o.thermal_max_counts)));
+       }},
       {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G, true, true}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
       {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
       {{"lidar-over-cameras", "lidar over every camera", "lidar+color", S | R | G}, 16,

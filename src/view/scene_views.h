@@ -40,6 +40,10 @@ struct ViewOptions {
   // each side), as Figure 1's "enlarged portion with the model overlaid".
   bool zoom_to_model = false;
   double zoom_margin = 0.6;
+  // Radiometric thermal (flir-palette): the palette and the counts it spans (unset:
+  // the image's 1st to 99th percentile).
+  Palette thermal_palette = builtin_palette("ironbow");
+  std::optional<double> thermal_min_counts, thermal_max_counts;
 };
 
 class SceneViews {
