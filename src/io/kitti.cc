@@ -6,6 +6,7 @@
 #include <map>
 
 #include "geometry/error.h"
+#include "io/frames.h"
 #include "geometry/text_words.h"
 
 namespace mv {
@@ -29,12 +30,8 @@ void for_each_line(std::string_view text, F&& f) {
   }
 }
 
-// A rotation's matrix within 1e-4 of orthonormal (KITTI prints 7 digits), re-orthonormalised.
-Eigen::Matrix3d checked_rotation(const Eigen::Matrix3d& r, const std::string& name, const std::string& key) {
-  if ((r * r.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || r.determinant() < 0)
-    throw InputError(name, key, "is not a rotation (R R^T differs from I by more than 1e-4, or it mirrors)");
-  return Eigen::Quaterniond(r).normalized().toRotationMatrix();
-}
+// KITTI prints 7 digits: its rotations are orthonormal to 1e-4.
+constexpr double kRotationTolerance = 1e-4;
 
 }  // namespace
 
@@ -83,9 +80,7 @@ KittiCalib parse_kitti_calib(std::string_view text, const std::string& name) {
   };
   const auto rigid = [&](const std::string& key, const std::vector<double>& v) {
     const Eigen::Matrix<double, 3, 4> m = matrix34(v);
-    const Rigid3 t(checked_rotation(m.leftCols<3>(), name, key), m.col(3));
-    if (const auto problem = pose_problem(t)) throw InputError(name, key, *problem);
-    return t;
+    return checked_rigid(m.leftCols<3>(), m.col(3), kRotationTolerance, name, key);
   };
   KittiCalib c;
   for (int i = 0; i < 4; ++i) {
@@ -96,7 +91,9 @@ KittiCalib parse_kitti_calib(std::string_view text, const std::string& name) {
       throw InputError(name, key, "is not a camera projection (fx, fy > 0 and P[2][2] = 1 expected)");
   }
   const std::vector<double>& r0 = *numbers("R0_rect", 9, true);
-  c.R0_rect = checked_rotation(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r0.data()), name, "R0_rect");
+  c.R0_rect = checked_rigid(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r0.data()),
+                            Eigen::Vector3d::Zero(), kRotationTolerance, name, "R0_rect")
+                  .rotation_matrix();
   c.cam0_from_velo = rigid("Tr_velo_to_cam", *numbers("Tr_velo_to_cam", 12, true));
   if (const std::vector<double>* imu = numbers("Tr_imu_to_velo", 12, false)) c.velo_from_imu = rigid("Tr_imu_to_velo", *imu);
   return c;

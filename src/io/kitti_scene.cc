@@ -1,6 +1,7 @@
 #include "io/kitti_scene.h"
 
 #include "io/box_models.h"
+#include "io/frames.h"
 
 #include <filesystem>
 #include <set>
@@ -31,13 +32,7 @@ KittiFrameFiles kitti_frame_files(const std::string& dir, const std::string& fra
   return f;
 }
 
-Rigid3 world_from_velo() {
-  Eigen::Matrix3d r;  // columns: the velo axes in the world
-  r.col(0) = Eigen::Vector3d(1, 0, 0);   // velo +x (forward) = world +x
-  r.col(1) = Eigen::Vector3d(0, 0, -1);  // velo +y (left) = world -z
-  r.col(2) = Eigen::Vector3d(0, 1, 0);   // velo +z (up) = world +y
-  return Rigid3(r, Eigen::Vector3d::Zero());
-}
+Rigid3 world_from_velo() { return world_from_forward_left_up(); }
 
 namespace {
 

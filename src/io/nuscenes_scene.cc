@@ -11,6 +11,7 @@
 #include "geometry/error.h"
 #include "geometry/file_io.h"
 #include "io/box_models.h"
+#include "io/frames.h"
 #include "sensor/image.h"
 #include "sensor/point_cloud_io.h"
 
@@ -19,15 +20,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// The ego frame's axes (+x forward, +y left, +z up) as the world's (+x, -z, +y).
-Rigid3 world_from_ego() {
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(1, 0, 0);
-  r.col(1) = Eigen::Vector3d(0, 0, -1);
-  r.col(2) = Eigen::Vector3d(0, 1, 0);
-  return Rigid3(r, Eigen::Vector3d::Zero());
-}
 
 struct Reader {
   std::string file;
@@ -64,12 +56,9 @@ struct Reader {
   Rigid3 rigid(const json& j, const std::string& where) const {
     const Eigen::MatrixXd m = matrix(j, 4, 4, where);
     const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9 ||
-        (r * r.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || r.determinant() < 0)
-      throw InputError(file, where, "is not a rigid transform (rotation and translation, last row 0 0 0 1)");
-    const Rigid3 t(Eigen::Quaterniond(r).normalized(), m.topRightCorner<3, 1>());
-    if (const auto problem = pose_problem(t)) throw InputError(file, where, *problem);
-    return t;
+    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+      throw InputError(file, where, "is not a rigid transform (its last row must be 0 0 0 1)");
+    return checked_rigid(r, m.topRightCorner<3, 1>(), 1e-4, file, where);
   }
 };
 
@@ -186,7 +175,7 @@ Scene import_nuscenes_sample(const std::string& info_json, const std::string& sc
   Scene scene;
   scene.path = scene_path;
   scene.rig_mode = RigMode::full;
-  scene.platform_from_world = (world_from_ego() * ego_from_lidar).inverse();
+  scene.platform_from_world = (world_from_forward_left_up() * ego_from_lidar).inverse();
   const json& images = rd.at(info, "images", "");
   if (!images.is_object()) throw InputError(info_json, "images", "expected a mapping of cameras");
   // nuScenes' own order, front row then back row, as the mosaic lays them out.
@@ -235,7 +224,7 @@ Scene import_nuscenes_sample(const std::string& info_json, const std::string& sc
 
   GroundTruth truth;
   truth.platform_from_world = scene.platform_from_world;
-  const Rigid3 world_from_lidar = world_from_ego() * ego_from_lidar;
+  const Rigid3 world_from_lidar = world_from_forward_left_up() * ego_from_lidar;
   for (const NuScenesBox& b : boxes_of(info, rd)) {
     if (!is_vehicle(b.label)) {
       ++r.skipped_boxes;

@@ -11,6 +11,7 @@
 #include "geometry/error.h"
 #include "geometry/file_io.h"
 #include "io/box_models.h"
+#include "io/frames.h"
 #include "sensor/image.h"
 #include "sensor/point_cloud_io.h"
 
@@ -99,12 +100,11 @@ Scene import_cloud_with_camera(const CloudCameraFiles& f, const std::string& sce
   const Eigen::MatrixXd dist = matrix_of(k_param, "cam_dist", 1, 4, 5, f.intrinsics_json);
   const json& t_param = param_of(extrinsic, f.extrinsic_json);
   const Eigen::MatrixXd t = matrix_of(t_param, "sensor_calib", 4, 4, 4, f.extrinsic_json);
-  const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
-  if ((rot * rot.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || rot.determinant() < 0 ||
-      (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
-    throw InputError(f.extrinsic_json, "param.sensor_calib", "is not a rigid transform");
-  const Rigid3 camera_from_lidar(Eigen::Quaterniond(rot).normalized(), t.topRightCorner<3, 1>());
-  if (const auto problem = pose_problem(camera_from_lidar)) throw InputError(f.extrinsic_json, "param.sensor_calib", *problem);
+  if ((t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+    throw InputError(f.extrinsic_json, "param.sensor_calib", "is not a rigid transform (its last row must be 0 0 0 1)");
+  // OpenCalib's files print 6 digits: rotations orthonormal to 1e-3.
+  const Rigid3 camera_from_lidar =
+      checked_rigid(t.topLeftCorner<3, 3>(), t.topRightCorner<3, 1>(), 1e-3, f.extrinsic_json, "param.sensor_calib");
 
   const cv::Mat image = read_image_file(f.image);
   r.image_width = image.cols;
@@ -128,11 +128,7 @@ Scene import_cloud_with_camera(const CloudCameraFiles& f, const std::string& sce
   scene.rig_mode = RigMode::full;
   // The world is the lidar's frame with the model axes, assuming the lidar's +x
   // forward, +y left, +z up (as the PJLab sweeps are).
-  Eigen::Matrix3d world_from_lidar;
-  world_from_lidar.col(0) = Eigen::Vector3d(1, 0, 0);
-  world_from_lidar.col(1) = Eigen::Vector3d(0, 0, -1);
-  world_from_lidar.col(2) = Eigen::Vector3d(0, 1, 0);
-  scene.platform_from_world = Rigid3(world_from_lidar, Eigen::Vector3d::Zero()).inverse();
+  scene.platform_from_world = world_from_forward_left_up().inverse();
   SensorEntry cam;
   cam.sensor.name = "camera";
   cam.sensor.kind = SensorKind::color;
