@@ -432,10 +432,7 @@ std::vector<RegionProgram> distinct_programs(const Database& db, const std::vect
 // The finite solids' bounds over every region (mm, object frame), from a coarse
 // tessellation of each distinct solid: the scale object_relative is taken against.
 Eigen::AlignedBox3d object_bounds(const std::vector<RegionProgram>& programs) {
-  TessellationTolerance coarse;
-  coarse.object_relative = 0;
-  coarse.relative = 0.5;
-  coarse.max_segments = coarse.min_segments;
+  const TessellationTolerance coarse = TessellationTolerance::coarsest();
   std::map<const Solid*, Eigen::AlignedBox3d> local;
   Eigen::AlignedBox3d box;
   for (const RegionProgram& p : programs)

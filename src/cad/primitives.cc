@@ -50,6 +50,14 @@ int segments_for_sagitta(double ratio, int cap) {
 
 }  // namespace
 
+TessellationTolerance TessellationTolerance::coarsest() {
+  TessellationTolerance coarse;
+  coarse.object_relative = 0;
+  coarse.relative = 0.5;
+  coarse.max_segments = coarse.min_segments;
+  return coarse;
+}
+
 TessellationTolerance TessellationTolerance::resolved(double object_diagonal_mm) const {
   TessellationTolerance t = *this;
   if (object_relative > 0 && std::isfinite(object_diagonal_mm) && object_diagonal_mm > 0) {
@@ -329,11 +337,7 @@ namespace {
 TessellationTolerance resolved_for_solid(const Solid& solid, const TessellationTolerance& tolerance,
                                          const Eigen::AlignedBox3d& bounds) {
   if (tolerance.object_relative == 0) return tolerance;
-  TessellationTolerance coarse;
-  coarse.object_relative = 0;
-  coarse.relative = 0.5;
-  coarse.max_segments = coarse.min_segments;
-  const std::vector<Vector3d> points = tessellate(solid, coarse, bounds).positions;
+  const std::vector<Vector3d> points = tessellate(solid, TessellationTolerance::coarsest(), bounds).positions;
   double diameter2 = 0;
   for (std::size_t i = 0; i < points.size(); ++i)
     for (std::size_t j = i + 1; j < points.size(); ++j) diameter2 = std::max(diameter2, (points[i] - points[j]).squaredNorm());

@@ -47,6 +47,9 @@ struct TessellationTolerance {
   // object_relative folded into absolute_mm (the tighter of the two) and cleared.
   // A diagonal <= 0 or not finite leaves it unresolved.
   TessellationTolerance resolved(double object_diagonal_mm) const;
+  // The coarsest tessellation (min_segments a turn, nothing else set): enough for a
+  // solid's bounds, which object_relative is resolved against.
+  static TessellationTolerance coarsest();
   // Segments for a full turn of a circle of radius r (mm) under these tolerances;
   // object_relative must be resolved first (it is ignored here).
   int segments_for_radius(double r_mm) const;
