@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "geometry/error.h"
 #include "io/kitti_scene.h"
+#include "io/ms2_scene.h"
 #include "io/nuscenes_scene.h"
 #include "io/opencalib_scene.h"
 
@@ -14,11 +15,12 @@ namespace mv::app {
 
 Command add_import_command(CLI::App& modelview) {
   struct Args {
-    std::string dir, frame = "000000", out, info, nu_out, pcd_out;
+    std::string dir, frame = "000000", out, info, nu_out, pcd_out, ms2_out;
     CloudCameraFiles cloud;
+    Ms2Frame ms2;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI, nuScenes, a cloud with a camera)");
+  CLI::App* import = modelview.add_subcommand("import", "Write a scene for a recording (KITTI, nuScenes, a cloud with a camera, MS2 colour and thermal)");
   import->require_subcommand(1);
   CLI::App* kitti = import->add_subcommand(
       "kitti", "A KITTI object-benchmark frame: camera 2, the HDL-64E sweep, the calibration and the labelled vehicles");
@@ -37,7 +39,26 @@ Command add_import_command(CLI::App& modelview) {
   pcd->add_option("--intrinsics", a->cloud.intrinsics_json, "the camera's intrinsics JSON (cam_K, cam_dist)")->required();
   pcd->add_option("--extrinsic", a->cloud.extrinsic_json, "the lidar-to-camera extrinsic JSON (sensor_calib, 4x4)")->required();
   pcd->add_option("--out", a->pcd_out, "the scene file to write (default out/cloud/scene.yaml)");
-  return {import, [a, nuscenes, pcd] {
+  CLI::App* ms2 = import->add_subcommand(
+      "ms2", "A KAIST MS2 frame: the rectified colour camera and the 16-bit thermal camera of one side, calibration chained");
+  ms2->add_option("dir", a->ms2.dir, "the folder holding left/ and right/ (<frame>_rgb.png, <frame>_thr.png)")->required();
+  ms2->add_option("--frame", a->ms2.frame, "the frame id")->capture_default_str();
+  ms2->add_option("--side", a->ms2.side, "left or right")->capture_default_str();
+  ms2->add_option("--calib", a->ms2.calib, "the calibration: NumPy's text dump of calib.npy (default DIR/calib.txt)");
+  ms2->add_option("--out", a->ms2_out, "the scene file to write (default out/ms2-<frame>/scene.yaml)");
+  return {import, [a, nuscenes, pcd, ms2] {
+            if (ms2->parsed()) {
+              if (a->ms2.calib.empty()) a->ms2.calib = (std::filesystem::path(a->ms2.dir) / "calib.txt").string();
+              const std::string out = a->ms2_out.empty() ? "out/ms2-" + a->ms2.frame + "/scene.yaml" : a->ms2_out;
+              std::error_code ec;
+              std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
+              Ms2ImportReport r;
+              import_ms2_frame(a->ms2, out, &r);
+              std::cout << "wrote " << out << ": colour " << r.color_width << "x" << r.color_height << ", thermal "
+                        << r.thermal_width << "x" << r.thermal_height << " (its centre at " << r.thermal_in_color.transpose()
+                        << " m in the colour camera's frame), rig mode full\n";
+              return 0;
+            }
             if (pcd->parsed()) {
               const std::string out = a->pcd_out.empty() ? "out/cloud/scene.yaml" : a->pcd_out;
               std::error_code ec;

@@ -357,7 +357,7 @@ namespace mv {
 namespace {
 
 // Recordings: a damaged sweep in a lidar scene, a PCD bomb header, a KITTI folder with
-// a broken label: one clear line each, exit 2.
+// a broken label, an MS2 calibration cut short: one clear line each, exit 2.
 TEST(HostileInput, DamagedRecordingsAreRefusedByName) {
   const TempDir& d = frame_dir();
   std::filesystem::create_directories(d.file("R"));
@@ -378,6 +378,12 @@ TEST(HostileInput, DamagedRecordingsAreRefusedByName) {
   d.write("K/velodyne/000000.bin", std::string(32, '\0'));
   expect_clear_error(run(d, "import kitti K --frame 000000 --out K/out/scene.yaml"), "P1: missing");
   expect_clear_error(run(d, "import kitti K --frame ../../etc --out K/out/scene.yaml"), "--frame");
+  // An MS2 frame whose calibration dump is cut short.
+  std::filesystem::create_directories(d.file("M/left"));
+  d.write("M/left/000000_rgb.png", slurp(d.file("F/color.png")));
+  d.write("M/left/000000_thr.png", slurp(d.file("F/flir.png")));
+  d.write("M/calib.txt", "K_rgbL:\n [[764.5 0. 579.5]\n [0. 764.5 153.0]\n");
+  expect_clear_error(run(d, "import ms2 M --frame 000000 --out M/out/scene.yaml"), "M/calib.txt: <K_rgbL>: its matrix is not closed");
 }
 
 }  // namespace

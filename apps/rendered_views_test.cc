@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -13,6 +14,7 @@
 #include "sim/simulate.h"
 #include "view/scene_views.h"
 #include "io/kitti_scene.h"
+#include "io/ms2_scene.h"
 #include "geometry/file_io.h"
 #include "view/displays.h"
 #include <opencv2/imgproc.hpp>
@@ -186,6 +188,55 @@ TEST(RenderedViews, LidarDisplaysOfAKittiFrame) {
   EXPECT_EQ(recordings.unavailable_reason("color-overlay"), "needs a model in the scene");
   EXPECT_EQ(recordings.unavailable_reason("lidar-over-color"), "");
   EXPECT_EQ(recordings.build("lidar-over-color", o).images[0].cols, picture.cols);
+  fs::remove_all(out);
+}
+
+
+// MS2's colour and 16-bit thermal, no model and no range: HSV fusion maps each colour
+// pixel through eq 19 at kFusionDepthWithoutDataM and normalises F over the thermal's
+// 1st-99th percentile; the value channel is eq 20 worked out here by hand.
+TEST(RenderedViews, FusionOfAnMs2FrameWithoutAModel) {
+  const fs::path ms2 = fs::path(MODELVIEW_SHARED_DIR) / "data/ms2-rgb-thermal";
+  if (!fs::exists(ms2)) GTEST_SKIP() << "shared data absent";
+  const fs::path out = fs::temp_directory_path() / ("mv_ms2_views_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  import_ms2_frame({ms2.string(), "000011", "left", (ms2 / "calib_ms2_one_sequence.txt").string()},
+                   (out / "scene.yaml").string());
+  const SceneViews views(load_scene((out / "scene.yaml").string()));
+  EXPECT_EQ(views.unavailable_reason("fusion-value"), "");
+  EXPECT_EQ(views.unavailable_reason("color-overlay"), "needs a model in the scene");
+  EXPECT_EQ(views.fusion_depth(), kFusionDepthWithoutDataM);
+  const cv::Mat fused = views.build("fusion-value").images.at(0);
+  const cv::Mat& rgb = views.data().images.at("color");
+  const cv::Mat& thr = views.data().images.at("thermal");
+  ASSERT_EQ(fused.size(), rgb.size());
+  // The window: the 1st and 99th percentile of the counts, sorted here.
+  std::vector<std::uint16_t> counts(thr.begin<std::uint16_t>(), thr.end<std::uint16_t>());
+  std::sort(counts.begin(), counts.end());
+  const double lo = counts[static_cast<std::size_t>(0.01 * (counts.size() - 1))];
+  const double hi = counts[static_cast<std::size_t>(0.99 * (counts.size() - 1))];
+  const Rig& rig = views.rig();
+  const Pinhole &ck = rig.sensor(0).pinhole(), &fk = rig.sensor(1).pinhole();
+  const Rigid3 thermal_from_color = rig.sensor_from_world(1) * rig.sensor_from_world(0).inverse();
+  int checked = 0;
+  for (int v = 10; v < rgb.rows; v += 37)
+    for (int u = 10; u < rgb.cols; u += 53) {
+      // Eq 17-19 by hand: the pixel's point at depth D, into the thermal camera.
+      const Eigen::Vector3d p_color(20 * (u - ck.tu) / ck.su, 20 * (v - ck.tv) / ck.sv, 20);
+      const Eigen::Vector3d p = thermal_from_color * p_color;
+      const int ut = static_cast<int>(std::lround(fk.su * p.x() / p.z() + fk.tu));
+      const int vt = static_cast<int>(std::lround(fk.sv * p.y() / p.z() + fk.tv));
+      if (ut < 0 || vt < 0 || ut >= thr.cols || vt >= thr.rows) continue;
+      // The 8-bit F the window gives, then min-max over the image (eq 20's F[0,255]).
+      const double f8 = std::clamp(std::round(255 * (thr.at<std::uint16_t>(vt, ut) - lo) / (hi - lo)), 0.0, 255.0);
+      const cv::Vec3b c = rgb.at<cv::Vec3b>(v, u);
+      const double value = std::max({c[0], c[1], c[2]});
+      if (value < 8) continue;  // near black: no hue to keep
+      const cv::Vec3b o = fused.at<cv::Vec3b>(v, u);
+      EXPECT_NEAR(std::max({o[0], o[1], o[2]}), 0.4 * f8 + 0.6 * value, 2.0) << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, 150);
   fs::remove_all(out);
 }
 

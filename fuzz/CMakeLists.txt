@@ -30,6 +30,7 @@ modelview_fuzzer(brlcad_asc fuzz_brlcad_asc.cc LIBS mv_cad)
 modelview_fuzzer(csg_cache fuzz_csg_cache.cc LIBS mv_cad)
 modelview_fuzzer(point_cloud fuzz_point_cloud.cc LIBS mv_sensor)
 modelview_fuzzer(kitti fuzz_kitti.cc LIBS mv_io)
+modelview_fuzzer(ms2 fuzz_ms2.cc LIBS mv_io)
 modelview_fuzzer(nuscenes fuzz_nuscenes.cc LIBS mv_io)
 modelview_fuzzer(opencalib fuzz_opencalib.cc LIBS mv_io)
 # The viewer's script parser needs only geometry/error.h, so it is compiled in directly

@@ -575,6 +575,22 @@ def opencalib():
     put("opencalib", "extrinsic.json", b"\x01" + extr.encode())
 
 
+def ms2():
+    """A calibration dump as NumPy prints calib.npy (fuzz_ms2.cc's images are 16 x 8 and 8 x 4)."""
+    def mat(name, rows):
+        return name + ":\n [" + "\n ".join("[" + " ".join(rows_i) + "]" for rows_i in rows) + "]\n"
+    dump = (mat("K_rgbL", [["20.5", "0.", "7.5"], ["0.", "20.5", "3.5"], ["0.", "0.", "1."]])
+            + mat("K_thrL", [["10.", "0.", "3.5"], ["0.", "10.", "1.5"], ["0.", "0.", "1."]])
+            + mat("R_nir2rgb", [["0.999963", "-0.00479652", "0.00714131"], ["0.00473284", "0.99994913", "0.00890767"],
+                                ["-0.00718367", "-0.00887354", "0.99993483"]])
+            + mat("T_nir2rgb", [["53.8984183"], ["1.5663741"], ["22.51569933"]])
+            + mat("R_nir2thr", [["0.99997306", "0.00532102", "0.0050567"], ["-0.00441541", "0.98632901", "-0.16472884"],
+                                ["-0.0058641", "0.16470207", "0.98632593"]])
+            + mat("T_nir2thr", [["65.32481066"], ["326.85614226"], ["590.69386997"]])
+            + mat("T_thrL", [["0"], ["0"], ["0"]]))
+    put("ms2", "calib.txt", dump)
+
+
 if __name__ == "__main__":
     obj(); ply(); stl(); off(); gltf(); images(); scenes(); palettes(); traces(); breps(); scripts(); brlcad()
-    csg_cache(); point_clouds(); kitti(); nuscenes(); opencalib()
+    csg_cache(); point_clouds(); kitti(); nuscenes(); opencalib(); ms2()

@@ -63,6 +63,7 @@ harnesses=(
   "kitti 4096"
   "nuscenes 8192"
   "opencalib 4096"
+  "ms2 4096"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

@@ -701,7 +701,7 @@ struct ViewerApp::Impl {
       if (slider_d("gamma", g, 0, 1)) model.set_gamma(g);
       bool constant = !o.fusion_per_pixel_depth;
       if (ImGui::Checkbox("constant depth D", &constant)) model.set_per_pixel_depth(!constant);
-      double d = o.fusion_depth_m.value_or(model.views().model_depth());
+      double d = o.fusion_depth_m.value_or(model.views().fusion_depth());
       if (slider_d("D m", d, 5, 400, "%.1f")) model.set_fusion_depth(d);
       int mode = model.fusion_saturation ? 1 : 0;
       if (ImGui::RadioButton("HSV value (eq 20)", &mode, 0) | (ImGui::SameLine(), ImGui::RadioButton("saturation (eq 21)", &mode, 1))) {

@@ -29,4 +29,10 @@ Rigid3 checked_rigid(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, double 
   return out;
 }
 
+void require_frame_id(const std::string& frame) {
+  if (frame.empty() || frame.size() > 32 ||
+      frame.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_-") != std::string::npos)
+    throw InputError("<command line>", "--frame", "a frame id is letters, digits, '-' or '_' (e.g. 000001), got '" + frame + "'");
+}
+
 }  // namespace mv

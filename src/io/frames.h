@@ -22,4 +22,8 @@ Rigid3 world_from_forward_left_up();
 Rigid3 checked_rigid(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, double tolerance, const std::string& file,
                      const std::string& key);
 
+// A recording's frame id, which names its files: 1-32 letters, digits, '-' or '_'
+// (so it cannot leave its folder). Throws InputError("<command line>", "--frame", ...).
+void require_frame_id(const std::string& frame);
+
 }  // namespace mv

@@ -17,9 +17,7 @@ namespace mv {
 namespace fs = std::filesystem;
 
 KittiFrameFiles kitti_frame_files(const std::string& dir, const std::string& frame) {
-  if (frame.empty() || frame.size() > 32 ||
-      frame.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_-") != std::string::npos)
-    throw InputError("<command line>", "--frame", "a frame id is letters, digits, '-' or '_' (e.g. 000001), got '" + frame + "'");
+  require_frame_id(frame);
   fs::path root(dir);
   if (!fs::exists(root / "calib") && fs::exists(root / "training" / "calib")) root /= "training";
   KittiFrameFiles f;

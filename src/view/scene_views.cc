@@ -70,6 +70,28 @@ struct SceneViews::Impl {
     return (rig.sensor_from_world(sensor) * (world_from_model * (0.5 * (model().bbox_min() + model().bbox_max())))).z();
   }
 
+  // The constant depth D of eq 19 when none is set: the model's depth in `sensor`; with
+  // no model, the median depth of the lidar points `sensor` sees; else
+  // kFusionDepthWithoutDataM.
+  double default_depth_in(std::size_t sensor) const {
+    if (!data.models.empty()) return depth_in(sensor);
+    if (const PointCloud* cloud = lidar_data()) {
+      const Rigid3 sensor_from_lidar = rig.sensor_from_sensor(sensor, *lidar);
+      const RigSensor& s = rig.sensor(sensor);
+      std::vector<double> z;
+      for (const Eigen::Vector3f& p : cloud->points) {
+        const Eigen::Vector3d q = sensor_from_lidar * p.cast<double>();
+        if (q.z() <= 0.5 || !s.is_pinhole()) continue;
+        if (const auto px = project(s.pinhole(), q); px && s.pinhole().contains(*px)) z.push_back(q.z());
+      }
+      if (!z.empty()) {
+        std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+        return z[z.size() / 2];
+      }
+    }
+    return kFusionDepthWithoutDataM;
+  }
+
   RangeDisplayOptions range_options(const ViewOptions& o) const {
     RangeDisplayOptions r = o.range;
     if (!o.range_window_set && range) {
@@ -197,7 +219,7 @@ Display fusion(const SceneViews::Impl& m, const ViewOptions& o, HsvMode mode, co
   const Pinhole& ck = m.rig.sensor(c).pinhole();
   const Pinhole& fk = m.rig.sensor(f).pinhole();
   const Rigid3 flir_from_color = m.rig.sensor_from_sensor(f, c);
-  const double depth = o.fusion_depth_m.value_or(m.depth_in(c));
+  const double depth = o.fusion_depth_m.value_or(m.default_depth_in(c));
   PixelMap map;
   if (o.fusion_per_pixel_depth && m.range_data())
     map = per_pixel_depth_map(
@@ -206,7 +228,15 @@ Display fusion(const SceneViews::Impl& m, const ViewOptions& o, HsvMode mode, co
         depth);
   else
     map = constant_depth_map(ck, fk, flir_from_color, depth);
-  return image_display(name, fuse_hsv(*m.image_of(m.color), *m.image_of(m.thermal), map, mode, o.gamma));
+  // 16-bit radiometric counts: F is normalised over the display window (the 1st-99th
+  // percentile unless set), as flir-palette shows them; the min-max of eq 20 over raw
+  // counts would let a few hot pixels (headlights, exhausts) flatten the rest.
+  cv::Mat flir = *m.image_of(m.thermal);
+  if (flir.depth() == CV_16U) {
+    const ThermalWindow w = thermal_window(flir, o.thermal_min_counts, o.thermal_max_counts);
+    flir.convertTo(flir, CV_8U, 255.0 / (w.max_counts - w.min_counts), -255.0 * w.min_counts / (w.max_counts - w.min_counts));
+  }
+  return image_display(name, fuse_hsv(*m.image_of(m.color), flir, map, mode, o.gamma));
 }
 
 Display lidar_over_color(const SceneViews::Impl& m, const ViewOptions& o) {
@@ -294,9 +324,9 @@ const std::vector<CatalogEntry>& catalog_entries() {
       {{"range-flir", "LADAR textured with FLIR", "model+range+thermal", S | R | F | C}, 13,
        [](I m, O o, Cam cam) { return range_painted(m, o, cam, "range-flir"); }},
       // The viewer shows these two as one panel, "fusion", whose HSV mode picks one.
-      {{"fusion-value", "FLIR fused into color (value)", "model+color+thermal", S | R | F | G}, 4,
+      {{"fusion-value", "FLIR fused into color (value)", "color+thermal", S | R | F | G}, 4,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::value, "fusion-value"); }},
-      {{"fusion-saturation", "FLIR fused into color (saturation)", "model+color+thermal", S | R | F | G, false}, -1,
+      {{"fusion-saturation", "FLIR fused into color (saturation)", "color+thermal", S | R | F | G, false}, -1,
        [](I m, O o, Cam) { return fusion(m, o, HsvMode::saturation, "fusion-saturation"); }},
       {{"flir-palette", "FLIR through a thermal palette", "thermal", S | G}, 17,
        [](I m, O o, Cam) {
@@ -394,6 +424,7 @@ const PredictedEdges* SceneViews::edges(SensorKind kind) const {
 const SampledSurface* SceneViews::samples() const { return impl_->range ? &impl_->samples : nullptr; }
 OrbitCamera SceneViews::camera(const ViewOptions& options) const { return impl_->camera(options); }
 double SceneViews::model_depth() const { return impl_->depth_in(impl_->reference_sensor()); }
+double SceneViews::fusion_depth() const { return impl_->default_depth_in(impl_->reference_sensor()); }
 
 cv::Mat compose_figure1_mosaic(const std::vector<std::pair<std::string, cv::Mat>>& tiles, int tile_width) {
   const int w = tile_width, h = tile_width * 9 / 16;  // centre-column slot; side slots are 2h tall

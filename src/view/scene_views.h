@@ -21,6 +21,12 @@
 
 namespace mv {
 
+// D for eq 19 in a scene with neither a model nor lidar points in view (MS2's colour
+// and thermal alone): a street scene's typical vehicle distance, metres. The thermal
+// camera's offset shifts the mapping by su_F T / D pixels, so set the depth of what
+// matters (render --fusion-depth, the viewer's slider).
+inline constexpr double kFusionDepthWithoutDataM = 20.0;
+
 struct ViewOptions {
   int width = 1280, height = 720;  // output size, pixels (3-D views)
   // Orbit camera overrides (radians, metres, world frame); unset = framed on the model
@@ -32,7 +38,7 @@ struct ViewOptions {
   // Depth for the eq 19 mapping: per-pixel from the range data when available
   // (falling back to `fusion_depth_m`), or the constant fusion_depth_m throughout.
   bool fusion_per_pixel_depth = true;
-  std::optional<double> fusion_depth_m;  // default: the model's depth in the color frame
+  std::optional<double> fusion_depth_m;  // default: SceneViews::fusion_depth()
   RangeDisplayOptions range;             // 3-D range displays; their depth window defaults
   bool range_window_set = false;         // to the model's range +- 15 m unless this is set
   // Overlays (color-overlay, flir-overlay): show only the part of the image around the
@@ -86,6 +92,11 @@ class SceneViews {
   OrbitCamera camera(const ViewOptions& options = {}) const;
   // Depth of the primary model's centre in the color sensor's frame (metres).
   double model_depth() const;
+  // The constant depth D (metres, the color sensor's frame) the eq 19 mapping uses when
+  // ViewOptions::fusion_depth_m is unset: the model's depth; in a scene without a model
+  // the median depth of the lidar points the color sensor sees; else
+  // kFusionDepthWithoutDataM.
+  double fusion_depth() const;
 
   struct Impl;  // opaque: what the catalog's builders (scene_views.cc) work on
 
