@@ -15,7 +15,7 @@ namespace mv::app {
 
 Command add_import_command(CLI::App& modelview) {
   struct Args {
-    std::string dir, frame = "000000", out, info, nu_out, pcd_out, ms2_out;
+    std::string dir, frame = "000000", out, info, nu_out, pcd_out, ms2_out, library;
     CloudCameraFiles cloud;
     Ms2Frame ms2;
   };
@@ -28,10 +28,14 @@ Command add_import_command(CLI::App& modelview) {
       ->required();
   kitti->add_option("--frame", a->frame, "the frame id")->capture_default_str();
   kitti->add_option("--out", a->out, "the scene file to write (default out/kitti-<frame>/scene.yaml)");
+  const char* library_help = "a model library (docs/scene-format.md): each vehicle's model is the library's for its class, "
+                             "fitted to the box (default: boxes)";
+  kitti->add_option("--library", a->library, library_help);
   CLI::App* nuscenes = import->add_subcommand(
       "nuscenes", "A nuScenes sample from its mmdetection3d info (JSON): six cameras, LIDAR_TOP, the vehicle boxes");
   nuscenes->add_option("info", a->info, "the sample's info file (JSON; its image and sweep files beside it)")->required();
   nuscenes->add_option("--out", a->nu_out, "the scene file to write (default out/nuscenes/scene.yaml)");
+  nuscenes->add_option("--library", a->library, library_help);
   CLI::App* pcd = import->add_subcommand(
       "pcd", "A point cloud and a camera image with OpenCalib calibration files (PJLab's SensorsCalibration)");
   pcd->add_option("cloud", a->cloud.cloud, "the cloud (.pcd, KITTI .bin, nuScenes .pcd.bin)")->required();
@@ -47,6 +51,9 @@ Command add_import_command(CLI::App& modelview) {
   ms2->add_option("--calib", a->ms2.calib, "the calibration: NumPy's text dump of calib.npy (default DIR/calib.txt)");
   ms2->add_option("--out", a->ms2_out, "the scene file to write (default out/ms2-<frame>/scene.yaml)");
   return {import, [a, nuscenes, pcd, ms2] {
+            std::vector<ModelEntry> library;
+            if (!a->library.empty()) library = load_model_library(a->library);
+            const std::vector<ModelEntry>* lib = a->library.empty() ? nullptr : &library;
             if (ms2->parsed()) {
               if (a->ms2.calib.empty()) a->ms2.calib = (std::filesystem::path(a->ms2.dir) / "calib.txt").string();
               const std::string out = a->ms2_out.empty() ? "out/ms2-" + a->ms2.frame + "/scene.yaml" : a->ms2_out;
@@ -75,10 +82,10 @@ Command add_import_command(CLI::App& modelview) {
               std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
               const auto t0 = std::chrono::steady_clock::now();
               NuScenesImportReport r;
-              import_nuscenes_sample(a->info, out, &r);
+              import_nuscenes_sample(a->info, out, &r, lib);
               const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
               std::cout << "wrote " << out << " (" << ms << " ms): cameras " << r.cameras << ", lidar sweep of " << r.points
-                        << " points, " << r.vehicles << " vehicle boxes as models (" << r.skipped_boxes
+                        << " points, " << r.vehicles << " vehicles as models (" << r.skipped_boxes
                         << " other boxes skipped), rig mode full\n";
               return 0;
             }
@@ -87,7 +94,7 @@ Command add_import_command(CLI::App& modelview) {
             std::filesystem::create_directories(std::filesystem::path(out).parent_path(), ec);
             const auto t0 = std::chrono::steady_clock::now();
             KittiImportReport r;
-            const Scene s = import_kitti_frame(a->dir, a->frame, out, &r);
+            const Scene s = import_kitti_frame(a->dir, a->frame, out, &r, lib);
             const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             std::cout << "wrote " << out << " (" << ms << " ms): cameras 1, lidar sweep of " << r.points << " points, "
                       << r.vehicles << " labelled vehicles as models (" << r.skipped_labels

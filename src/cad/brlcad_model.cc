@@ -81,6 +81,8 @@ Material region_material(const brlcad::Database& db, const brlcad::Combination* 
 
 Model import_brlcad(const std::string& path, const ImportOptions& options, const brlcad::CsgOptions& csg_options,
                     BrlcadImportReport* report) {
+  if (options.fit_size_m)
+    throw InputError(path, "fit_size_m", "fitting to a box is for meshes; a BRL-CAD database keeps its own size");
   brlcad::CsgOptions csg = csg_options;
   csg.tolerance.object_relative = options.brlcad_tolerance_object_relative;
   csg.tolerance.relative = options.brlcad_tolerance_relative;

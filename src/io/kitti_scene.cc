@@ -80,7 +80,7 @@ bool is_vehicle(const std::string& type) {
 }  // namespace
 
 Scene import_kitti_frame(const std::string& dir, const std::string& frame, const std::string& scene_path,
-                         KittiImportReport* report) {
+                         KittiImportReport* report, const std::vector<ModelEntry>* library) {
   const KittiFrameFiles files = kitti_frame_files(dir, frame);
   require_not_an_input(scene_path, {files.calib, files.image, files.velodyne, files.label});  // before anything is written
   KittiImportReport local;
@@ -119,13 +119,11 @@ Scene import_kitti_frame(const std::string& dir, const std::string& frame, const
       continue;
     }
     const std::string name = std::to_string(r.vehicles) + "_" + o.type;
-    const std::string relative = "boxes/" + name + ".obj";
-    const std::string path = (out_dir / relative).string();
-    write_box_model(path, o.size_hwl[2], o.size_hwl[0], o.size_hwl[1], inputs);
-    r.box_files.push_back(path);
-    ModelEntry m = box_model_entry(name, relative, world_from_box(calib, o));
-    truth.world_from_model.push_back(m.world_from_model);
-    scene.models.push_back(std::move(m));
+    VehicleModel m = vehicle_model(name, o.type, o.size_hwl[2], o.size_hwl[0], o.size_hwl[1], world_from_box(calib, o),
+                                   library, out_dir.string(), inputs);
+    if (!m.box_file.empty()) r.box_files.push_back(m.box_file);
+    truth.world_from_model.push_back(m.entry.world_from_model);
+    scene.models.push_back(std::move(m.entry));
     ++r.vehicles;
   }
   scene.truth = truth;

@@ -47,7 +47,9 @@ struct KittiImportReport {
 // the classes Car, Van, Truck and Tram. Data paths are written absolute. Throws
 // InputError naming the file for any unreadable or malformed input; the output must
 // not be one of the inputs.
+// With a `library`, each vehicle's model is the library's for its class (vehicle_model,
+// io/box_models.h) rather than a box.
 Scene import_kitti_frame(const std::string& dir, const std::string& frame, const std::string& scene_path,
-                         KittiImportReport* report = nullptr);
+                         KittiImportReport* report = nullptr, const std::vector<ModelEntry>* library = nullptr);
 
 }  // namespace mv

@@ -152,7 +152,8 @@ std::vector<NuScenesBox> nuscenes_boxes(const std::string& info_json) {
   return boxes_of(read_json(info_json), Reader{info_json});
 }
 
-Scene import_nuscenes_sample(const std::string& info_json, const std::string& scene_path, NuScenesImportReport* report) {
+Scene import_nuscenes_sample(const std::string& info_json, const std::string& scene_path, NuScenesImportReport* report,
+                             const std::vector<ModelEntry>* library) {
   NuScenesImportReport local;
   NuScenesImportReport& r = report ? *report : local;
   r = {};
@@ -231,13 +232,11 @@ Scene import_nuscenes_sample(const std::string& info_json, const std::string& sc
       continue;
     }
     const std::string name = std::to_string(r.vehicles) + "_" + b.label;
-    const std::string relative = "boxes/" + name + ".obj";
-    const std::string path = (fs::path(scene_path).parent_path() / relative).string();
-    write_box_model(path, b.length, b.height, b.width, inputs);
-    r.box_files.push_back(path);
-    ModelEntry m = box_model_entry(name, relative, world_from_lidar * lidar_from_box(b));
-    truth.world_from_model.push_back(m.world_from_model);
-    scene.models.push_back(std::move(m));
+    VehicleModel m = vehicle_model(name, b.label, b.length, b.height, b.width, world_from_lidar * lidar_from_box(b), library,
+                                   fs::path(scene_path).parent_path().string(), inputs);
+    if (!m.box_file.empty()) r.box_files.push_back(m.box_file);
+    truth.world_from_model.push_back(m.entry.world_from_model);
+    scene.models.push_back(std::move(m.entry));
     ++r.vehicles;
   }
   scene.truth = truth;

@@ -42,10 +42,11 @@ struct NuScenesBox {
 
 // Reads `info_json` (the sample's info; paths in it relative to its folder) and writes
 // `scene_path` with boxes/<n>_<label>.obj beside it for each vehicle (car, truck, bus,
-// trailer, construction_vehicle). Throws InputError naming the file and key for a
+// trailer, construction_vehicle), or the model of `library` for its class
+// (vehicle_model, io/box_models.h). Throws InputError naming the file and key for a
 // malformed info file or a missing image or sweep.
 Scene import_nuscenes_sample(const std::string& info_json, const std::string& scene_path,
-                             NuScenesImportReport* report = nullptr);
+                             NuScenesImportReport* report = nullptr, const std::vector<ModelEntry>* library = nullptr);
 // The boxes of an info file (all categories), for tests and tools.
 std::vector<NuScenesBox> nuscenes_boxes(const std::string& info_json);
 

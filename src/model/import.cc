@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <utility>
 #include <vector>
@@ -55,10 +56,34 @@ Material material_from(const aiMaterial* m) {
   return out;
 }
 
-// The BREP of a triangle soup in the model frame, named after the file; recentred when asked.
-Model model_from_soup(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
+// ImportOptions::fit_size_m: each axis scaled about the bounding box centre of the
+// vertices the triangles use.
+void fit_to_size(const std::string& path, std::vector<Eigen::Vector3d>& positions,
+                 const std::vector<std::array<int, 3>>& triangles, const Eigen::Vector3d& size) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& t : triangles)
+    for (const int i : t) {
+      lo = lo.cwiseMin(positions[static_cast<std::size_t>(i)]);
+      hi = hi.cwiseMax(positions[static_cast<std::size_t>(i)]);
+    }
+  const Eigen::Vector3d extent = hi - lo, centre = 0.5 * (lo + hi);
+  for (int a = 0; a < 3; ++a)
+    if (!(extent[a] > 1e-9))
+      throw InputError(path, "fit_size_m", std::string("the mesh is flat along the model's ") + "xyz"[a] + ": it cannot be fitted to a box");
+  const Eigen::Vector3d scale = size.cwiseQuotient(extent);
+  for (Eigen::Vector3d& p : positions) p = centre + (p - centre).cwiseProduct(scale);
+}
+
+// The BREP of a triangle soup in the model frame, named after the file; fitted and
+// recentred when asked.
+Model model_from_soup(const std::string& path, std::vector<Eigen::Vector3d> positions,
                       const std::vector<std::array<int, 3>>& triangles, const std::vector<int>& triangle_surface,
                       std::vector<Surface> surfaces, const ImportOptions& options, ImportReport* report) {
+  if (options.fit_size_m && !triangles.empty()) {
+    if (!(options.fit_size_m->minCoeff() > 0 && options.fit_size_m->maxCoeff() <= kMaxFitSizeM))
+      throw InputError(path, "fit_size_m", "each of length, height, width must be in (0, 1000] metres");
+    fit_to_size(path, positions, triangles, *options.fit_size_m);
+  }
   Model model;
   try {
     model = build_brep(std::filesystem::path(path).stem().string(), positions, triangles, triangle_surface,
@@ -86,7 +111,7 @@ Model model_from_ply(const std::string& path, const PlyMesh& ply, const Eigen::M
     begin = end;
   }
   const std::vector<int> triangle_surface(triangles.size(), 0);
-  return model_from_soup(path, positions, triangles, triangle_surface, {{"mesh_0", Material{}}}, options, report);
+  return model_from_soup(path, std::move(positions), triangles, triangle_surface, {{"mesh_0", Material{}}}, options, report);
 }
 
 }  // namespace
@@ -257,7 +282,7 @@ Model import_model(const std::string& path, const ImportOptions& options, Import
                                std::to_string(*preflight.declared_triangles) +
                                " triangles have vertex indices out of range (or an index buffer shorter than declared)");
 
-  return model_from_soup(path, positions, triangles, triangle_surface, std::move(surfaces), options, report);
+  return model_from_soup(path, std::move(positions), triangles, triangle_surface, std::move(surfaces), options, report);
 }
 
 }  // namespace mv

@@ -47,6 +47,12 @@ struct ImportOptions {
   // user's file has, only axes and units converted) or has its origin moved to the
   // bounding box centre (true: recentre()).
   bool recentre = false;
+  // Meshes only: when set, each model axis is scaled (about the bounding box centre,
+  // after the axis rule and metres_per_unit) so the bounding box is this size:
+  // length along +x, height along +y, width along +z (metres, each in (0, 1000]) — a
+  // library mesh standing in for a labelled box (io/box_models.h). Triangles keep
+  // their winding (the scales are positive). Unset: no fitting.
+  std::optional<Eigen::Vector3d> fit_size_m;
   // BRL-CAD databases only (cad/brlcad_model.h): the object to import; empty for
   // every top-level object. A mesh import refuses a non-empty one.
   std::string object;
@@ -65,6 +71,8 @@ struct ImportOptions {
   double brlcad_tolerance_normal_deg = 0.0;
   bool operator==(const ImportOptions&) const = default;
 };
+
+inline constexpr double kMaxFitSizeM = 1000;  // ImportOptions::fit_size_m's bound, metres
 
 // The options a file's format implies before the user says more: a BRL-CAD database
 // (extension .asc) is in millimetres, +z up, +x forward (BRL-CAD's convention:

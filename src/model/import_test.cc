@@ -223,6 +223,36 @@ TEST_F(ImportTest, UnitScaleAndRecentring) {
   EXPECT_LT(test::max_plane_deviation(m), 1e-9) << "face planes follow the recentring";
 }
 
+TEST_F(ImportTest, FitSizeScalesEachAxisToTheBox) {
+  // The 4 x 2 x 1 m box (with its marker) fitted to 12.34 x 2.85 x 2.63: each axis its
+  // own scale (3.085, 1.425, 2.63), about the bbox centre; volume scales by their product.
+  ImportOptions o;
+  o.fit_size_m = V3(12.34, 2.85, 2.63);
+  const std::string file = write("box.obj", box_with_marker_obj(1.0));
+  const Model plain = import_model(file, ImportOptions{});
+  const Model m = import_model(file, o);
+  EXPECT_TRUE(m.size().isApprox(V3(12.34, 2.85, 2.63), 1e-9)) << m.size().transpose();
+  const V3 centre = 0.5 * (plain.bbox_min() + plain.bbox_max());
+  EXPECT_TRUE((0.5 * (m.bbox_min() + m.bbox_max())).isApprox(centre, 1e-9)) << "scaled about the centre";
+  const double scales = (12.34 / 4) * (2.85 / 2) * (2.63 / 1);
+  EXPECT_NEAR(test::signed_volume(m.vertices, test::all_triangles(m)),
+              scales * test::signed_volume(plain.vertices, test::all_triangles(plain)), 1e-6)
+      << "outward winding kept";
+  EXPECT_LT(test::max_plane_deviation(m), 1e-9);
+  o.fit_size_m = V3(1, 0, 1);
+  EXPECT_THROW(import_model(file, o), InputError);
+  o.fit_size_m = V3(1, 1, 2000);
+  EXPECT_THROW(import_model(file, o), InputError);
+  // A flat mesh (one triangle) has no height to scale.
+  o.fit_size_m = V3(1, 1, 1);
+  try {
+    import_model(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n"), o);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flat along the model's y"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Axis, ParsesAndPrintsSignedAxes) {
   EXPECT_EQ(axis_from_string("+z"), Axis::pos_z);
   EXPECT_EQ(axis_from_string("z"), Axis::pos_z);

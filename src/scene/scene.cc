@@ -370,7 +370,7 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
                        bool check_files, int version) {
   rd.check_keys(n, key, {"name", "source", "object", "tolerance_object_relative", "tolerance_relative", "tolerance_absolute_mm",
                          "tolerance_normal_deg", "up", "forward", "metres_per_unit", "merge_angle_deg",
-                         "coplanar_tolerance_m", "weld_tolerance_m", "origin", "world_from_model"});
+                         "coplanar_tolerance_m", "weld_tolerance_m", "fit_size_m", "origin", "world_from_model"});
   ModelEntry m;
   m.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   const YAML::Node src = rd.required(n, key, "source");
@@ -429,6 +429,15 @@ ModelEntry parse_model(const Reader& rd, const Scene& scene, const YAML::Node& n
   if (const YAML::Node v = n["coplanar_tolerance_m"])
     m.import.coplanar_tolerance_m = rd.non_negative(v, child(key, "coplanar_tolerance_m"));
   if (const YAML::Node v = n["weld_tolerance_m"]) m.import.weld_tolerance_m = rd.non_negative(v, child(key, "weld_tolerance_m"));
+  if (const YAML::Node v = n["fit_size_m"]) {
+    if (is_builtin(m.source) || is_brlcad_database(m.source))
+      rd.fail(child(key, "fit_size_m"), v, "fits a mesh file to a box; this source is not a mesh file");
+    const auto size = rd.numbers(v, child(key, "fit_size_m"), 3, "[length, height, width] (metres)");
+    for (std::size_t i = 0; i < 3; ++i)
+      if (!(size[i] > 0 && size[i] <= kMaxFitSizeM))
+        rd.fail(index(child(key, "fit_size_m"), i), v[i], "must be in (0, 1000] metres");
+    m.import.fit_size_m = Eigen::Vector3d(size[0], size[1], size[2]);
+  }
   // Version 1 files were written when every mesh was moved to its bounding box centre.
   m.import.recentre = version < 2;
   if (const YAML::Node v = n["origin"]) {
@@ -491,8 +500,8 @@ class DocumentCounter : public YAML::EventHandler {
   void OnMapEnd() override {}
 };
 
-Scene parse(const std::string& text, const std::string& path, bool check_files) {
-  const Reader rd(path);
+// One YAML document's root map (InputError for syntax errors, several documents, none).
+YAML::Node yaml_root(const Reader& rd, const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
     std::istringstream in(text);
@@ -502,13 +511,19 @@ Scene parse(const std::string& text, const std::string& path, bool check_files) 
     }
     if (counter.documents > 1)
       throw InputError(path, "line " + std::to_string(counter.second.line + 1),
-                       "holds more than one YAML document ('---', or a stray ',' at the top level); a scene file holds one");
+                       "holds more than one YAML document ('---', or a stray ',' at the top level); the file holds one");
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) throw InputError(path, "is empty (no YAML content)");
   rd.expect_map(root, "");
+  return root;
+}
+
+Scene parse(const std::string& text, const std::string& path, bool check_files) {
+  const Reader rd(path);
+  const YAML::Node root = yaml_root(rd, text, path);
 
   // The version first: a newer file may use keys this reader does not know.
   const YAML::Node version = root["modelview_scene"];
@@ -710,6 +725,9 @@ void write_model(std::string& out, const ModelEntry& m) {
   number_key("merge_angle_deg", &ImportOptions::merge_angle_deg);
   number_key("coplanar_tolerance_m", &ImportOptions::coplanar_tolerance_m);
   number_key("weld_tolerance_m", &ImportOptions::weld_tolerance_m);
+  if (m.import.fit_size_m)
+    out += "    fit_size_m: [" + number_text(m.import.fit_size_m->x()) + ", " + number_text(m.import.fit_size_m->y()) + ", " +
+           number_text(m.import.fit_size_m->z()) + "]\n";
   // Always said for files: which model frame world_from_model refers to.
   if (file) out += std::string("    origin: ") + (m.import.recentre ? "bbox_centre" : "file") + "\n";
   write_pose(out, "    ", "world_from_model", m.world_from_model);
@@ -771,6 +789,28 @@ Scene parse_scene(const std::string& yaml_text, const std::string& path_for_mess
 }
 
 Scene load_scene(const std::string& path) { return parse(read_file(path, kMaxSceneFileBytes), path, true); }
+
+std::vector<ModelEntry> load_model_library(const std::string& path) {
+  const Reader rd(path);
+  const YAML::Node root = yaml_root(rd, read_file(path, kMaxSceneFileBytes), path);
+  const YAML::Node version = root["modelview_models"];
+  if (!version) rd.fail("modelview_models", root, "missing required key 'modelview_models' (the format version, 1)");
+  if (rd.integer(version, "modelview_models") != 1) rd.fail("modelview_models", version, "unsupported version (this program reads 1)");
+  rd.check_keys(root, "", {"modelview_models", "models"});
+  const YAML::Node models = rd.required(root, "", "models");
+  rd.expect_sequence(models, "models");
+  Scene folder;  // sources resolve against the library's folder
+  folder.path = path;
+  std::vector<ModelEntry> out;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    ModelEntry m = parse_model(rd, folder, models[i], index("models", i), true, kSceneFormatVersion);
+    for (const ModelEntry& e : out)
+      if (e.name == m.name) rd.fail(index("models", i) + ".name", models[i]["name"], "duplicate model name '" + m.name + "'");
+    if (!is_builtin(m.source)) m.source = fs::absolute(folder.resolve(m.source)).lexically_normal().string();
+    out.push_back(std::move(m));
+  }
+  return out;
+}
 
 std::string to_yaml(const Scene& scene) {
   std::string out;

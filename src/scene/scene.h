@@ -85,6 +85,12 @@ struct Scene {
 // InputError(path, key, problem). Does not read the data files (load_scene_data does).
 Scene load_scene(const std::string& path);
 
+// A model library file (docs/scene-format.md, "Model libraries"): `modelview_models: 1`
+// and `models:`, each entry as a scene's model (name, source, axes, units, origin),
+// sources relative to the library's folder. Returns the entries with mesh sources made
+// absolute. Throws InputError(path, key, ...) as load_scene does.
+std::vector<ModelEntry> load_model_library(const std::string& path);
+
 // The same validation on YAML text, except that files are not looked at.
 // `path_for_messages` becomes Scene::path (so relative paths resolve against its folder)
 // and the file named in every error.

@@ -618,6 +618,46 @@ sensors:
     data: sweep.bin
 )";
 
+TEST(Scene, FitSizeIsReadWrittenBackAndRefusedWhereItCannotApply) {
+  const std::string mesh = replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    fit_size_m: [4.5, 1.5, 1.8]\n");
+  const Scene s = parse_scene(mesh, "f.yaml");
+  ASSERT_TRUE(s.models[0].import.fit_size_m);
+  EXPECT_EQ(*s.models[0].import.fit_size_m, Eigen::Vector3d(4.5, 1.5, 1.8));
+  const Scene again = parse_scene(to_yaml(s), "g.yaml");
+  EXPECT_EQ(again.models[0].import, s.models[0].import);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: builtin:apc\n    fit_size_m: [4, 1, 1]\n"), "b.yaml"),
+               InputError);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    fit_size_m: [4, -1, 1]\n"), "b.yaml"),
+               InputError);
+  EXPECT_THROW(parse_scene(replaced(kValid, "source: builtin:apc\n", "source: car.obj\n    fit_size_m: [4, 1]\n"), "b.yaml"),
+               InputError);
+}
+
+TEST(ModelLibrary, ErrorsNameTheFileAndKey) {
+  const fs::path dir = fs::temp_directory_path() / ("mv_library_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto refused = [&](const std::string& text, const std::string& says) {
+    std::ofstream(dir / "lib.yaml") << text;
+    try {
+      load_model_library((dir / "lib.yaml").string());
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("lib.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused("models: []\n", "modelview_models");
+  refused("modelview_models: 2\nmodels: []\n", "unsupported version");
+  refused("modelview_models: 1\nmodels:\n  - name: car\n    source: missing.obj\n", "missing.obj");
+  refused("modelview_models: 1\nmodels:\n  - name: car\n    source: builtin:apc\n  - name: car\n    source: builtin:tank\n",
+          "duplicate model name");
+  std::ofstream(dir / "lib.yaml") << "modelview_models: 1\nmodels:\n  - name: car\n    source: builtin:apc\n";
+  const auto lib = load_model_library((dir / "lib.yaml").string());
+  ASSERT_EQ(lib.size(), 1u);
+  EXPECT_EQ(lib[0].source, "builtin:apc");
+  fs::remove_all(dir);
+}
+
 TEST(SceneLidar, ReadWrittenBackAndLoaded) {
   TempDir dir;
   std::string sweep;
