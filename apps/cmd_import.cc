@@ -37,8 +37,9 @@ Command add_import_command(CLI::App& modelview) {
   nuscenes->add_option("--out", a->nu_out, "the scene file to write (default out/nuscenes/scene.yaml)");
   nuscenes->add_option("--library", a->library, library_help);
   CLI::App* pcd = import->add_subcommand(
-      "pcd", "A point cloud and a camera image with OpenCalib calibration files (PJLab's SensorsCalibration)");
-  pcd->add_option("cloud", a->cloud.cloud, "the cloud (.pcd, KITTI .bin, nuScenes .pcd.bin)")->required();
+      "pcd", "A point cloud and a camera image with OpenCalib calibration files (PJLab's SensorsCalibration); also `import ply`");
+  pcd->alias("ply");
+  pcd->add_option("cloud", a->cloud.cloud, "the cloud (.pcd, .ply, KITTI .bin, nuScenes .pcd.bin)")->required();
   pcd->add_option("--image", a->cloud.image, "the camera's image")->required();
   pcd->add_option("--intrinsics", a->cloud.intrinsics_json, "the camera's intrinsics JSON (cam_K, cam_dist)")->required();
   pcd->add_option("--extrinsic", a->cloud.extrinsic_json, "the lidar-to-camera extrinsic JSON (sensor_calib, 4x4)")->required();

@@ -529,6 +529,11 @@ def point_clouds():
         "binary_compressed") + struct.pack("<II", len(lzf), len(soa)) + lzf)
     put("point_cloud", "kitti.bin", b"\x01" + struct.pack("<8f", 10, 1, -1, 0.3, 20, -2, 0.5, 0.9))
     put("point_cloud", "nuscenes.pcd.bin", b"\x02" + struct.pack("<10f", 10, 1, -1, 30, 5, 20, -2, 0.5, 90, 31))
+    put("point_cloud", "ascii.ply", b"\x03" + b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+        b"property float z\nproperty uchar intensity\nend_header\n10 1 -1 40\n20 -2 0.5 200\n")
+    put("point_cloud", "binary.ply", b"\x03" + b"ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+        b"property float y\nproperty float z\nproperty float intensity\nend_header\n"
+        + struct.pack("<8f", 10, 1, -1, 0.3, 20, -2, 0.5, 0.9))
 
 
 def kitti():

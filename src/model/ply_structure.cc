@@ -176,6 +176,10 @@ class Checker {
   // The values ModelView keeps: vertex x, y, z and the face index lists.
   void keep_scalar(const Element& e, const Property& p, double v) {
     if (e.name != "vertex") return;
+    if (p.name == "intensity" || p.name == "reflectance" || p.name == "scalar_intensity") {
+      if (mesh_.intensity.size() < mesh_.positions.size()) mesh_.intensity.push_back(static_cast<float>(v));
+      return;
+    }
     const int axis = p.name == "x" ? 0 : p.name == "y" ? 1 : p.name == "z" ? 2 : -1;
     if (axis < 0) return;
     if (axis == 0) mesh_.positions.emplace_back(0, 0, 0);
@@ -301,6 +305,16 @@ PlyMesh read_ply(const std::string& path, std::string_view data) {
   checker.run();
   PlyMesh mesh = checker.take_mesh();
   if (mesh.face_ends.empty()) fail_no_faces(path);
+  return mesh;
+}
+
+PlyMesh read_ply_points(const std::string& path, std::string_view data) {
+  Checker checker(path, data);
+  checker.run();
+  PlyMesh mesh = checker.take_mesh();
+  if (mesh.positions.empty()) throw InputError(path, "the PLY file has no vertices");
+  // A file listing intensity before x would leave one value short; keep none then.
+  if (mesh.intensity.size() != mesh.positions.size()) mesh.intensity.clear();
   return mesh;
 }
 

@@ -19,6 +19,9 @@ struct PlyMesh {
   std::vector<Eigen::Vector3d> positions;   // the file's x, y, z (its own units and axes)
   std::vector<std::uint32_t> indices;       // every face's vertex indices, face after face
   std::vector<std::size_t> face_ends;       // face i is indices[face_ends[i-1] .. face_ends[i])
+  // Per vertex, when the vertex element has a scalar `intensity` (or `reflectance`,
+  // `scalar_intensity`): what point clouds carry; empty otherwise.
+  std::vector<float> intensity;
 };
 
 inline constexpr std::uint64_t kMaxPlyVertices = 10'000'000;
@@ -37,5 +40,9 @@ inline constexpr std::uint64_t kMaxPlyFaces = 10'000'000;
 //     at least one face.
 // Bytes after the last element are allowed.
 PlyMesh read_ply(const std::string& path, std::string_view data);
+
+// The same checks for a PLY point cloud: the face element is optional (and its faces,
+// when present, are read and checked but not needed); at least one vertex.
+PlyMesh read_ply_points(const std::string& path, std::string_view data);
 
 }  // namespace mv

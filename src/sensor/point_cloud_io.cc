@@ -1,5 +1,7 @@
 #include "sensor/point_cloud_io.h"
 
+#include "model/ply_structure.h"
+
 #include <lzf.h>
 
 #include <algorithm>
@@ -30,6 +32,7 @@ std::optional<CloudFormat> cloud_format_of(const std::string& path) {
   if (ends(".pcd.bin")) return CloudFormat::nuscenes_bin;
   if (ends(".bin")) return CloudFormat::kitti_bin;
   if (ends(".pcd")) return CloudFormat::pcd;
+  if (ends(".ply")) return CloudFormat::ply;
   return std::nullopt;
 }
 
@@ -396,15 +399,39 @@ PointCloud parse_float_records(std::string_view bytes, const std::string& name, 
   return cloud;
 }
 
+PointCloud parse_ply_points(std::string_view bytes, const std::string& name, const CloudReadOptions& options) {
+  options.validate();
+  const PlyMesh ply = read_ply_points(name, bytes);
+  if (ply.positions.size() > options.max_points)
+    throw InputError(name, "holds " + std::to_string(ply.positions.size()) + " points, past the point limit of " +
+                               std::to_string(options.max_points));
+  PointCloud cloud;
+  cloud.points.reserve(ply.positions.size());
+  for (std::size_t i = 0; i < ply.positions.size(); ++i) {
+    const Eigen::Vector3f p = ply.positions[i].cast<float>();
+    if (!p.allFinite()) {
+      ++cloud.dropped_non_finite;
+      continue;
+    }
+    cloud.points.push_back(p);
+    if (!ply.intensity.empty()) cloud.intensity.push_back(ply.intensity[i]);
+  }
+  return cloud;
+}
+
 PointCloud read_point_cloud(const std::string& path, CloudFormat format, const CloudReadOptions& options) {
   options.validate();
   const std::string bytes = read_file(path, kMaxCloudFileBytes);
-  return format == CloudFormat::pcd ? parse_pcd(bytes, path, options) : parse_float_records(bytes, path, format, options);
+  switch (format) {
+    case CloudFormat::pcd: return parse_pcd(bytes, path, options);
+    case CloudFormat::ply: return parse_ply_points(bytes, path, options);
+    default: return parse_float_records(bytes, path, format, options);
+  }
 }
 
 PointCloud read_point_cloud(const std::string& path, const CloudReadOptions& options) {
   const std::optional<CloudFormat> format = cloud_format_of(path);
-  if (!format) throw InputError(path, "not a point cloud this reads (.pcd, KITTI .bin, nuScenes .pcd.bin)");
+  if (!format) throw InputError(path, "not a point cloud this reads (.pcd, KITTI .bin, nuScenes .pcd.bin, .ply)");
   return read_point_cloud(path, *format, options);
 }
 

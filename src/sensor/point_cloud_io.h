@@ -6,7 +6,10 @@
 //  - KITTI velodyne .bin: float32 x y z reflectance per point; its 64 rings recovered
 //    from the order the points are stored in when that order is laser by laser
 //    (sensor/point_cloud.h recover_rings_from_scan_order), else none;
-//  - nuScenes .pcd.bin: float32 x y z intensity ring per point.
+//  - nuScenes .pcd.bin: float32 x y z intensity ring per point;
+//  - PLY (ascii, binary little or big endian) vertices: x y z, and intensity (or
+//    reflectance, scalar_intensity) when present; faces, if any, are ignored. Read by
+//    model/ply_structure.h's checked reader (at most kMaxPlyVertices points).
 // Coordinates as the file has them (metres, the sensor's frame). Points with a NaN or
 // infinite coordinate (an organised PCD's holes) are left out and counted.
 // Every problem is an InputError naming the file and the line or point.
@@ -20,7 +23,7 @@
 
 namespace mv {
 
-enum class CloudFormat { pcd, kitti_bin, nuscenes_bin };
+enum class CloudFormat { pcd, kitti_bin, nuscenes_bin, ply };
 
 struct CloudReadOptions {
   // Refuse clouds of more points than this (a hostile header cannot allocate
@@ -29,7 +32,8 @@ struct CloudReadOptions {
   void validate() const;  // throws InputError("<options>", "max_points", ...)
 };
 
-// By the file's name: ".pcd.bin" nuScenes, ".bin" KITTI, ".pcd" PCD; nullopt otherwise.
+// By the file's name: ".pcd.bin" nuScenes, ".bin" KITTI, ".pcd" PCD, ".ply" PLY;
+// nullopt otherwise.
 std::optional<CloudFormat> cloud_format_of(const std::string& path);
 
 // Reads `path` in `format`, or the format its name says (InputError when it says none).
@@ -40,5 +44,6 @@ PointCloud read_point_cloud(const std::string& path, CloudFormat format, const C
 PointCloud parse_pcd(std::string_view bytes, const std::string& name, const CloudReadOptions& options = {});
 PointCloud parse_float_records(std::string_view bytes, const std::string& name, CloudFormat format,
                                const CloudReadOptions& options = {});
+PointCloud parse_ply_points(std::string_view bytes, const std::string& name, const CloudReadOptions& options = {});
 
 }  // namespace mv

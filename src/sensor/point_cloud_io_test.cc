@@ -168,8 +168,37 @@ TEST(FloatRecords, KittiAndNuScenesSweeps) {
   EXPECT_EQ(cloud_format_of("a/b/000001.bin"), CloudFormat::kitti_bin);
   EXPECT_EQ(cloud_format_of("x__LIDAR_TOP__1.pcd.bin"), CloudFormat::nuscenes_bin);
   EXPECT_EQ(cloud_format_of("0.PCD"), CloudFormat::pcd);
-  EXPECT_FALSE(cloud_format_of("mesh.ply"));
+  EXPECT_EQ(cloud_format_of("scan.PLY"), CloudFormat::ply);
+  EXPECT_FALSE(cloud_format_of("scan.las"));
 }
+
+TEST(PlyPoints, AsciiAndBinaryVerticesWithIntensity) {
+  const std::string ascii =
+      "ply\nformat ascii 1.0\ncomment written by hand\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar intensity\nend_header\n1 2 3 40\n4 5 6 200\nnan 0 0 7\n";
+  const PointCloud a = parse_ply_points(ascii, "a.ply");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a.dropped_non_finite, 1u);
+  EXPECT_EQ(a.points[1], Eigen::Vector3f(4, 5, 6));
+  EXPECT_EQ(a.intensity, (std::vector<float>{40, 200}));
+  // Binary little endian, doubles, no intensity, and a face (ignored: points are vertices).
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (double v : {0.5, -1.0, 2.0, 10.0, 0.0, 0.0, 0.0, 10.0, 0.0}) binary.append(reinterpret_cast<const char*>(&v), 8);
+  binary += '\x03';
+  for (std::int32_t i : {0, 1, 2}) binary.append(reinterpret_cast<const char*>(&i), 4);
+  const PointCloud b = parse_ply_points(binary, "b.ply");
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(b.points[0], Eigen::Vector3f(0.5f, -1, 2));
+  EXPECT_TRUE(b.intensity.empty());
+  EXPECT_NE(error_of([&] { parse_ply_points("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                                            "property float z\nend_header\n", "e.ply"); }).find("no vertices"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { parse_ply_points(ascii, "a.ply", CloudReadOptions{1}); }).find("point limit"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_ply_points(ascii.substr(0, ascii.size() - 12), "t.ply"); }).find("t.ply"), std::string::npos);
+}
+
 
 // The shared recordings: counts as their SOURCE.md files state them.
 TEST(SharedClouds, RealSweepsRead) {
@@ -198,6 +227,23 @@ TEST(SharedClouds, RealSweepsRead) {
   std::reverse(shuffled.points.begin(), shuffled.points.begin() + shuffled.size() / 3);
   EXPECT_FALSE(recover_rings_from_scan_order(shuffled, 64));
   EXPECT_TRUE(shuffled.ring.empty());
+  // The KITTI sweep written here as a big-endian PLY (as CloudCompare or PCL would
+  // save it) reads back point for point.
+  std::string ply = "ply\nformat binary_big_endian 1.0\nelement vertex " + std::to_string(kitti.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n";
+  const auto put_big = [&](float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, 4);
+    for (int k = 3; k >= 0; --k) ply += static_cast<char>((u >> (8 * k)) & 0xff);
+  };
+  for (std::size_t i = 0; i < kitti.size(); ++i) {
+    for (int a = 0; a < 3; ++a) put_big(kitti.points[i][a]);
+    put_big(kitti.intensity[i]);
+  }
+  const PointCloud from_ply = parse_ply_points(ply, "000001.ply");
+  ASSERT_EQ(from_ply.size(), kitti.size());
+  EXPECT_EQ(from_ply.points, kitti.points);
+  EXPECT_EQ(from_ply.intensity, kitti.intensity);
   for (const PointCloud* c : {&ascii, &packed, &kitti}) {
     float far = 0;
     for (const Eigen::Vector3f& p : c->points) far = std::max(far, p.norm());
