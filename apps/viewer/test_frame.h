@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,8 +35,10 @@ inline std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("mv_viewer_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
-// Starts `Xvfb :N` on the first free display number from 90 and points DISPLAY at it;
-// stops it on destruction. ok() is false when Xvfb is not installed or did not start.
+// Starts an Xvfb on a display number it picks itself (-displayfd: the server takes the
+// first free one under its own lock and reports it, so tests run in parallel never
+// share or race for a number) and points DISPLAY at it; stops it on destruction. ok()
+// is false when Xvfb is not installed or did not start within 10 s.
 class Xvfb {
  public:
   Xvfb() {
@@ -44,26 +47,36 @@ class Xvfb {
     for (const char* c : candidates)
       if (std::filesystem::exists(c)) exe = c;
     if (exe.empty()) return;
-    for (int n = 90; n < 160; ++n) {
-      const std::string sock = "/tmp/.X11-unix/X" + std::to_string(n), lock = "/tmp/.X" + std::to_string(n) + "-lock";
-      if (std::filesystem::exists(sock) || std::filesystem::exists(lock)) continue;
-      const std::string disp = ":" + std::to_string(n);
-      pid_ = ::fork();
-      if (pid_ == 0) {
-        ::execl(exe.c_str(), exe.c_str(), disp.c_str(), "-screen", "0", "1920x1200x24", "-nolisten", "tcp",
-                static_cast<char*>(nullptr));
-        ::_exit(127);
-      }
-      for (int i = 0; i < 100 && !std::filesystem::exists(sock); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      int status = 0;
-      if (std::filesystem::exists(sock) && ::waitpid(pid_, &status, WNOHANG) == 0) {
-        ::setenv("DISPLAY", disp.c_str(), 1);
-        ok_ = true;
-        return;
-      }
-      stop();
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      ::execl(exe.c_str(), exe.c_str(), "-displayfd", fd.c_str(), "-screen", "0", "1920x1200x24", "-nolisten", "tcp",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
     }
+    ::close(fds[1]);
+    std::string number;
+    pollfd p{fds[0], POLLIN, 0};
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < deadline && number.find('\n') == std::string::npos) {
+      if (::poll(&p, 1, 100) <= 0) continue;
+      char buf[16];
+      const ssize_t n = ::read(fds[0], buf, sizeof buf);
+      if (n <= 0) break;
+      number.append(buf, static_cast<std::size_t>(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    if (pid_ > 0 && number.find('\n') != std::string::npos && ::waitpid(pid_, &status, WNOHANG) == 0) {
+      const std::string disp = ":" + number.substr(0, number.find('\n'));
+      ::setenv("DISPLAY", disp.c_str(), 1);
+      ok_ = true;
+      return;
+    }
+    stop();
   }
   ~Xvfb() { stop(); }
   Xvfb(const Xvfb&) = delete;

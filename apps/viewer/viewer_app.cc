@@ -402,10 +402,14 @@ struct ViewerApp::Impl {
       const Display& d = *p.display;
       const Viewport vp = fit_viewport(d.width, d.height, Viewport{0, 0, w, h});
       const double top = h - vp.y - vp.height;  // fit_viewport's y is from the bottom
-      const Eigen::Vector2d pixel((fx * w - vp.x) * d.width / vp.width - 0.5, (fy * h - top) * d.height / vp.height - 0.5);
-      SensorCamera cam{rig.sensor(*s).pinhole(), rig.sensor_from_world(*s)};
+      // The display's frame pixel, then the sensor's (a zoomed overlay is a crop).
+      const Eigen::Vector2d pixel =
+          Eigen::Vector2d((fx * w - vp.x) * d.width / vp.width - 0.5, (fy * h - top) * d.height / vp.height - 0.5) +
+          d.image_origin.cast<double>();
+      const Pinhole& k = rig.sensor(*s).pinhole();
+      SensorCamera cam{k, rig.sensor_from_world(*s)};
       // The range image shows the sensor's pixels; rays through the optical images hit the model.
-      hit = pick(*pick_layer(source), ray_through_pixel(Camera(cam), pixel, d.width, d.height));
+      hit = pick(*pick_layer(source), ray_through_pixel(Camera(cam), pixel, k.width, k.height));
     }
     if (hit) {
       model.set_point_of_interest(hit->point_in_world);
@@ -528,6 +532,7 @@ struct ViewerApp::Impl {
       else if (v == "scrub") model.show_step(c.args[0] == "last" ? 1 << 30 : static_cast<int>(n(0)));
       else if (v == "follow") model.follow_latest = on_off(c);
       else if (v == "matched-edges") model.show_matched_edges = on_off(c), model.touch(kMatchedInput);
+      else if (v == "zoom") model.set_zoom_to_model(on_off(c));
       else if (v == "open") {
         if (model.open(c.args[0])) std::snprintf(save_path, sizeof save_path, "%s", model.default_save_path().c_str());
       } else if (v == "save") model.save(c.args[0], c.args.size() > 1 && c.args[1] == "overwrite");
@@ -598,6 +603,42 @@ struct ViewerApp::Impl {
     return ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, fmt, flags);
   }
 
+  // What the colours mean: the range palette over its window, the overlays' edges and
+  // the matched features.
+  void legend() {
+    if (!ImGui::CollapsingHeader("Legend", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const ViewOptions& o = model.options();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const auto col = [](const Rgba& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); };
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float bar_w = 240, bar_h = 12;
+    constexpr int kSteps = 48;
+    for (int i = 0; i < kSteps; ++i) {
+      const float x0 = at.x + bar_w * i / kSteps, x1 = at.x + bar_w * (i + 1) / kSteps;
+      dl->AddRectFilledMultiColor(ImVec2(x0, at.y), ImVec2(x1, at.y + bar_h), col(o.range.palette.at(double(i) / kSteps)),
+                                  col(o.range.palette.at(double(i + 1) / kSteps)), col(o.range.palette.at(double(i + 1) / kSteps)),
+                                  col(o.range.palette.at(double(i) / kSteps)));
+    }
+    ImGui::Dummy(ImVec2(bar_w, bar_h));
+    if (o.range_window_set)
+      ImGui::Text("range %.1f m (near) to %.1f m (far), %s", o.range.sensor_min_m, o.range.sensor_max_m, o.range.palette.name.c_str());
+    else
+      ImGui::TextWrapped("range near to far (%s): the model's range +- 15 m; lidar dots over the sweep's 2nd-98th percentile",
+                         o.range.palette.name.c_str());
+    const auto swatch = [&](const Rgba& c, const char* what) {
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      dl->AddRectFilled(p, ImVec2(p.x + 14, p.y + 12), col(c));
+      ImGui::Dummy(ImVec2(14, 12));
+      ImGui::SameLine();
+      ImGui::TextUnformatted(what);
+    };
+    swatch({1, 0, 0, 1}, "silhouette edge (colour overlay)");
+    swatch({0, 1, 0, 1}, "internal edge (colour overlay)");
+    swatch({0, 0, 0, 1}, "predicted edge (FLIR overlay)");
+    swatch({1, 1, 0, 1}, "matched: the model's edge or range pixel");
+    swatch({0, 1, 1, 1}, "matched: the data's edge or range pixel");
+  }
+
   void control_panel() {
     const ImGuiViewport* vp = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(vp->WorkPos, ImGuiCond_FirstUseEver);
@@ -643,6 +684,8 @@ struct ViewerApp::Impl {
         if (i % 2 == 0 && i + 1 < panels.size()) ImGui::SameLine(190);
       }
     }
+    bool zoom = model.options().zoom_to_model;
+    if (ImGui::Checkbox("overlays zoomed to the model", &zoom)) model.set_zoom_to_model(zoom);
     if (ImGui::CollapsingHeader("Camera (3-D views)", ImGuiTreeNodeFlags_DefaultOpen)) {
       OrbitCamera cam = model.camera();
       bool ch = slider_deg("azimuth", cam.azimuth, -180, 180);
@@ -670,6 +713,7 @@ struct ViewerApp::Impl {
         ImGui::TextDisabled("click a range rectangle or model point to pick");
       }
     }
+    legend();
     if (ImGui::CollapsingHeader("De-clutter (range)")) {
       ViewOptions& o = model.options();
       double s_lo = o.range.sensor_min_m, s_hi = std::min(o.range.sensor_max_m, 1500.0);
@@ -808,14 +852,19 @@ struct ViewerApp::Impl {
 
   void panel_windows() {
     const ImGuiViewport* vp = ImGui::GetMainViewport();
-    const float left = vp->WorkPos.x + 400, cw = (vp->WorkSize.x - 400) / 3, ch = vp->WorkSize.y / 2;
+    // A first layout (no layout file) tiles the visible panels right of the control
+    // panel with no empty cells: 1-3 in one row, 4 in 2 x 2, 5-6 in 3 x 2, more 3 wide.
+    const int shown = static_cast<int>(std::count_if(panels.begin(), panels.end(), [](const auto& p) { return p->visible; }));
+    const int cols = shown <= 3 ? std::max(shown, 1) : shown == 4 ? 2 : 3;
+    const int rows = std::max(1, (shown + cols - 1) / cols);
+    const float left = vp->WorkPos.x + 400, cw = (vp->WorkSize.x - 400) / cols, ch = vp->WorkSize.y / std::min(rows, 2);
     int slot = 0;
     ImGuiIO& io = ImGui::GetIO();
     for (auto& pp : panels) {
       Panel& p = *pp;
-      const int my_slot = slot++;
       if (!p.visible) continue;
-      ImGui::SetNextWindowPos(ImVec2(left + (my_slot % 3) * cw, vp->WorkPos.y + ((my_slot / 3) % 2) * ch), ImGuiCond_FirstUseEver);
+      const int my_slot = slot++;
+      ImGui::SetNextWindowPos(ImVec2(left + (my_slot % cols) * cw, vp->WorkPos.y + ((my_slot / cols) % 2) * ch), ImGuiCond_FirstUseEver);
       ImGui::SetNextWindowSize(ImVec2(cw, ch), ImGuiCond_FirstUseEver);
       // A panel showing its image: the image fills the window below the title bar
       // (x padding 1 = the border; no y padding) and is drawn opaque, so the window needs

@@ -74,7 +74,8 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   testing::Xvfb x;
   if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
   const std::string window_png = temp_path("window.png"), panel_png = temp_path("panel.png");
-  ViewerRun r("az 30; frames 2; run; wait; matched-edges off; frames 3; screenshot " + window_png +
+  // zoom off: the overlay shows the whole image, the frame eq 8's pixels are in.
+  ViewerRun r("zoom off; az 30; frames 2; run; wait; matched-edges off; frames 3; screenshot " + window_png +
         "; screenshot-panel color-overlay " + panel_png + "; pick model 0.5 0.5; frames 1; quit");
   ASSERT_EQ(r.status, 0) << (r.app->script_log().empty() ? "" : r.app->script_log().back());
   EXPECT_NEAR(r.model.camera().azimuth, 30 * M_PI / 180, 1e-9);

@@ -103,9 +103,10 @@ Display ViewerModel::build(const std::string& display, int width, int height) co
   if (show_matched_edges && shown_step_ >= 0 && (name == "color-overlay" || name == "flir-overlay")) {
     const auto& edges = name == "color-overlay" ? shown_matched_.color : shown_matched_.flir;
     const Rgba yellow{1, 1, 0, 1}, cyan{0, 1, 1, 1};
+    const Eigen::Vector2f origin = d.image_origin.cast<float>();  // a zoomed overlay's crop
     for (const MatchedEdge& e : edges) {
-      d.overlay.lines.add(e.data_a.cast<float>(), e.data_b.cast<float>(), cyan, 1);
-      d.overlay.lines.add(e.model_a.cast<float>(), e.model_b.cast<float>(), yellow, 1);
+      d.overlay.lines.add(e.data_a.cast<float>() - origin, e.data_b.cast<float>() - origin, cyan, 1);
+      d.overlay.lines.add(e.model_a.cast<float>() - origin, e.model_b.cast<float>() - origin, yellow, 1);
     }
   }
   return d;
@@ -173,6 +174,10 @@ void ViewerModel::set_fusion_depth(std::optional<double> d) {
   }
   options_.fusion_depth_m = d;
   touch(kFusionInput);
+}
+void ViewerModel::set_zoom_to_model(bool on) {
+  options_.zoom_to_model = on;
+  touch(kRigInput);  // the overlays' frame
 }
 void ViewerModel::set_per_pixel_depth(bool on) {
   options_.fusion_per_pixel_depth = on;

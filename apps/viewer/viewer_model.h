@@ -104,6 +104,9 @@ class ViewerModel {
   void set_gamma(double g);  // clamped to [0, 1]
   void set_fusion_depth(std::optional<double> d);
   void set_per_pixel_depth(bool on);
+  // Overlay panels show the part of the image around the model (Figure 7; the
+  // default), or the whole image.
+  void set_zoom_to_model(bool on);
   // Sensor window [min, max] metres from the LADAR; viewer window from the eye.
   void set_sensor_window(double min_m, double max_m);
   void set_viewer_window(double min_m, double max_m);
@@ -156,7 +159,11 @@ class ViewerModel {
   std::string label_, path_, error_, status_;
   Rig opened_rig_;
   OrbitCamera camera_;
-  ViewOptions options_;
+  ViewOptions options_ = [] {
+    ViewOptions o;
+    o.zoom_to_model = true;  // overlays around the model, as Figure 7
+    return o;
+  }();
   std::optional<PointReport> point_;
   MatchController match_;
   int shown_step_ = -1;

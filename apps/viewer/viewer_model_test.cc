@@ -58,6 +58,32 @@ TEST(ViewerModel, DepthMovesEverySensorThroughTheCoupledNetwork) {
   EXPECT_NEAR(m.pose_depth(), z0 * 1.25, 1e-12);  // the bad value changed nothing
 }
 
+TEST(ViewerModel, OverlaysZoomToTheModelByDefault) {
+  ViewerModel m;
+  ASSERT_TRUE(m.open(simulated_scene()));
+  const Pinhole& k = m.rig().sensor(*m.rig().find_kind(SensorKind::color)).pinhole();
+  const Display zoomed = m.build("color-overlay", 400, 300);
+  EXPECT_LT(zoomed.width, k.width);
+  EXPECT_LT(zoomed.height, k.height);
+  // Every predicted edge end lies in the crop, [origin, origin + size).
+  const Eigen::AlignedBox2d box = edge_box(*m.views().edges(SensorKind::color));
+  const Eigen::Vector2d origin = zoomed.image_origin.cast<double>();
+  EXPECT_GE(box.min().x(), origin.x());
+  EXPECT_GE(box.min().y(), origin.y());
+  EXPECT_LE(box.max().x(), origin.x() + zoomed.width);
+  EXPECT_LE(box.max().y(), origin.y() + zoomed.height);
+  // The crop is the image's pixels there.
+  const cv::Mat& image = m.views().data().images.at(m.rig().sensor(*m.rig().find_kind(SensorKind::color)).name);
+  ASSERT_EQ(image.cols, k.width);
+  EXPECT_EQ(cv::norm(zoomed.images[0], image(cv::Rect(zoomed.image_origin.x(), zoomed.image_origin.y(), zoomed.width, zoomed.height)),
+                     cv::NORM_INF),
+            0);
+  m.set_zoom_to_model(false);
+  const Display whole = m.build("color-overlay", 400, 300);
+  EXPECT_EQ(whole.width, k.width);
+  EXPECT_EQ(whole.image_origin, Eigen::Vector2i::Zero());
+}
+
 TEST(ViewerModel, HeadingPitchRollRoundTripRelativeToTheOpenedPose) {
   ViewerModel m;
   ASSERT_TRUE(m.open(simulated_scene()));

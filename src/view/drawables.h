@@ -174,6 +174,9 @@ struct Display {
   // Sees `scene`. A SensorCamera's image should be width x height so 3-D points land
   // on the same pixels as the 2-D layer's.
   Camera camera = OrbitCamera{};
+  // Where this display's 2-D frame starts in the sensor image it shows (pixels): (0, 0)
+  // unless it is a crop, as a zoomed overlay is. Sensor pixel = frame pixel + origin.
+  Eigen::Vector2i image_origin = Eigen::Vector2i::Zero();
 };
 
 // Throws InputError("<display TITLE>", key, what) unless the display is drawable: positive

@@ -128,6 +128,7 @@ Display zoomed_overlay(const Display& full, const PredictedEdges& edges, double 
   d.images[0] = image(cv::Rect(x0, y0, x1 - x0, y1 - y0)).clone();
   d.width = x1 - x0;
   d.height = y1 - y0;
+  d.image_origin = Eigen::Vector2i(x0, y0);
   for (auto& p : d.overlay.lines.endpoints) p -= Eigen::Vector2f(static_cast<float>(x0), static_cast<float>(y0));
   return d;
 }
