@@ -1,9 +1,12 @@
 #include "io/kitti.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <numbers>
 
 #include "geometry/error.h"
 #include "io/frames.h"
@@ -144,6 +147,82 @@ std::vector<KittiObject> parse_kitti_labels(std::string_view text, const std::st
     out.push_back(std::move(o));
   });
   return out;
+}
+
+}  // namespace mv
+
+namespace mv {
+namespace {
+
+void append_numbers(std::string& out, const char* key, const double* v, int n) {
+  out += key;
+  out += ':';
+  char buf[40];
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, " %.12e", v[i]);
+    out += buf;
+  }
+  out += '\n';
+}
+
+void append_rigid(std::string& out, const char* key, const Rigid3& t) {
+  const Eigen::Matrix3d r = t.rotation_matrix();
+  double v[12];
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < 3; ++c) v[row * 4 + c] = r(row, c);
+    v[row * 4 + 3] = t.translation[row];
+  }
+  append_numbers(out, key, v, 12);
+}
+
+}  // namespace
+
+std::string format_kitti_calib(const KittiCalib& calib) {
+  std::string out;
+  for (int i = 0; i < 4; ++i) {
+    double v[12];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) v[r * 4 + c] = calib.P[static_cast<std::size_t>(i)](r, c);
+    const std::string key = "P" + std::to_string(i);
+    append_numbers(out, key.c_str(), v, 12);
+  }
+  double r0[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) r0[r * 3 + c] = calib.R0_rect(r, c);
+  append_numbers(out, "R0_rect", r0, 9);
+  append_rigid(out, "Tr_velo_to_cam", calib.cam0_from_velo);
+  append_rigid(out, "Tr_imu_to_velo", calib.velo_from_imu);
+  out += '\n';
+  return out;
+}
+
+std::string format_kitti_labels(const std::vector<KittiObject>& objects, int decimals) {
+  std::string out;
+  const int d = std::clamp(decimals, 0, 12);
+  char buf[64];
+  const auto num = [&](double x) {
+    std::snprintf(buf, sizeof buf, " %.*f", d, x);
+    out += buf;
+  };
+  for (const KittiObject& o : objects) {
+    out += o.type;
+    num(o.truncated);
+    out += ' ' + std::to_string(o.occluded);
+    num(o.alpha);
+    for (int i = 0; i < 4; ++i) num(o.box_2d[i]);
+    for (int i = 0; i < 3; ++i) num(o.size_hwl[i]);
+    for (int i = 0; i < 3; ++i) num(o.location[i]);
+    num(o.rotation_y);
+    if (o.score) num(*o.score);
+    out += '\n';
+  }
+  return out;
+}
+
+double kitti_alpha(double rotation_y, const Eigen::Vector3d& location_in_rect) {
+  double a = rotation_y - std::atan2(location_in_rect.x(), location_in_rect.z());
+  a = std::remainder(a, 2 * std::numbers::pi);  // [-pi, pi]
+  return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
 }
 
 }  // namespace mv

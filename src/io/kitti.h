@@ -36,6 +36,11 @@ struct KittiCalib {
 // Tr_velo_to_cam; Tr_imu_to_velo is optional), a wrong count of numbers, a non-finite
 // value or rotations that are not rotations.
 KittiCalib parse_kitti_calib(std::string_view text, const std::string& name);
+// The calibration as KITTI's calib/*.txt writes it: lines "P0: " .. "P3: " (12
+// numbers, row-major 3x4), "R0_rect: " (9), "Tr_velo_to_cam: " and "Tr_imu_to_velo: "
+// (12 each: [R | t] row-major), every number printed %.12e, the file ending in an
+// empty line. parse_kitti_calib reads it back to within the 13 significant digits.
+std::string format_kitti_calib(const KittiCalib& calib);
 
 struct KittiObject {
   std::string type;          // Car, Van, Truck, Pedestrian, Person_sitting, Cyclist, Tram, Misc, DontCare
@@ -56,5 +61,13 @@ struct KittiObject {
 // Throws InputError(name, "line N", ...) for a line of other than 15 or 16 fields or a
 // value that is not a number.
 std::vector<KittiObject> parse_kitti_labels(std::string_view text, const std::string& name);
+// Labels as label_2/*.txt holds them, one object a line: type, then truncated, alpha,
+// the 2-D box, h w l, location and rotation_y printed with `decimals` digits after
+// the point (KITTI's files use 2; a simulator keeping exact truth uses more), the
+// occlusion state as an integer, the score (when set) last.
+std::string format_kitti_labels(const std::vector<KittiObject>& objects, int decimals = 2);
+// KITTI's observation angle of a box in rect: rotation_y - atan2(x, z) of its
+// location, wrapped into (-pi, pi] (the devkit's alpha).
+double kitti_alpha(double rotation_y, const Eigen::Vector3d& location_in_rect);
 
 }  // namespace mv

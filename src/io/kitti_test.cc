@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -60,6 +61,83 @@ TEST(KittiCalib, ErrorsNameTheKeyOrLine) {
   EXPECT_NE(error_of(bad).find("Tr_velo_to_cam needs 12 numbers, has 11"), std::string::npos);
   EXPECT_NE(error_of(t + "P0: 1\n").find("given twice"), std::string::npos);
   EXPECT_NE(error_of("garbage\n").find("expected 'KEY: numbers'"), std::string::npos);
+}
+
+// The writers against the readers, and against the shared real files' layout.
+TEST(KittiWriters, CalibRoundTripsInKittisLayout) {
+  const KittiCalib c = parse_kitti_calib(kCalib, "calib.txt");
+  const std::string text = format_kitti_calib(c);
+  const KittiCalib back = parse_kitti_calib(text, "formatted");
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(back.P[i].isApprox(c.P[i], 1e-12)) << i;
+  EXPECT_TRUE(back.R0_rect.isApprox(c.R0_rect, 1e-12));
+  EXPECT_TRUE(back.cam0_from_velo.is_approx(c.cam0_from_velo, 1e-11));
+  EXPECT_TRUE(back.velo_from_imu.is_approx(c.velo_from_imu, 1e-11));
+  // Keys, counts and the %.12e numbers of KITTI's files; an empty line at the end.
+  EXPECT_EQ(text.substr(0, 23), "P0: 7.000000000000e+02 ");
+  EXPECT_EQ(text.substr(text.size() - 2), "\n\n");
+  const char* keys[] = {"P0:", "P1:", "P2:", "P3:", "R0_rect:", "Tr_velo_to_cam:", "Tr_imu_to_velo:"};
+  const std::size_t counts[] = {12, 12, 12, 12, 9, 12, 12};
+  std::size_t pos = 0;
+  for (int k = 0; k < 7; ++k) {
+    const std::size_t end = text.find('\n', pos);
+    const std::string line = text.substr(pos, end - pos);
+    EXPECT_EQ(line.substr(0, line.find(' ')), keys[k]);
+    const std::string numbers = line.substr(line.find(' '));
+    EXPECT_EQ(static_cast<std::size_t>(std::count(numbers.begin(), numbers.end(), 'e')), counts[k]) << line;
+    pos = end + 1;
+  }
+  const std::filesystem::path shared = std::filesystem::path(MODELVIEW_SHARED_DIR) / "data/kitti-object-vis/training/calib/000000.txt";
+  if (!std::filesystem::exists(shared)) GTEST_SKIP() << "shared data absent";
+  const std::string real = read_file(shared.string());
+  const std::string again = format_kitti_calib(parse_kitti_calib(real, shared.string()));
+  // The P lines are byte for byte the file's (the rotations are re-orthonormalised
+  // on reading, so theirs differ in the last digits).
+  const std::size_t p_end = real.find("R0_rect");
+  EXPECT_EQ(again.substr(0, p_end), real.substr(0, p_end));
+  EXPECT_EQ(std::count(again.begin(), again.end(), '\n'), std::count(real.begin(), real.end(), '\n'));
+}
+
+TEST(KittiWriters, LabelsRoundTripAndAlphaIsTheDevkits) {
+  KittiObject a;
+  a.type = "Car";
+  a.truncated = 0.125;
+  a.occluded = 1;
+  a.box_2d = {10.25, 20.5, 300.125, 200.0625};
+  a.size_hwl = {1.5, 1.75, 4.125};
+  a.location = {-2.123456, 1.654321, 17.000001};
+  a.rotation_y = -1.234567;
+  a.alpha = kitti_alpha(a.rotation_y, a.location);
+  KittiObject b = a;
+  b.type = "Truck";
+  b.score = 0.75;
+  const std::vector<KittiObject> back = parse_kitti_labels(format_kitti_labels({a, b}, 6), "formatted");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].type, "Car");
+  EXPECT_EQ(back[0].occluded, 1);
+  EXPECT_NEAR(back[0].truncated, 0.125, 1e-12);
+  EXPECT_TRUE(back[0].location.isApprox(a.location, 1e-9));
+  EXPECT_NEAR(back[0].rotation_y, a.rotation_y, 1e-12);
+  EXPECT_NEAR(back[0].alpha, a.alpha, 5e-7);
+  EXPECT_TRUE(back[0].box_2d.isApprox(a.box_2d, 1e-9));
+  EXPECT_FALSE(back[0].score);
+  ASSERT_TRUE(back[1].score);
+  EXPECT_NEAR(*back[1].score, 0.75, 1e-12);
+  // alpha by hand: -1.234567 - atan2(-2.123456, 17.000001).
+  EXPECT_NEAR(a.alpha, -1.234567 - std::atan2(-2.123456, 17.000001), 1e-12);
+  EXPECT_NEAR(kitti_alpha(3.0, {-1, 0, -1}), 3.0 - std::atan2(-1, -1) - 2 * std::numbers::pi, 1e-12);  // wrapped
+
+  const std::filesystem::path shared = std::filesystem::path(MODELVIEW_SHARED_DIR) / "data/kitti-object-vis/training/label_2";
+  if (!std::filesystem::exists(shared)) GTEST_SKIP() << "shared data absent";
+  for (const char* frame : {"000000.txt", "000001.txt", "000002.txt"}) {
+    const std::string real = read_file((shared / frame).string());
+    for (const KittiObject& o : parse_kitti_labels(real, frame)) {
+      if (o.is_dont_care()) continue;
+      // KITTI's own lines, two decimals, byte for byte.
+      const std::string line = format_kitti_labels({o});
+      EXPECT_NE(real.find(line), std::string::npos) << line;
+      EXPECT_NEAR(kitti_alpha(o.rotation_y, o.location), o.alpha, 0.02) << line;  // the file's inputs are rounded
+    }
+  }
 }
 
 TEST(KittiLabels, CornersByHand) {

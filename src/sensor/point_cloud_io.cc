@@ -3,6 +3,7 @@
 #include <lzf.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -406,6 +407,26 @@ PointCloud read_point_cloud(const std::string& path, const CloudReadOptions& opt
   const std::optional<CloudFormat> format = cloud_format_of(path);
   if (!format) throw InputError(path, "not a point cloud this reads (.pcd, KITTI .bin, nuScenes .pcd.bin)");
   return read_point_cloud(path, *format, options);
+}
+
+}  // namespace mv
+
+namespace mv {
+
+std::string format_kitti_bin(const PointCloud& cloud) {
+  cloud.check_fields("<cloud>");
+  static_assert(sizeof(float) == 4 && std::endian::native == std::endian::little, "KITTI .bin is little-endian float32");
+  std::string out(cloud.size() * 4 * sizeof(float), '\0');
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float v[4] = {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z(),
+                        cloud.intensity.empty() ? 0.0f : cloud.intensity[i]};
+    std::memcpy(out.data() + i * sizeof v, v, sizeof v);
+  }
+  return out;
+}
+
+void write_kitti_bin(const std::string& path, const PointCloud& cloud) {
+  write_file_atomically(path, format_kitti_bin(cloud));
 }
 
 }  // namespace mv

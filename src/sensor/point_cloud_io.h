@@ -41,4 +41,12 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& name, const Clou
 PointCloud parse_float_records(std::string_view bytes, const std::string& name, CloudFormat format,
                                const CloudReadOptions& options = {});
 
+// A KITTI velodyne .bin's bytes: x y z reflectance as little-endian float32 per point,
+// in the cloud's order (write laser by laser, each in increasing azimuth, for the
+// reader to recover the rings); reflectance 0 when the cloud has no intensities.
+// Throws InputError("<cloud>", ...) when a per-point field's length is wrong.
+std::string format_kitti_bin(const PointCloud& cloud);
+// format_kitti_bin written atomically (geometry/file_io.h write_file_atomically).
+void write_kitti_bin(const std::string& path, const PointCloud& cloud);
+
 }  // namespace mv

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
+#include <unistd.h>
 
 #include "geometry/error.h"
 
@@ -213,6 +214,38 @@ TEST(SharedClouds, RealSweepsRead) {
     EXPECT_EQ(*rings.begin(), 0);
     EXPECT_EQ(*rings.rbegin(), 31);
   }
+}
+
+TEST(FloatRecords, KittiBinWriterRoundTripsWithItsRings) {
+  // 64 rings stored laser by laser, each a turn in increasing azimuth: the reader
+  // gets back the same float32s and the rings.
+  PointCloud c;
+  for (int ring = 0; ring < 64; ++ring)
+    for (int k = 0; k < 90; ++k) {
+      const double a = -M_PI + (k + 0.5) * 2 * M_PI / 90, e = (2.0 - ring * 0.42) * M_PI / 180, r = 10 + 0.1 * k;
+      c.points.emplace_back(r * std::cos(e) * std::cos(a), r * std::cos(e) * std::sin(a), r * std::sin(e));
+      c.intensity.push_back(static_cast<float>(k) / 90);
+      c.ring.push_back(ring);
+    }
+  const std::string bytes = format_kitti_bin(c);
+  ASSERT_EQ(bytes.size(), c.size() * 16);
+  const std::string path = (std::filesystem::temp_directory_path() / ("mv_bin_" + std::to_string(::getpid()) + ".bin")).string();
+  write_kitti_bin(path, c);
+  const PointCloud back = read_point_cloud(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.size(), c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    ASSERT_EQ(back.points[i], c.points[i]) << i;
+    ASSERT_EQ(back.intensity[i], c.intensity[i]) << i;
+  }
+  EXPECT_EQ(back.ring, c.ring);
+  PointCloud bare;  // no intensities: reflectance 0
+  bare.points = {Eigen::Vector3f(1, 2, 3)};
+  const PointCloud one = parse_float_records(format_kitti_bin(bare), "one", CloudFormat::kitti_bin);
+  EXPECT_EQ(one.points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(one.intensity[0], 0.0f);
+  bare.intensity = {1, 2};  // wrong length
+  EXPECT_THROW(format_kitti_bin(bare), InputError);
 }
 
 }  // namespace
