@@ -25,6 +25,9 @@ enum class Stream : std::uint64_t {
   range_noise,
   range_dropout,
   dataset,
+  lidar_noise,
+  lidar_dropout,
+  kitti_dataset,
 };
 
 inline std::uint64_t mix64(std::uint64_t x) {

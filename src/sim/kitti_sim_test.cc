@@ -1,0 +1,403 @@
+// The spinning lidar and the KITTI-format frames: the written files re-imported by
+// the KITTI importer give back the simulated poses; noise-free points lie on the
+// mesh and their count matches a brute-force cast computed here (own ray directions
+// from the beam table, Möller-Trumbore against the model, the ground plane by hand);
+// points land on the camera's vehicle pixels; noise, dropouts and first/last returns
+// follow the configured model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <unistd.h>
+
+#include "geometry/error.h"
+#include "geometry/file_io.h"
+#include "io/kitti.h"
+#include "io/kitti_scene.h"
+#include "model/builtin.h"
+#include "sensor/point_cloud_io.h"
+#include "sensor/image.h"
+#include "sim/kitti_frame.h"
+
+namespace mv {
+namespace {
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+
+// A frame with no clutter, no lidar noise or dropouts, one sub-ray per beam, every
+// incidence returning, and a coarse 0.2 degree azimuth step (1800 columns).
+KittiSimOptions quiet_options() {
+  KittiSimOptions o;
+  o.sim.seed = 5;
+  o.sim.clutter = {0, 0, 0, false, 60};
+  o.sim.color_edge_samples = 0;
+  o.sim.color_noise_dn = 0;
+  o.lidar.azimuth_step_deg = 0.2;
+  o.lidar.sigma_m = 0;
+  o.lidar.sigma_range_fraction = 0;
+  o.lidar.dropout = 0;
+  o.lidar.footprint_rays = 1;
+  o.lidar.max_incidence_deg = 90;
+  SimVehicle apc;
+  apc.builtin = "apc";
+  o.sim.vehicles = {apc};
+  o.placements = {{10, 1.5, 0.4, ""}};
+  return o;
+}
+
+KittiSimFrame simulate(const KittiSimOptions& o) { return simulate_kitti_frame(o, load_vehicle_models(o.sim)); }
+
+// Möller-Trumbore against every triangle of the model placed by world_from_model.
+std::optional<double> model_range(const Model& m, const Rigid3& world_from_model, const Eigen::Vector3d& o,
+                                  const Eigen::Vector3d& d) {
+  std::optional<double> best;
+  for (const auto& f : m.faces)
+    for (const auto& t : f.triangles) {
+      const Eigen::Vector3d a = world_from_model * m.vertices[t[0]], b = world_from_model * m.vertices[t[1]],
+                            c = world_from_model * m.vertices[t[2]];
+      const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2);
+      const double det = e1.dot(pv);
+      if (std::abs(det) < 1e-12) continue;
+      const Eigen::Vector3d tv = o - a;
+      const double u = tv.dot(pv) / det;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d qv = tv.cross(e1);
+      const double v = d.dot(qv) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double dist = e2.dot(qv) / det;
+      if (dist > 0 && (!best || dist < *best)) best = dist;
+    }
+  return best;
+}
+
+// Distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denom = 1 / (va + vb + vc);
+  return (p - (a + ab * vb * denom + ac * vc * denom)).norm();
+}
+
+double mesh_distance(const Model& m, const Eigen::Vector3d& p_in_model) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& f : m.faces)
+    for (const auto& t : f.triangles)
+      best = std::min(best, point_triangle_distance(p_in_model, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]));
+  return best;
+}
+
+// The velo frame in the world, by hand: velo x forward = W x, velo y left = -W z, velo z up = W y.
+Eigen::Vector3d world_of_velo(const Eigen::Vector3d& p) { return {p.x(), p.z(), -p.y()}; }
+
+bool inside_box(const Model& m, const Eigen::Vector3d& p_in_model, double margin) {
+  return (p_in_model.array() >= m.bbox_min().array() - margin).all() && (p_in_model.array() <= m.bbox_max().array() + margin).all();
+}
+
+// A beam centre's direction in velo from the options' table alone: row r at
+// top + r (bottom - top) / (beams - 1), column c at azimuth pi - c * 360 / cols.
+Eigen::Vector3d beam_direction(const LidarOptions& l, int row, int col, int cols) {
+  const double e = (l.top_deg + row * (l.bottom_deg - l.top_deg) / (l.beams - 1)) * kPi / 180;
+  const double a = kPi - col * 2 * kPi / cols;
+  return {std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("mv_kitti_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+TEST(KittiSim, WrittenFramesReimportWithTheExactTruth) {
+  KittiSimOptions o = quiet_options();
+  o.lidar.sigma_m = 0.02;
+  o.lidar.sigma_range_fraction = 0.001;
+  o.lidar.dropout = 0.01;
+  SimVehicle truck;
+  truck.builtin = "truck";
+  o.sim.vehicles.push_back(truck);
+  o.placements.push_back({24, -6, -2.5, ""});
+  const KittiSimFrame f = simulate(o);
+  const fs::path dir = temp_dir("reimport");
+  write_kitti_frame(f, dir.string(), "000000");
+  // The files back through the readers.
+  const PointCloud cloud = read_point_cloud((dir / "velodyne/000000.bin").string());
+  ASSERT_EQ(cloud.size(), f.cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) ASSERT_EQ(cloud.points[i], f.cloud.points[i]) << i;
+  const KittiCalib calib = parse_kitti_calib(read_file((dir / "calib/000000.txt").string()), "calib");
+  EXPECT_TRUE(calib.rect_from_velo().is_approx(f.calib.rect_from_velo(), 1e-11));
+  EXPECT_TRUE(calib.P[2].isApprox(f.calib.P[2], 1e-12));
+  const auto labels = parse_kitti_labels(read_file((dir / "label_2/000000.txt").string()), "labels");
+  ASSERT_EQ(labels.size(), 2u);
+  EXPECT_EQ(labels[0].type, "Van");  // the apc: 4.9 m long, 2.5 m high
+  EXPECT_EQ(labels[1].type, "Truck");
+  EXPECT_EQ(labels[0].truncated, 0.0);
+  EXPECT_TRUE(fs::exists(dir / "truth/000000.json"));
+  const cv::Mat image = read_image_file((dir / "image_2/000000.png").string());
+  EXPECT_EQ(image.cols, 1242);
+  EXPECT_EQ(image.rows, 375);
+
+  KittiImportReport report;
+  const Scene scene = import_kitti_frame(dir.string(), "000000", (dir / "scene/scene.yaml").string(), &report);
+  EXPECT_EQ(report.points, f.cloud.size());
+  ASSERT_TRUE(scene.truth);
+  ASSERT_EQ(scene.truth->world_from_model.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Rigid3& got = scene.truth->world_from_model[i];
+    const Rigid3& want = f.vehicles[i].world_from_model;
+    EXPECT_LT((got.translation - want.translation).norm(), 1e-4) << i;
+    EXPECT_LT(rotation_angle_between(got.rotation, want.rotation), 1e-4) << i;
+  }
+  // The imported world is the simulator's W: the truck's centre where it was placed.
+  EXPECT_NEAR(scene.truth->world_from_model[1].translation.x(), 24, 1e-4);
+  EXPECT_NEAR(scene.truth->world_from_model[1].translation.z(), 6, 1e-4);
+  // Refused: writing the frame over one of its inputs.
+  EXPECT_THROW(write_kitti_frame(f, dir.string(), "000000", {(dir / "calib/000000.txt").string()}), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(KittiSim, NoiseFreePointsLieOnTheMeshAndTheirCountMatchesABruteForceCast) {
+  const KittiSimOptions o = quiet_options();
+  const KittiSimFrame f = simulate(o);
+  const Model& m = f.models[0];
+  const Rigid3 model_from_world = f.vehicles[0].world_from_model.inverse();
+  std::size_t in_box = 0, on_ground = 0;
+  double worst = 0;
+  for (const Eigen::Vector3f& p : lidar_cloud(f.lidar, LidarReturn::first, true).points) {
+    const Eigen::Vector3d pm = model_from_world * world_of_velo(p.cast<double>());
+    if (std::abs(p.z() + o.lidar_height_m) < 1e-3) {
+      ++on_ground;  // the ground plane, also where it lies inside the vehicle's box
+    } else if (inside_box(m, pm, 0.01)) {
+      ++in_box;
+      worst = std::max(worst, mesh_distance(m, pm));
+    }
+  }
+  EXPECT_LE(worst, 1e-3);
+  EXPECT_GT(in_box, 500u);
+  EXPECT_GT(on_ground, 10000u);
+  // Independently: the beams whose centre ray meets the model before the ground.
+  const int cols = static_cast<int>(std::lround(360 / o.lidar.azimuth_step_deg));
+  std::size_t expected = 0;
+  const Eigen::Vector3d centre = f.vehicles[0].world_from_model.translation;
+  const double centre_azimuth = std::atan2(-centre.z(), centre.x()), half_width = std::asin(0.5 * m.size().norm() / centre.norm());
+  for (int row = 0; row < o.lidar.beams; ++row)
+    for (int col = 0; col < cols; ++col) {
+      const Eigen::Vector3d d = beam_direction(o.lidar, row, col, cols);
+      if (std::abs(std::remainder(std::atan2(d.y(), d.x()) - centre_azimuth, 2 * kPi)) > half_width + 0.01) continue;
+      const auto r = model_range(m, f.vehicles[0].world_from_model, Eigen::Vector3d::Zero(), world_of_velo(d));
+      const double ground = d.z() < 0 ? -o.lidar_height_m / d.z() : std::numeric_limits<double>::infinity();
+      if (r && *r < ground && *r >= o.lidar.min_range_m && *r <= o.lidar.max_range_m) ++expected;
+    }
+  EXPECT_NEAR(static_cast<double>(in_box), static_cast<double>(expected), std::max(2.0, 0.002 * expected));
+  EXPECT_EQ(f.vehicles[0].lidar_points, in_box);  // noise-free, no dropouts: every return written
+}
+
+TEST(KittiSim, PointsLandOnTheVehiclesPixelsInImage2) {
+  KittiSimOptions o = quiet_options();
+  o.placements = {{14, -2, 2.2, ""}};
+  const KittiSimFrame f = simulate(o);
+  const Model& m = f.models[0];
+  const Rigid3 model_from_world = f.vehicles[0].world_from_model.inverse();
+  const KittiCalib calib = parse_kitti_calib(format_kitti_calib(f.calib), "calib");  // as written
+  std::size_t seen = 0, on_vehicle = 0;
+  for (const Eigen::Vector3f& p : f.cloud.points) {
+    if (std::abs(p.z() + o.lidar_height_m) < 1e-3) continue;  // the ground plane
+    if (!inside_box(m, model_from_world * world_of_velo(p.cast<double>()), 0.01)) continue;
+    const auto uv = calib.project_velo(2, p.cast<double>());
+    if (!uv) continue;
+    const int u = static_cast<int>(std::lround(uv->x())), v = static_cast<int>(std::lround(uv->y()));
+    if (u < 0 || v < 0 || u >= f.image.mask.cols || v >= f.image.mask.rows) continue;
+    ++seen;
+    on_vehicle += f.image.mask.at<std::uint8_t>(v, u) == 1;
+  }
+  ASSERT_GT(seen, 300u);
+  EXPECT_GE(static_cast<double>(on_vehicle), 0.95 * seen) << on_vehicle << " of " << seen;
+  // The label's 2-D box holds them all.
+  const Eigen::Vector4d box = f.vehicles[0].label.box_2d;
+  EXPECT_GT(box[2] - box[0], 50);
+  EXPECT_EQ(f.vehicles[0].label.occluded, 0);
+}
+
+TEST(KittiSim, RangeNoiseFollowsTheConfiguredSigma) {
+  KittiSimOptions o = quiet_options();
+  o.lidar.sigma_m = 0.05;
+  o.lidar.sigma_range_fraction = 0.002;
+  const KittiSimFrame f = simulate(o);
+  // Ground returns: the incidence from the ground's normal (velo +z), by hand.
+  double sum = 0, sum2 = 0;
+  std::size_t n = 0;
+  for (const LidarEcho& e : f.lidar.first) {
+    if (!e.has_return() || !e.measured()) continue;
+    const Eigen::Vector3d p = e.truth_point().cast<double>();
+    if (std::abs(p.z() + o.lidar_height_m) > 1e-3) continue;
+    const double r = p.norm(), cos_inc = std::abs(p.z()) / r;
+    const double sigma = (0.05 + 0.002 * r) / std::max(cos_inc, 0.25);
+    const double z = (static_cast<double>(e.measured_m) - r) / sigma;
+    sum += z, sum2 += z * z, ++n;
+  }
+  ASSERT_GT(n, 20000u);
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(sd, 1.0, 0.1);
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  // The sigma model itself, at a few points.
+  EXPECT_NEAR(o.lidar.sigma_at(10, 1), 0.07, 1e-12);
+  EXPECT_NEAR(o.lidar.sigma_at(10, 0.5), 0.14, 1e-12);
+  EXPECT_NEAR(o.lidar.sigma_at(10, 0.01), 0.28, 1e-12);  // clipped at 4x
+}
+
+TEST(KittiSim, DropoutFractionIsTheConfiguredRate) {
+  KittiSimOptions o = quiet_options();
+  o.lidar.dropout = 0.05;
+  const KittiSimFrame f = simulate(o);
+  std::size_t returns = 0, lost = 0;
+  for (const LidarEcho& e : f.lidar.first) {
+    if (!e.has_return()) continue;
+    ++returns;
+    if (!e.measured()) {
+      ++lost;
+    } else {
+      EXPECT_EQ(e.measured_m, e.range_m);  // noise-free
+    }
+  }
+  ASSERT_GT(returns, 20000u);
+  EXPECT_NEAR(static_cast<double>(lost) / returns, 0.05, 0.005);
+  EXPECT_EQ(lost, f.lidar.dropped);
+  EXPECT_EQ(f.cloud.size(), returns - lost);
+  // Beyond the maximum range and at grazing incidence: nothing.
+  for (const LidarEcho& e : f.lidar.first)
+    if (e.has_return()) {
+      EXPECT_LE(e.range_m, o.lidar.max_range_m);
+    }
+  KittiSimOptions g = quiet_options();
+  g.lidar.max_incidence_deg = 85;
+  const KittiSimFrame h = simulate(g);
+  for (const LidarEcho& e : h.lidar.first)
+    if (e.has_return()) {
+      EXPECT_GE(e.cos_incidence, std::cos(85 * kPi / 180) - 1e-6);
+    }
+  // The ground's farthest return: where the beam meets the ground at 85 degrees.
+  double far_ground = 0;
+  for (const LidarEcho& e : h.lidar.first)
+    if (e.has_return() && e.mesh == 0) far_ground = std::max(far_ground, static_cast<double>(e.range_m));
+  EXPECT_LE(far_ground, g.lidar_height_m / std::cos(85 * kPi / 180) + 1e-3);
+}
+
+TEST(KittiSim, FirstAndLastReturnsDifferOnlyAtEdges) {
+  KittiSimOptions o = quiet_options();
+  o.lidar.footprint_rays = 9;
+  o.lidar.divergence_mrad = 3;
+  o.lidar.max_incidence_deg = 88.5;
+  const KittiSimFrame f = simulate(o);
+  const Model& m = f.models[0];
+  const Rigid3& world_from_model = f.vehicles[0].world_from_model;
+  const int cols = f.lidar.lidar.cols();
+  std::size_t differ = 0, vehicle_cells = 0;
+  for (int row = 0; row < f.lidar.lidar.rows(); ++row)
+    for (int col = 0; col < cols; ++col) {
+      const LidarEcho& a = f.lidar.echo(LidarReturn::first, row, col);
+      const LidarEcho& b = f.lidar.echo(LidarReturn::last, row, col);
+      if (!a.has_return()) {
+        EXPECT_FALSE(b.has_return());
+        continue;
+      }
+      const Eigen::Vector3d pa = world_from_model.inverse() * world_of_velo(a.truth_point().cast<double>());
+      const bool a_on_vehicle = inside_box(m, pa, 0.01);
+      vehicle_cells += a_on_vehicle;
+      if (a.range_m == b.range_m) continue;
+      ++differ;
+      // The last return is well behind the first...
+      EXPECT_GT(b.range_m - a.range_m, o.lidar.echo_separation_m);
+      // ... the first is on the vehicle (the ground alone is one smooth surface) ...
+      EXPECT_TRUE(a_on_vehicle) << row << " " << col;
+      // ... and the cell is at a depth edge of the vehicle: one of its own or its
+      // neighbours' centre rays misses the model or meets it more than 0.3 m away.
+      const auto here = model_range(m, world_from_model, Eigen::Vector3d::Zero(), world_of_velo(beam_direction(o.lidar, row, col, cols)));
+      bool edge = !here;
+      for (int dr = -1; dr <= 1 && !edge; ++dr)
+        for (int dc = -1; dc <= 1 && !edge; ++dc) {
+          if (row + dr < 0 || row + dr >= o.lidar.beams) continue;
+          const auto there = model_range(m, world_from_model, Eigen::Vector3d::Zero(),
+                                         world_of_velo(beam_direction(o.lidar, row + dr, (col + dc + cols) % cols, cols)));
+          edge = !there || std::abs(*there - *here) > 0.3;
+        }
+      EXPECT_TRUE(edge) << row << " " << col;
+    }
+  EXPECT_GT(differ, 5u);
+  EXPECT_LT(differ, vehicle_cells / 2);
+}
+
+TEST(KittiSim, SameSeedSameFrameAndOptionsAreChecked) {
+  KittiSimOptions o = quiet_options();
+  o.lidar.azimuth_step_deg = 0.5;
+  o.lidar.sigma_m = 0.03;
+  o.lidar.dropout = 0.02;
+  o.lidar.footprint_rays = 5;
+  const KittiSimFrame a = simulate(o), b = simulate(o);
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  EXPECT_EQ(a.cloud.points, b.cloud.points);
+  EXPECT_EQ(a.cloud.intensity, b.cloud.intensity);
+  o.sim.seed = 6;
+  EXPECT_NE(simulate(o).cloud.points, a.cloud.points);
+  for (float i : a.cloud.intensity) {
+    EXPECT_GE(i, 0.0f);
+    EXPECT_LE(i, 1.0f);
+  }
+  const auto error_key = [&](auto change) {
+    KittiSimOptions bad = quiet_options();
+    change(bad);
+    try {
+      bad.validate("opts");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.lidar.azimuth_step_deg = 0; }).find("lidar.azimuth_step_deg"), std::string::npos);
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.lidar.dropout = 1.5; }).find("lidar.dropout"), std::string::npos);
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.lidar.footprint_rays = 0; }).find("lidar.footprint_rays"), std::string::npos);
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.placements[0].forward_m = 80; }).find("placements[0].range"), std::string::npos);
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.placements[0].type = "Bus"; }).find("placements[0].type"), std::string::npos);
+  EXPECT_NE(error_key([](KittiSimOptions& x) { x.placements.clear(); }).find("placements"), std::string::npos);
+  // A vehicle on top of the ego vehicle.
+  KittiSimOptions close = quiet_options();
+  close.sim.vehicles[0].builtin = "tank";
+  close.placements = {{4.5, 0, 0, ""}};
+  EXPECT_THROW(simulate(close), InputError);
+}
+
+TEST(KittiSim, TypesAndDatasetFrames) {
+  EXPECT_EQ(kitti_type_for(builtin_model("truck")), "Truck");
+  EXPECT_EQ(kitti_type_for(builtin_model("apc")), "Van");
+  EXPECT_EQ(kitti_type_for(builtin_model("tank")), "Truck");
+  KittiSimOptions base;
+  for (int i = 0; i < 20; ++i) {
+    const KittiSimOptions o = kitti_dataset_frame_options(base, i);
+    ASSERT_EQ(o.placements.size(), o.sim.vehicles.size());
+    const double r = std::hypot(o.placements[0].forward_m, o.placements[0].left_m);
+    EXPECT_GE(r, 8);
+    EXPECT_LE(r, 50);
+    EXPECT_LE(std::abs(std::atan2(o.placements[0].left_m, o.placements[0].forward_m)), 30 * kPi / 180 + 1e-9);
+    EXPECT_NO_THROW(o.validate());
+  }
+  EXPECT_EQ(kitti_frame_id(42), "000042");
+  EXPECT_THROW(kitti_frame_id(-1), InputError);
+}
+
+}  // namespace
+}  // namespace mv
