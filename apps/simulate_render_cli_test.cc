@@ -135,4 +135,31 @@ TEST(MatchCli, RefusesScenesItCannotMatchAndWritesNothing) {
   expect_refused(run(dir, "match frame/scene.yaml --init sideways --out result.yaml"), "--init");
 }
 
+TEST(SimulateCli, KittiFramesImportAndRenderAsKitti) {
+  TempDir dir;
+  const Result sim = run(dir, "simulate --format kitti --out kitti --count 2 --seed 7 --lidar-azimuth-step 0.2");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  for (const char* id : {"000000", "000001"})
+    for (const std::string f : {"velodyne/%.bin", "image_2/%.png", "calib/%.txt", "label_2/%.txt", "truth/%.json"}) {
+      std::string name = f;
+      name.replace(name.find('%'), 1, id);
+      EXPECT_TRUE(fs::file_size(dir.file("kitti/" + name)) > 0) << name;
+    }
+  const Result imported = run(dir, "import kitti kitti --frame 000001 --out scene/scene.yaml");
+  ASSERT_EQ(imported.status, 0) << imported.err;
+  EXPECT_NE(imported.out.find("labelled vehicles as models"), std::string::npos) << imported.out;
+  EXPECT_EQ(imported.out.find(" 0 labelled vehicles"), std::string::npos) << imported.out;
+  const Result shown = run(dir, "render scene/scene.yaml --view lidar-over-color --out loc.png");
+  ASSERT_EQ(shown.status, 0) << shown.err;
+  EXPECT_TRUE(fs::file_size(dir.file("loc.png")) > 0);
+  // Refusals: lidar flags without --format kitti, a bad lidar value, a foreign folder.
+  expect_refused(run(dir, "simulate --out f --lidar-beams 32"), "--format kitti");
+  expect_refused(run(dir, "simulate --format kitti --out f --lidar-dropout 2"), "lidar.dropout");
+  expect_refused(run(dir, "simulate --format kitti --out f --range 90"), "4-60 m");
+  fs::create_directories(dir.file("mine"));
+  dir.write("mine/notes.txt", "keep me");
+  expect_refused(run(dir, "simulate --format kitti --out mine"), "other files");
+  EXPECT_EQ(slurp(dir.file("mine/notes.txt")), "keep me");
+}
+
 }  // namespace
