@@ -20,6 +20,7 @@
 #include "sensor/point_cloud_io.h"
 #include "sensor/image.h"
 #include "sim/kitti_frame.h"
+#include "testing/shared_meshes.h"
 
 namespace mv {
 namespace {
@@ -397,6 +398,47 @@ TEST(KittiSim, TypesAndDatasetFrames) {
   }
   EXPECT_EQ(kitti_frame_id(42), "000042");
   EXPECT_THROW(kitti_frame_id(-1), InputError);
+}
+
+// The meshes the coregistration benchmark will use: each one's frame re-imports with
+// its exact pose, and its noise-free points lie on its mesh.
+TEST(KittiSim, EverySharedVehicleMeshReimportsExactly) {
+  const auto meshes = testing_meshes::shared_vehicle_meshes(MODELVIEW_SHARED_DIR);
+  if (meshes.empty()) GTEST_SKIP() << "shared meshes absent";
+  for (const auto& mesh : meshes) {
+    KittiSimOptions o = quiet_options();
+    o.lidar.azimuth_step_deg = 0.3;
+    SimVehicle v;
+    v.model_path = mesh.path;
+    v.import = mesh.import;
+    o.sim.vehicles = {v};
+    o.placements = {{13, -1, 0.9, ""}};
+    const KittiSimFrame f = simulate(o);
+    const fs::path dir = temp_dir("shared_" + mesh.name);
+    write_kitti_frame(f, dir.string(), "000000", {mesh.path});
+    const Scene scene = import_kitti_frame(dir.string(), "000000", (dir / "scene/scene.yaml").string());
+    ASSERT_TRUE(scene.truth) << mesh.name;
+    ASSERT_EQ(scene.truth->world_from_model.size(), 1u) << mesh.name;
+    const Rigid3& got = scene.truth->world_from_model[0];
+    const Rigid3& want = f.vehicles[0].world_from_model;
+    EXPECT_LT((got.translation - want.translation).norm(), 1e-4) << mesh.name;
+    EXPECT_LT(rotation_angle_between(got.rotation, want.rotation), 1e-4) << mesh.name;
+    // Every 10th vehicle point against the mesh.
+    const Model& m = f.models[0];
+    const Rigid3 model_from_world = want.inverse();
+    std::size_t checked = 0, k = 0;
+    double worst = 0;
+    for (const Eigen::Vector3f& p : f.cloud.points) {
+      if (std::abs(p.z() + o.lidar_height_m) < 1e-3) continue;
+      const Eigen::Vector3d pm = model_from_world * world_of_velo(p.cast<double>());
+      if (!inside_box(m, pm, 0.01) || k++ % 10 != 0) continue;
+      worst = std::max(worst, mesh_distance(m, pm));
+      ++checked;
+    }
+    EXPECT_GT(checked, 20u) << mesh.name;
+    EXPECT_LE(worst, 1e-3) << mesh.name;
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace
