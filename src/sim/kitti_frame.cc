@@ -219,7 +219,9 @@ double box_truncation(const KittiObject& box, const Eigen::Matrix<double, 3, 4>&
   const std::vector<cv::Point2f> frame = {{-0.5f, -0.5f}, {width - 0.5f, -0.5f}, {width - 0.5f, height - 0.5f}, {-0.5f, height - 0.5f}};
   const double inside = area > 0 ? cv::intersectConvexConvex(hull, frame, clipped, true) : 0.0;
   if (!clipped.empty()) *bounds = cv::boundingRect(clipped) & cv::Rect(0, 0, width, height);
-  return area > 0 ? std::clamp(1.0 - inside / area, 0.0, 1.0) : 1.0;
+  if (!(area > 0)) return 1.0;
+  const double outside = std::clamp(1.0 - inside / area, 0.0, 1.0);
+  return outside < 1e-6 ? 0.0 : outside;  // float round-off of the clipping, not truncation
 }
 
 // Pixels of `bounds` whose centre ray hits vehicle `i` alone (no occluders).

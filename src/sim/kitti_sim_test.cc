@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
 #include "geometry/error.h"
@@ -439,6 +440,85 @@ TEST(KittiSim, EverySharedVehicleMeshReimportsExactly) {
     EXPECT_LE(worst, 1e-3) << mesh.name;
     fs::remove_all(dir);
   }
+}
+
+// Pixel centres of camera 2 inside any projected triangle of the model (edge
+// functions through the written calibration's P2), unoccluded: an independent
+// silhouette to set against the simulator's masks.
+cv::Mat projected_silhouette(const Model& m, const Rigid3& world_from_model, const KittiCalib& calib, int width, int height) {
+  cv::Mat mask(height, width, CV_8UC1, cv::Scalar(0));
+  for (const auto& f : m.faces)
+    for (const auto& t : f.triangles) {
+      Eigen::Vector2d p[3];
+      bool ok = true;
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d w = world_from_model * m.vertices[t[i]];
+        const auto q = calib.project_velo(2, Eigen::Vector3d(w.x(), -w.z(), w.y()));
+        if (!q) ok = false;
+        else p[i] = *q;
+      }
+      if (!ok) continue;
+      const double area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+      if (std::abs(area) < 1e-12) continue;
+      const int u0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
+      const int u1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
+      const int v0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+      const int v1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
+      for (int v = v0; v <= v1; ++v)
+        for (int u = u0; u <= u1; ++u) {
+          const Eigen::Vector2d x(u, v);
+          double w[3];
+          for (int i = 0; i < 3; ++i) {
+            const Eigen::Vector2d a = p[i], b = p[(i + 1) % 3];
+            w[i] = ((b - a).x() * (x - a).y() - (b - a).y() * (x - a).x()) / area;
+          }
+          if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) mask.at<std::uint8_t>(v, u) = 1;
+        }
+    }
+  return mask;
+}
+
+TEST(KittiSim, LabelsTruncationAndOcclusionFromTheMasks) {
+  KittiSimOptions o = quiet_options();
+  SimVehicle a, b, c;
+  a.builtin = "apc", b.builtin = "truck", c.builtin = "apc";
+  o.sim.vehicles = {a, b, c};
+  // A in front, B behind it on nearly the same line of sight, C at the image's left edge.
+  o.placements = {{10, 0, 0.3, ""}, {22, 0.8, 1.2, ""}, {7, 6.5, 0, ""}};
+  const KittiSimFrame f = simulate(o);
+  const KittiCalib calib = parse_kitti_calib(format_kitti_calib(f.calib), "calib");
+  ASSERT_EQ(f.vehicles.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) ASSERT_TRUE(f.vehicles[i].labelled) << i;
+  EXPECT_EQ(f.vehicles[0].label.occluded, 0);
+  EXPECT_EQ(f.vehicles[0].label.truncated, 0.0);
+  // B's hidden share against the independent silhouette.
+  const cv::Mat sb = projected_silhouette(f.models[1], f.vehicles[1].world_from_model, calib, 1242, 375);
+  const double hidden = 1.0 - static_cast<double>(f.vehicles[1].image_pixels) / cv::countNonZero(sb);
+  EXPECT_GT(hidden, 0.2);
+  EXPECT_NEAR(f.vehicles[1].occluded_fraction, hidden, 0.03);
+  EXPECT_GE(f.vehicles[1].label.occluded, 1);
+  // C leaves the image on the left: its box starts at column 0, and the truncated
+  // share is its 3-D box's projection outside the image, rasterised here on a canvas
+  // with a margin.
+  const KittiObject& lc = f.vehicles[2].label;
+  EXPECT_EQ(lc.box_2d[0], 0.0);
+  constexpr int kMargin = 3000;
+  cv::Mat canvas(375 + 2 * kMargin, 1242 + 2 * kMargin, CV_8UC1, cv::Scalar(0));
+  const auto corners = lc.corners_in_rect();
+  const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  for (const auto& face : faces) {
+    std::vector<cv::Point> poly;
+    for (int k : face) {
+      const Eigen::Vector3d x = calib.P[2] * corners[static_cast<std::size_t>(k)].homogeneous();
+      ASSERT_GT(x.z(), 0.1);
+      poly.emplace_back(static_cast<int>(std::lround(x.x() / x.z())) + kMargin, static_cast<int>(std::lround(x.y() / x.z())) + kMargin);
+    }
+    cv::fillConvexPoly(canvas, poly, cv::Scalar(1));
+  }
+  const double all = cv::countNonZero(canvas), inside = cv::countNonZero(canvas(cv::Rect(kMargin, kMargin, 1242, 375)));
+  EXPECT_GT(lc.truncated, 0.05);
+  EXPECT_LT(lc.truncated, 0.95);
+  EXPECT_NEAR(lc.truncated, 1.0 - inside / all, 0.02);
 }
 
 }  // namespace
