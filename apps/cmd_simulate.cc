@@ -160,7 +160,9 @@ void check_kitti_root(const fs::path& root) {
 
 KittiSimOptions kitti_options(const SimulateArgs& a) {
   KittiSimOptions k;
-  const SimOptions given = sim_options(a);  // vehicle, seed, time (validated)
+  SimulateArgs common = a;
+  common.range_m = 20;  // the Fort Carson range checks do not apply; the placement is checked below
+  const SimOptions given = sim_options(common);  // vehicle, seed, time (validated)
   k.sim.seed = given.seed;
   k.sim.vehicles = given.vehicles;
   k.sim.time_hours = given.time_hours;

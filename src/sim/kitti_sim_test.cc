@@ -241,9 +241,11 @@ TEST(KittiSim, RangeNoiseFollowsTheConfiguredSigma) {
   o.lidar.sigma_m = 0.05;
   o.lidar.sigma_range_fraction = 0.002;
   const KittiSimFrame f = simulate(o);
-  // Ground returns: the incidence from the ground's normal (velo +z), by hand.
-  double sum = 0, sum2 = 0;
-  std::size_t n = 0;
+  // Ground returns: the incidence from the ground's normal (velo +z), by hand; near
+  // the car (cos > 0.25, the 1 / cos law) and beyond 6.9 m (the clipped factor 4)
+  // separately.
+  double sum[2] = {0, 0}, sum2[2] = {0, 0};
+  std::size_t n[2] = {0, 0};
   for (const LidarEcho& e : f.lidar.first) {
     if (!e.has_return() || !e.measured()) continue;
     const Eigen::Vector3d p = e.truth_point().cast<double>();
@@ -251,12 +253,15 @@ TEST(KittiSim, RangeNoiseFollowsTheConfiguredSigma) {
     const double r = p.norm(), cos_inc = std::abs(p.z()) / r;
     const double sigma = (0.05 + 0.002 * r) / std::max(cos_inc, 0.25);
     const double z = (static_cast<double>(e.measured_m) - r) / sigma;
-    sum += z, sum2 += z * z, ++n;
+    const int bin = cos_inc > 0.25 ? 0 : 1;
+    sum[bin] += z, sum2[bin] += z * z, ++n[bin];
   }
-  ASSERT_GT(n, 20000u);
-  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-  EXPECT_NEAR(sd, 1.0, 0.1);
-  EXPECT_NEAR(mean, 0.0, 0.05);
+  for (int bin = 0; bin < 2; ++bin) {
+    ASSERT_GT(n[bin], 10000u) << bin;
+    const double mean = sum[bin] / n[bin], sd = std::sqrt(sum2[bin] / n[bin] - mean * mean);
+    EXPECT_NEAR(sd, 1.0, 0.1) << bin;
+    EXPECT_NEAR(mean, 0.0, 0.05) << bin;
+  }
   // The sigma model itself, at a few points.
   EXPECT_NEAR(o.lidar.sigma_at(10, 1), 0.07, 1e-12);
   EXPECT_NEAR(o.lidar.sigma_at(10, 0.5), 0.14, 1e-12);

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -81,8 +82,8 @@ struct LidarEcho {
   Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  // unit, lidar frame: the sub-ray that returned
   int object_id = -1;        // the mesh's object id (0 background, i + 1 vehicle i); -1 none
   int mesh = -1;             // index into the world's scene
-  bool has_return() const { return range_m == range_m; }
-  bool measured() const { return measured_m == measured_m; }
+  bool has_return() const { return !std::isnan(range_m); }
+  bool measured() const { return !std::isnan(measured_m); }
   // The point in the lidar frame, noise-free or measured (has_return() / measured() first).
   Eigen::Vector3f truth_point() const { return range_m * direction; }
   Eigen::Vector3f measured_point() const { return measured_m * direction; }
