@@ -262,6 +262,19 @@ TEST(KittiSim, RangeNoiseFollowsTheConfiguredSigma) {
     EXPECT_NEAR(sd, 1.0, 0.1) << bin;
     EXPECT_NEAR(mean, 0.0, 0.05) << bin;
   }
+  // Intensity: reflectance x cos(incidence), the ground's reflectance one of its
+  // three types' (grass 0.35, dirt 0.25, gravel 0.30).
+  std::size_t checked = 0;
+  for (const LidarEcho& e : f.lidar.first) {
+    if (!e.has_return()) continue;
+    const Eigen::Vector3d p = e.truth_point().cast<double>();
+    if (std::abs(p.z() + o.lidar_height_m) > 1e-3) continue;
+    const double rho = e.intensity / (std::abs(p.z()) / p.norm());
+    const double nearest = std::min({std::abs(rho - 0.35), std::abs(rho - 0.25), std::abs(rho - 0.30)});
+    ASSERT_LT(nearest, 1e-3) << rho;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20000u);
   // The sigma model itself, at a few points.
   EXPECT_NEAR(o.lidar.sigma_at(10, 1), 0.07, 1e-12);
   EXPECT_NEAR(o.lidar.sigma_at(10, 0.5), 0.14, 1e-12);
