@@ -12,7 +12,7 @@ target_link_libraries(mv_sim PUBLIC mv_io mv_scene mv_raycast mv_sensor mv_model
 # semantics: bit-for-bit the same results from shorter hot loops.
 target_compile_options(mv_sim PRIVATE -fno-math-errno -fno-trapping-math)
 
-modelview_test(sim_test sim_test.cc frame_directory_test.cc kitti_sim_test.cc LIBS mv_sim)
+modelview_test(sim_test sim_test.cc frame_directory_test.cc kitti_sim_test.cc LIBS mv_sim nlohmann_json::nlohmann_json)
 
 # A developer tool: renders one frame per built-in vehicle as viewable PNGs.
 add_executable(sim_preview sim_preview.cc)

@@ -5,6 +5,9 @@
 // points land on the camera's vehicle pixels; noise, dropouts and first/last returns
 // follow the configured model.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -150,7 +153,18 @@ TEST(KittiSim, WrittenFramesReimportWithTheExactTruth) {
   EXPECT_EQ(labels[0].type, "Van");  // the apc: 4.9 m long, 2.5 m high
   EXPECT_EQ(labels[1].type, "Truck");
   EXPECT_EQ(labels[0].truncated, 0.0);
-  EXPECT_TRUE(fs::exists(dir / "truth/000000.json"));
+  // The exact truth: both vehicles' poses to the last bit that JSON keeps.
+  const nlohmann::json truth = nlohmann::json::parse(read_file((dir / "truth/000000.json").string()));
+  ASSERT_EQ(truth["vehicles"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& m = truth["vehicles"][i]["world_from_model"]["matrix"];
+    const Eigen::Matrix4d want = f.vehicles[i].world_from_model.matrix();
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(m[r][c].get<double>(), want(r, c), 1e-12) << i;
+    EXPECT_EQ(truth["vehicles"][i]["labelled"].get<bool>(), true);
+  }
+  EXPECT_EQ(truth["points"].get<std::size_t>(), f.cloud.size());
+  EXPECT_EQ(truth["seed"].get<std::uint64_t>(), o.sim.seed);
   const cv::Mat image = read_image_file((dir / "image_2/000000.png").string());
   EXPECT_EQ(image.cols, 1242);
   EXPECT_EQ(image.rows, 375);
@@ -362,7 +376,7 @@ TEST(KittiSim, FirstAndLastReturnsDifferOnlyAtEdges) {
   EXPECT_LT(differ, vehicle_cells / 2);
 }
 
-TEST(KittiSim, SameSeedSameFrameAndOptionsAreChecked) {
+TEST(KittiSim, SameSeedSameFrameOnAnyThreadCountAndOptionsAreChecked) {
   KittiSimOptions o = quiet_options();
   o.lidar.azimuth_step_deg = 0.5;
   o.lidar.sigma_m = 0.03;
@@ -372,6 +386,12 @@ TEST(KittiSim, SameSeedSameFrameAndOptionsAreChecked) {
   ASSERT_EQ(a.cloud.size(), b.cloud.size());
   EXPECT_EQ(a.cloud.points, b.cloud.points);
   EXPECT_EQ(a.cloud.intensity, b.cloud.intensity);
+  {
+    const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    const KittiSimFrame serial = simulate(o);
+    EXPECT_EQ(serial.cloud.points, a.cloud.points);
+    EXPECT_EQ(serial.cloud.intensity, a.cloud.intensity);
+  }
   o.sim.seed = 6;
   EXPECT_NE(simulate(o).cloud.points, a.cloud.points);
   for (float i : a.cloud.intensity) {
