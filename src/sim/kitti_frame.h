@@ -11,7 +11,7 @@
 //   velo (+x forward, +y left, +z up) 1.73 m above the ground, level: the ground is
 //      W's plane y = -lidar_height_m;
 //   cam0, rect, cam2 as the KITTI devkit: R0_rect a small rotation like KITTI's, and
-//      Tr_velo_to_cam = R0_rect^T [perm | t] so that rect is exactly level (rect +y =
+//      Tr_velo_to_cam = [R0_rect^T perm | t] so that rect is exactly level (rect +y =
 //      down): the lidar 0.27 m behind and 0.08 m above cam0 (KITTI's placement).
 // A vehicle's model frame is model.h's (+x nose, +y up, +z right, origin the bounding
 // box centre), as the importer's box models: its label is exact (6 decimals).
