@@ -44,6 +44,8 @@ Command add_import_command(CLI::App& modelview) {
   pcd->add_option("--intrinsics", a->cloud.intrinsics_json, "the camera's intrinsics JSON (cam_K, cam_dist)")->required();
   pcd->add_option("--extrinsic", a->cloud.extrinsic_json, "the lidar-to-camera extrinsic JSON (sensor_calib, 4x4)")->required();
   pcd->add_option("--out", a->pcd_out, "the scene file to write (default out/cloud/scene.yaml)");
+  pcd->add_flag("--unordered", a->cloud.unordered,
+                "the cloud has no scan order (fused, solid-state, stereo): unordered points, not a spinning lidar's sweep");
   CLI::App* ms2 = import->add_subcommand(
       "ms2", "A KAIST MS2 frame: the rectified colour camera and the 16-bit thermal camera of one side, calibration chained");
   ms2->add_option("dir", a->ms2.dir, "the folder holding left/ and right/ (<frame>_rgb.png, <frame>_thr.png)")->required();

@@ -104,6 +104,14 @@ void print_sensors(std::ostream& out, const Scene& scene, const SceneData& data)
       print_lidar(out, s, *l, e, data);
       continue;
     }
+    if (const UnorderedPoints* u = std::get_if<UnorderedPoints>(&s.model)) {
+      out << "  " << s.name << " (" << to_string(s.kind) << ", unordered points): resolution "
+          << fmt("%.3f", u->resolution_rad / kDeg) << " deg, range to " << fmt("%g", u->max_range_m) << " m\n    data: "
+          << (e.data_file.empty() ? "none" : e.data_file);
+      if (const auto c = data.clouds.find(s.name); c != data.clouds.end()) out << " (loaded, " << c->second.size() << " points)";
+      out << "\n";
+      continue;
+    }
     const Pinhole& k = s.pinhole();
     out << "  " << s.name << " (" << to_string(s.kind) << "): " << k.width << " x " << k.height << " pixels\n";
     out << "    su " << fmt("%g", k.su) << "  sv " << fmt("%g", k.sv) << "  tu " << fmt("%g", k.tu) << "  tv "

@@ -129,7 +129,7 @@ TEST(RenderedViews, EveryDisplayOfASimulatedFrameDrawsSomething) {
   for (const DisplayInfo& info : SceneViews::catalog()) {
     const std::string& name = info.name;
     if (info.needs.find("lidar") != std::string::npos) {  // a simulated frame has none: the KITTI test below
-      EXPECT_EQ(f.views->unavailable_reason(name), "needs a spinning lidar's sweep");
+      EXPECT_EQ(f.views->unavailable_reason(name), "needs a lidar's points");
       continue;
     }
     ASSERT_EQ(f.views->unavailable_reason(name), "") << name;
@@ -188,6 +188,33 @@ TEST(RenderedViews, LidarDisplaysOfAKittiFrame) {
   EXPECT_EQ(recordings.unavailable_reason("color-overlay"), "needs a model in the scene");
   EXPECT_EQ(recordings.unavailable_reason("lidar-over-color"), "");
   EXPECT_EQ(recordings.build("lidar-over-color", o).images[0].cols, picture.cols);
+  // In 3-D: every point of the sweep (range colours), the two labelled boxes' faces
+  // (12 triangles each); painted with camera 2, only the points it sees, each with the
+  // colour of the pixel it projects to.
+  const Display cloud_3d = views.build("lidar-3d", o);
+  EXPECT_EQ(cloud_3d.scene.points.size(), sweep.size());
+  EXPECT_EQ(cloud_3d.scene.triangles.size(), 24u);
+  const Display painted = views.build("lidar-color", o);
+  std::size_t seen = 0;
+  for (const Eigen::Vector3f& p : sweep.points) {
+    const auto pixel = calib.project_velo(2, p.cast<double>());
+    if (pixel && pixel->x() >= -0.5 && pixel->y() >= -0.5 && pixel->x() < picture.cols - 0.5 && pixel->y() < picture.rows - 0.5) ++seen;
+  }
+  EXPECT_NEAR(static_cast<double>(painted.scene.points.size()), static_cast<double>(seen), 0.001 * seen);
+  EXPECT_GT(seen, 10000u);
+  // The sweep as unordered points: the dots over the image do not depend on the
+  // model (the same picture), and the spherical image is the full sphere at their
+  // resolution (0.5 deg: 720 columns, 361 rows, each as tall as a column is wide).
+  Scene unordered = load_scene((out / "scene.yaml").string());
+  UnorderedPoints points;
+  points.resolution_rad = 0.5 * M_PI / 180;
+  unordered.sensors[1].sensor.model = points;
+  const SceneViews as_points(unordered);
+  const cv::Mat same = as_points.build("lidar-over-color", o).images[0];
+  EXPECT_EQ(cv::norm(same, picture, cv::NORM_INF), 0);
+  const cv::Mat sphere_u = as_points.build("lidar-image", o).images[0];
+  EXPECT_EQ(sphere_u.cols, 720);
+  EXPECT_EQ(sphere_u.rows, 361);
   fs::remove_all(out);
 }
 

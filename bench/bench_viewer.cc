@@ -36,6 +36,7 @@
 #include "sensor/range_image.h"
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
+#include "io/kitti_scene.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -179,6 +180,36 @@ struct Session {
   }
 };
 
+// KITTI 000001 (its 120,268-point HDL-64E sweep over camera 2) in one panel; skipped
+// without the shared data.
+struct KittiSession {
+  ViewerModel model;
+  std::unique_ptr<ViewerApp> app;
+  bool ok = false;
+  KittiSession(benchmark::State& state, const std::string& panel) {
+    const fs::path kitti = fs::path(MODELVIEW_SHARED_DIR) / "data/kitti-object-vis";
+    if (!fs::exists(kitti)) {
+      state.SkipWithError("shared data absent");
+      return;
+    }
+    try {
+      const std::string scene = (work_dir() / "kitti" / "scene.yaml").string();
+      fs::create_directories(work_dir() / "kitti");
+      import_kitti_frame(kitti.string(), "000001", scene);
+      if (!model.open(scene)) throw std::runtime_error(model.error());
+      ViewerAppOptions o;
+      o.width = 1600, o.height = 1000;
+      o.vsync = false;
+      app = std::make_unique<ViewerApp>(model, o);
+      for (const auto& p : app->panels()) app->set_panel_visible(p.name, p.name == panel);
+      for (int i = 0; i < 5; ++i) app->frame();
+      ok = true;
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+    }
+  }
+};
+
 void orbit_step(ViewerModel& m) {
   OrbitCamera c = m.camera();
   c.azimuth += 0.02;
@@ -289,6 +320,47 @@ void BM_Range250kAllPanelsOrbiting(benchmark::State& state) {
   report(state, s, cpu0, renders0);
 }
 
+// 120,268 lidar points over camera 2 (lidar-over-color), redrawn every frame: the range
+// window changes each frame, so the points are projected (distortion model, CPU) and
+// the picture uploaded again.
+void BM_Kitti120kOverImageRedrawn(benchmark::State& state) {
+  KittiSession s(state, "lidar-over-color");
+  if (!s.ok) return;
+  std::uint64_t renders0 = 0;
+  for (const auto& p : s.app->panels()) renders0 += p.renders;
+  const double cpu0 = process_cpu_s();
+  int i = 0;
+  for (auto _ : state) {
+    s.model.set_sensor_window(0, 60 + (i++ % 2));
+    s.app->frame();
+  }
+  std::uint64_t renders = 0;
+  for (const auto& p : s.app->panels()) renders += p.renders;
+  state.counters["proc_cpu_ms"] = 1e3 * (process_cpu_s() - cpu0) / std::max<double>(1, static_cast<double>(state.iterations()));
+  state.counters["renders"] = static_cast<double>(renders - renders0) / std::max<double>(1, static_cast<double>(state.iterations()));
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// The same panel at rest (its texture reused).
+void BM_Kitti120kOverImageAtRest(benchmark::State& state) {
+  KittiSession s(state, "lidar-over-color");
+  if (!s.ok) return;
+  for (auto _ : state) s.app->frame();
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// The sweep and the labelled boxes in 3-D (lidar-3d: GPU points), orbiting.
+void BM_Kitti120kPoints3dOrbiting(benchmark::State& state) {
+  KittiSession s(state, "lidar-3d");
+  if (!s.ok) return;
+  s.app->set_moving(true);
+  for (auto _ : state) {
+    orbit_step(s.model);
+    s.app->frame();
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 // The plain renderer: the full 250,000-rectangle display, one buffer, headless, 1600 x 1000.
 void BM_Range250kPlainRenderer(benchmark::State& state) {
   std::unique_ptr<HeadlessRenderer> r;
@@ -329,6 +401,9 @@ BENCHMARK(BM_Range250kOrbiting)->Arg(60000)->Arg(1 << 30)->Unit(benchmark::kMill
 BENCHMARK(BM_Range250kAtRest)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
 BENCHMARK(BM_Range250kAllPanelsOrbiting)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
 BENCHMARK(BM_Range250kPlainRenderer)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_Kitti120kOverImageAtRest)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_Kitti120kOverImageRedrawn)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_Kitti120kPoints3dOrbiting)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
 #endif
 
 int main(int argc, char** argv) {

@@ -8,24 +8,28 @@
 
 namespace mv {
 const char* model_name(const SensorModel& model) {
-  return std::holds_alternative<Pinhole>(model) ? "pinhole" : "spinning_lidar";
+  return std::visit(Overloaded{[](const Pinhole&) { return "pinhole"; }, [](const SpinningLidar&) { return "spinning_lidar"; },
+                               [](const UnorderedPoints&) { return "unordered_points"; }},
+                    model);
 }
 
 void validate(const SensorModel& model, const std::string& file, const std::string& key) {
-  std::visit(Overloaded{[&](const Pinhole& k) { validate(k, file, key); },
-                        [&](const SpinningLidar& l) {
-                          try {
-                            l.validate();
-                          } catch (const InputError& e) {
-                            throw InputError(file, key + "." + e.key(), e.problem());
-                          }
-                        }},
+  const auto checked = [&](const auto& m) {
+    try {
+      m.validate();
+    } catch (const InputError& e) {
+      throw InputError(file, key + "." + e.key(), e.problem());
+    }
+  };
+  std::visit(Overloaded{[&](const Pinhole& k) { validate(k, file, key); }, [&](const SpinningLidar& l) { checked(l); },
+                        [&](const UnorderedPoints& u) { checked(u); }},
              model);
 }
 
 Eigen::Vector2i image_size(const SensorModel& model) {
   return std::visit(Overloaded{[](const Pinhole& k) { return Eigen::Vector2i(k.width, k.height); },
-                               [](const SpinningLidar& l) { return Eigen::Vector2i(l.cols(), l.rows()); }},
+                               [](const SpinningLidar& l) { return Eigen::Vector2i(l.cols(), l.rows()); },
+                               [](const UnorderedPoints& u) { return Eigen::Vector2i(u.cols(), u.rows()); }},
                     model);
 }
 
@@ -43,13 +47,15 @@ std::optional<Eigen::Vector2d> project(const SensorModel& model, const Eigen::Ve
                                  const double turn = 2 * std::numbers::pi / l.azimuth_step_rad;
                                  steps -= turn * std::round((steps - cell->col) / turn);
                                  return Eigen::Vector2d(steps, cell->row);
-                               }},
+                               },
+                               [&](const UnorderedPoints& u) { return u.project(p); }},
                     model);
 }
 
 Eigen::Vector3d pixel_ray(const SensorModel& model, const Eigen::Vector2d& pixel) {
   return std::visit(Overloaded{[&](const Pinhole& k) { return pixel_to_ray(k, pixel); },
-                               [&](const SpinningLidar& l) { return l.ray(pixel.y(), pixel.x()); }},
+                               [&](const SpinningLidar& l) { return l.ray(pixel.y(), pixel.x()); },
+                               [&](const UnorderedPoints& u) { return u.ray(pixel); }},
                     model);
 }
 
@@ -59,7 +65,8 @@ Eigen::Vector3d back_project(const SensorModel& model, const Eigen::Vector2d& pi
 
 double footprint_m(const SensorModel& model, double range_m) {
   return std::visit(Overloaded{[&](const Pinhole& k) { return range_m / k.su; },
-                               [&](const SpinningLidar& l) { return range_m * l.azimuth_step_rad; }},
+                               [&](const SpinningLidar& l) { return range_m * l.azimuth_step_rad; },
+                               [&](const UnorderedPoints& u) { return range_m * u.resolution_rad; }},
                     model);
 }
 

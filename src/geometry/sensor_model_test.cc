@@ -60,5 +60,44 @@ TEST(SensorModel, SpinningLidarRoundTripsAndItsColumnIsContinuous) {
   }
 }
 
+TEST(SensorModel, UnorderedPointsAreASphericalImageAtTheirResolution) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  UnorderedPoints u;
+  u.resolution_rad = 0.25 * kDeg;
+  u.max_range_m = 150;
+  const SensorModel m = u;
+  EXPECT_STREQ(model_name(m), "unordered_points");
+  EXPECT_EQ(image_size(m), Eigen::Vector2i(1440, 721));  // 360 / 0.25, 180 / 0.25 + 1
+  // By hand: ahead (+x) is the middle column and the horizon row; left (+y) a quarter
+  // turn earlier (clockwise from behind); straight up row 0.
+  EXPECT_TRUE(project(m, {10, 0, 0})->isApprox(Eigen::Vector2d(720, 360), 1e-9));
+  EXPECT_TRUE(project(m, {0, 5, 0})->isApprox(Eigen::Vector2d(360, 360), 1e-9));
+  EXPECT_NEAR(project(m, {0, 0, 3})->y(), 0, 1e-9);
+  EXPECT_NEAR(project(m, {1, 0, -1})->y(), 360 + 45 / 0.25, 1e-9);
+  EXPECT_FALSE(project(m, {0, 0, 0}));
+  EXPECT_FALSE(project(m, {151, 0, 0}));  // past the range limit
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-50, 50);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(d(rng), d(rng), d(rng));
+    const auto px = project(m, p);
+    ASSERT_TRUE(px);
+    EXPECT_LT((back_project(m, *px, p.norm()) - p).norm(), 1e-9);
+  }
+  EXPECT_NEAR(footprint_m(m, 100), 100 * 0.25 * kDeg, 1e-12);
+  u.resolution_rad = 20 * kDeg;
+  EXPECT_THROW(validate(SensorModel(u), "s.yaml", "ladar.points"), InputError);
+  // Its grid as a spinning lidar's: the same pixel for the same point.
+  u.resolution_rad = 0.25 * kDeg;
+  const SpinningLidar g = spherical_grid(u);
+  EXPECT_EQ(g.rows(), 721);
+  EXPECT_EQ(g.cols(), 1440);
+  const auto cell = g.cell_of({10, 2, 1});
+  const auto px = u.project({10, 2, 1});
+  ASSERT_TRUE(cell);
+  EXPECT_EQ(cell->row, static_cast<int>(std::lround(px->y())));
+  EXPECT_EQ(cell->col, static_cast<int>(std::floor(px->x() + 0.5)));
+}
+
 }  // namespace
 }  // namespace mv

@@ -89,6 +89,38 @@ SpinningLidar estimated_lidar(const PointCloud& cloud) {
   return l;
 }
 
+UnorderedPoints estimated_points(const PointCloud& cloud) {
+  if (cloud.points.empty()) throw InputError("<cloud>", "no points to estimate their resolution from");
+  UnorderedPoints u;
+  double far = 1;
+  std::vector<Eigen::Vector3f> dirs;
+  dirs.reserve(cloud.size());
+  for (const Eigen::Vector3f& p : cloud.points) {
+    const float r = p.norm();
+    if (r > 1e-6f) dirs.push_back(p / r), far = std::max(far, static_cast<double>(r));
+  }
+  // Nearest neighbours by angle, on up to 400 points against up to 20000: enough for a
+  // median, and O(8e6) at most.
+  std::vector<double> nearest;
+  const std::size_t step_a = std::max<std::size_t>(1, dirs.size() / 400), step_b = std::max<std::size_t>(1, dirs.size() / 20000);
+  for (std::size_t i = 0; i < dirs.size(); i += step_a) {
+    double best = 1e9;
+    for (std::size_t j = 0; j < dirs.size(); j += step_b)
+      if (j != i) best = std::min(best, static_cast<double>(std::acos(std::clamp(dirs[i].dot(dirs[j]), -1.0f, 1.0f))));
+    if (best < 1e9) nearest.push_back(best);
+  }
+  constexpr double kDeg = std::numbers::pi / 180;
+  double res = 0.2 * kDeg;
+  if (!nearest.empty()) {
+    std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
+    // The subsample of the others spreads them by about sqrt(step_b) in each direction.
+    res = nearest[nearest.size() / 2] / std::sqrt(static_cast<double>(step_b));
+  }
+  u.resolution_rad = std::clamp(res, 0.005 * kDeg, 10 * kDeg);
+  u.max_range_m = std::min(far * 1.01, 1e5);
+  return u;
+}
+
 Scene import_cloud_with_camera(const CloudCameraFiles& f, const std::string& scene_path, CloudImportReport* report) {
   CloudImportReport local;
   CloudImportReport& r = report ? *report : local;
@@ -138,7 +170,8 @@ Scene import_cloud_with_camera(const CloudCameraFiles& f, const std::string& sce
   SensorEntry lidar;
   lidar.sensor.name = "lidar";
   lidar.sensor.kind = SensorKind::range;
-  lidar.sensor.model = estimated_lidar(cloud);
+  if (f.unordered) lidar.sensor.model = estimated_points(cloud);
+  else lidar.sensor.model = estimated_lidar(cloud);
   lidar.data_file = fs::absolute(f.cloud).lexically_normal().string();
   scene.sensors = {cam, lidar};
   save_scene(scene, scene_path);

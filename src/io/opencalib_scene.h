@@ -17,6 +17,10 @@ namespace mv {
 
 struct CloudCameraFiles {
   std::string cloud, image, intrinsics_json, extrinsic_json;
+  // The cloud as a spinning lidar's sweep (its beams estimated, below) or as unordered
+  // points (a fused, solid-state or stereo cloud: no scan order), their resolution the
+  // median angle from a point to its nearest neighbour in the spherical image.
+  bool unordered = false;
 };
 
 struct CloudImportReport {
@@ -32,5 +36,9 @@ Scene import_cloud_with_camera(const CloudCameraFiles& files, const std::string&
 
 // The beam table and grid estimated from a cloud (see above).
 SpinningLidar estimated_lidar(const PointCloud& cloud);
+// Unordered points for a cloud: the resolution, the median over a sample of points of
+// the angle to the angularly nearest other point, clamped to UnorderedPoints'
+// bounds; the range limit the cloud's farthest point (at least 1 m).
+UnorderedPoints estimated_points(const PointCloud& cloud);
 
 }  // namespace mv

@@ -64,5 +64,30 @@ TEST(OpenCalibScene, SharedFramesImportWithTheirDistortion) {
   fs::remove_all(out);
 }
 
+// --unordered: the same cloud as unordered points, their resolution estimated from the
+// points' angular spacing; the points still land on the same pixels.
+TEST(OpenCalibScene, UnorderedPointsFromTheSameCloud) {
+  const fs::path root = fs::path(MODELVIEW_SHARED_DIR) / "data/lidar-camera-pjlab/auto_calib";
+  if (!fs::exists(root)) GTEST_SKIP() << "shared data absent";
+  const fs::path out = fs::temp_directory_path() / ("mv_opencalib_u_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  CloudCameraFiles f{(root / "calib.pcd").string(), (root / "calib.png").string(), (root / "center_camera-intrinsic.json").string(),
+                     (root / "top_center_lidar-to-center_camera-extrinsic.json").string()};
+  f.unordered = true;
+  import_cloud_with_camera(f, (out / "u.yaml").string());
+  const Scene s = load_scene((out / "u.yaml").string());
+  const auto* u = std::get_if<UnorderedPoints>(&s.sensors[1].sensor.model);
+  ASSERT_TRUE(u);
+  // A spinning lidar's sweep: neighbours an azimuth step or a beam apart (0.1-0.5 deg).
+  const double deg = u->resolution_rad * 180 / M_PI;
+  EXPECT_GT(deg, 0.03);
+  EXPECT_LT(deg, 1.0);
+  const PointCloud sweep = read_point_cloud(f.cloud);
+  float far = 0;
+  for (const auto& p : sweep.points) far = std::max(far, p.norm());
+  EXPECT_GE(u->max_range_m, far);
+  fs::remove_all(out);
+}
+
 }  // namespace
 }  // namespace mv

@@ -332,20 +332,38 @@ SpinningLidar parse_lidar(const Reader& rd, const YAML::Node& n, const std::stri
   return l;
 }
 
+// Unordered points (geometry/unordered_points.h): their resolution and range limit.
+UnorderedPoints parse_points(const Reader& rd, const YAML::Node& n, const std::string& key) {
+  rd.check_keys(n, key, {"resolution_deg", "max_range_m"});
+  UnorderedPoints u;
+  if (const YAML::Node r = n["resolution_deg"]) u.resolution_rad = rd.positive(r, child(key, "resolution_deg")) * std::numbers::pi / 180;
+  if (const YAML::Node m = n["max_range_m"]) u.max_range_m = rd.positive(m, child(key, "max_range_m"));
+  try {
+    u.validate();
+  } catch (const InputError& e) {
+    rd.fail(child(key, e.key()), n, e.problem());
+  }
+  return u;
+}
+
 SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node& n, const std::string& key,
                          bool check_files) {
-  rd.check_keys(n, key, {"name", "kind", "intrinsics", "lidar", "sensor_from_platform", "data", "range_units"});
+  rd.check_keys(n, key, {"name", "kind", "intrinsics", "lidar", "points", "sensor_from_platform", "data", "range_units"});
   SensorEntry s;
   s.sensor.name = rd.name(rd.required(n, key, "name"), child(key, "name"));
   s.sensor.kind = rd.choice<SensorKind>(rd.required(n, key, "kind"), child(key, "kind"), sensor_kind_from_string,
                                         {SensorKind::color, SensorKind::thermal, SensorKind::range});
-  const YAML::Node lidar = n["lidar"];
-  if (lidar && n["intrinsics"]) rd.fail(key, n, "a sensor has either intrinsics (a pinhole) or lidar, not both");
+  const YAML::Node spinning = n["lidar"], points = n["points"];
+  const YAML::Node lidar = spinning ? spinning : points;  // either is a lidar: its data a point cloud
+  if (int(bool(spinning)) + int(bool(points)) + int(bool(n["intrinsics"])) > 1)
+    rd.fail(key, n, "a sensor has one of intrinsics (a pinhole), lidar (a spinning lidar) or points (unordered points)");
   if (lidar) {
+    const std::string lkey = child(key, spinning ? "lidar" : "points");
     if (s.sensor.kind != SensorKind::range)
-      rd.fail(child(key, "lidar"), lidar, std::string("a lidar is a range sensor, this one is of kind ") + to_string(s.sensor.kind));
+      rd.fail(lkey, lidar, std::string("a lidar is a range sensor, this one is of kind ") + to_string(s.sensor.kind));
     if (n["range_units"]) rd.fail(child(key, "range_units"), n["range_units"], "a lidar's data is a point cloud, in metres");
-    s.sensor.model = parse_lidar(rd, lidar, child(key, "lidar"));
+    if (spinning) s.sensor.model = parse_lidar(rd, spinning, lkey);
+    else s.sensor.model = parse_points(rd, points, lkey);
   } else {
     s.sensor.model = parse_intrinsics(rd, rd.required(n, key, "intrinsics"), child(key, "intrinsics"));
   }
@@ -354,7 +372,7 @@ SensorEntry parse_sensor(const Reader& rd, const Scene& scene, const YAML::Node&
   if (const YAML::Node d = n["data"]) {
     s.data_file = rd.string(d, child(key, "data"));
     if (lidar && !cloud_format_of(s.data_file))
-      rd.fail(child(key, "data"), d, "a lidar's data is a point cloud (.pcd, KITTI .bin, nuScenes .pcd.bin)");
+      rd.fail(child(key, "data"), d, "a lidar's data is a point cloud (.pcd, .ply, KITTI .bin, nuScenes .pcd.bin)");
     if (check_files) check_file(rd, scene, d, child(key, "data"), s.data_file);
   }
   if (const YAML::Node u = n["range_units"]) {
@@ -661,8 +679,13 @@ void write_sensor(std::string& out, const SensorEntry& e) {
   const RigSensor& s = e.sensor;
   out += "  - name: " + quoted(s.name) + "\n";
   out += std::string("    kind: ") + to_string(s.kind) + "\n";
-  if (const SpinningLidar* l = std::get_if<SpinningLidar>(&s.model)) {
-    write_lidar(out, *l);
+  const SpinningLidar* l = std::get_if<SpinningLidar>(&s.model);
+  const UnorderedPoints* u = std::get_if<UnorderedPoints>(&s.model);
+  if (l || u) {
+    if (l) write_lidar(out, *l);
+    else
+      out += "    points:\n      resolution_deg: " + number_text(u->resolution_rad * 180 / std::numbers::pi) +
+             "\n      max_range_m: " + number_text(u->max_range_m) + "\n";
     write_pose(out, "    ", "sensor_from_platform", s.sensor_from_platform);
     if (!e.data_file.empty()) out += "    data: " + quoted(e.data_file) + "\n";
     return;

@@ -690,6 +690,26 @@ TEST(SceneLidar, ReadWrittenBackAndLoaded) {
   EXPECT_EQ(data.clouds.at("velo").points[1], Eigen::Vector3f(20, -2, 0.5f));
 }
 
+TEST(SceneLidar, UnorderedPointsReadAndWrittenBack) {
+  const std::string text =
+      "modelview_scene: 2\nrig:\n  mode: full\n  platform_from_world: {translation: [0, 0, 10]}\n"
+      "sensors:\n  - name: cloud\n    kind: range\n    points: {resolution_deg: 0.3, max_range_m: 80}\nmodels: []\n";
+  const Scene s = parse_scene(text, "u.yaml");
+  const auto* u = std::get_if<UnorderedPoints>(&s.sensors[0].sensor.model);
+  ASSERT_TRUE(u);
+  EXPECT_NEAR(u->resolution_rad, 0.3 * std::numbers::pi / 180, 1e-15);
+  EXPECT_EQ(u->max_range_m, 80);
+  const Scene again = parse_scene(to_yaml(s), "v.yaml");
+  const auto* v = std::get_if<UnorderedPoints>(&again.sensors[0].sensor.model);
+  ASSERT_TRUE(v);
+  EXPECT_NEAR(v->resolution_rad, u->resolution_rad, 1e-15);
+  EXPECT_THROW(parse_scene(replaced(text, "kind: range", "kind: color"), "w.yaml"), InputError);
+  EXPECT_THROW(parse_scene(replaced(text, "resolution_deg: 0.3", "resolution_deg: 30"), "w.yaml"), InputError);
+  EXPECT_THROW(parse_scene(replaced(text, "    points:", "    lidar: {beams: {count: 2, top_deg: 1, bottom_deg: -1}, columns: 8}\n    points:"),
+                           "w.yaml"),
+               InputError);
+}
+
 TEST(SceneLidar, ErrorsNameTheKey) {
   const auto broken = [](const std::string& from, const std::string& to) { return replaced(kLidarScene, from, to); };
   expect_error(broken("mode: full", "mode: constrained"), "sensors[1]", "use a full rig");

@@ -53,6 +53,13 @@ std::optional<RigMode> rig_mode_from_string(std::string_view s) {
   return std::nullopt;
 }
 
+namespace {
+// The scene file's key for a model (docs/scene-format.md), for messages.
+const char* scene_key_of(const SensorModel& m) {
+  return std::holds_alternative<Pinhole>(m) ? ".intrinsics" : std::holds_alternative<SpinningLidar>(m) ? ".lidar" : ".points";
+}
+}  // namespace
+
 void Rig::check_mounting(const RigSensor& s) const {
   const std::string key = s.name + ".sensor_from_platform";
   if (!s.sensor_from_platform.is_finite()) throw InputError(kRigFile, key, "transform is not finite");
@@ -69,7 +76,7 @@ void Rig::check_mounting(const RigSensor& s) const {
 std::size_t Rig::add_sensor(RigSensor sensor) {
   if (sensor.name.empty()) throw InputError(kRigFile, "name", "sensor name is empty");
   if (find(sensor.name)) throw InputError(kRigFile, sensor.name, "duplicate sensor name");
-  validate(sensor.model, kRigFile, sensor.name + (sensor.is_pinhole() ? ".intrinsics" : ".lidar"));
+  validate(sensor.model, kRigFile, sensor.name + scene_key_of(sensor.model));
   check_mounting(sensor);
   if (mode_ == RigMode::constrained) sensor.sensor_from_platform = snapped_to_xy_translation(sensor.sensor_from_platform);
   sensors_.push_back(std::move(sensor));
@@ -133,7 +140,7 @@ void Rig::set_intrinsics(std::size_t i, const Pinhole& k) { set_model(i, k); }
 void Rig::set_model(std::size_t i, const SensorModel& model) {
   RigSensor candidate = sensors_.at(i);
   candidate.model = model;
-  validate(model, kRigFile, candidate.name + (candidate.is_pinhole() ? ".intrinsics" : ".lidar"));
+  validate(model, kRigFile, candidate.name + scene_key_of(model));
   check_mounting(candidate);
   sensors_.at(i).model = model;
 }

@@ -45,7 +45,8 @@ struct RigSensor {
   std::string name;  // unique within the rig: "color", "flir", "ladar"
   SensorKind kind = SensorKind::color;
   // How it images the world (geometry/sensor_model.h): a pinhole, or for a range
-  // sensor a spinning lidar. sensor_from_platform maps into the model's own frame.
+  // sensor a spinning lidar or unordered points. sensor_from_platform maps into the
+  // model's own frame.
   SensorModel model = Pinhole{};
   Rigid3 sensor_from_platform;
 

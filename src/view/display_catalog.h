@@ -24,7 +24,8 @@ struct DisplayInfo {
   std::string name;   // as `modelview render --display` and the viewer name it
   std::string title;  // for people: tiles, panels
   // The sensors whose data it needs, '+'-joined: color, thermal, range (a pinhole
-  // range image), lidar (a spinning lidar's sweep); empty: the model alone.
+  // range image), lidar (a lidar's points: a spinning lidar or unordered points); empty:
+  // the model alone.
   std::string needs;
   unsigned inputs = kSceneInput;
   bool in_viewer = true;          // offered as a viewer panel

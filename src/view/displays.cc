@@ -1,5 +1,7 @@
 #include "view/displays.h"
 
+#include "geometry/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <unordered_set>
@@ -90,6 +92,23 @@ OrbitCamera orbit_camera_for(const Model& model, const Rigid3& world_from_model,
   cam.elevation = std::asin(std::clamp(d.y(), -1.0, 1.0)) + 0.35;
   cam.distance = 2.2 * std::max(1.0, model.size().norm());
   return cam;
+}
+
+Display points_and_models(const std::string& title, const std::vector<Eigen::Vector3f>& points_in_world,
+                          const std::vector<Rgba>& colors, const std::vector<PlacedModel>& models, const OrbitCamera& camera,
+                          int width, int height, float pixel_size) {
+  if (colors.size() != points_in_world.size())
+    throw InputError("<display " + title + ">", "colors", "one colour per point: " + std::to_string(colors.size()) + " for " +
+                                                              std::to_string(points_in_world.size()) + " points");
+  Display d = empty_3d(title, camera, width, height);
+  for (const PlacedModel& m : models)
+    if (m.model) add_model_faces(d.scene, *m.model, m.world_from_model, Eigen::Vector3d(0.3, 0.9, 0.3).normalized(), false);
+  d.scene.points.pixel_size = pixel_size;
+  d.scene.points.positions.reserve(points_in_world.size());
+  d.scene.points.colors.reserve(points_in_world.size());
+  for (std::size_t i = 0; i < points_in_world.size(); ++i)
+    if (colors[i].a > 0) d.scene.points.add(points_in_world[i], colors[i]);
+  return d;
 }
 
 Display model_alone(const std::string& title, const Model& model, const Rigid3& world_from_model,

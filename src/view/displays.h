@@ -92,6 +92,17 @@ Display range_textured(const std::string& title, const RangeImage& range, const 
                        double max_range_m, const OrbitCamera& camera, int width, int height,
                        DisplayStats* stats = nullptr);
 
+// 6. Points in 3-D (a lidar sweep, world frame, metres), each a screen-aligned square
+// of pixel_size pixels in its colour (points with colour alpha 0 are left out), with
+// the models (shaded gray faces) at their poses.
+struct PlacedModel {
+  const Model* model = nullptr;
+  Rigid3 world_from_model;
+};
+Display points_and_models(const std::string& title, const std::vector<Eigen::Vector3f>& points_in_world,
+                          const std::vector<Rgba>& colors, const std::vector<PlacedModel>& models, const OrbitCamera& camera,
+                          int width, int height, float pixel_size = 2);
+
 // 5. An image shown as it is (sensor images, the range image in gray, HSV fusion).
 Display image_display(const std::string& title, const cv::Mat& image);
 

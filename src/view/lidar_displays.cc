@@ -38,6 +38,30 @@ cv::Mat as_rgb8(const cv::Mat& image) {
 
 }  // namespace
 
+std::vector<Rgba> camera_colors(const std::vector<Eigen::Vector3f>& points, const Pinhole& camera,
+                                const Rigid3& camera_from_lidar, const cv::Mat& image) {
+  const cv::Mat rgb = as_rgb8(image);
+  std::vector<Rgba> out(points.size(), Rgba{0, 0, 0, 0});
+  const Eigen::Matrix3d r = camera_from_lidar.rotation_matrix();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto pixel = project(camera, r * points[i].cast<double>() + camera_from_lidar.translation);
+    if (!pixel || !camera.contains(*pixel)) continue;
+    const int u = static_cast<int>(std::lround(pixel->x())), v = static_cast<int>(std::lround(pixel->y()));
+    if (u < 0 || v < 0 || u >= rgb.cols || v >= rgb.rows) continue;  // an image smaller than its intrinsics
+    const cv::Vec3b c = rgb.at<cv::Vec3b>(v, u);
+    out[i] = {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, 1};
+  }
+  return out;
+}
+
+std::vector<Rgba> range_colors(const std::vector<Eigen::Vector3f>& points, const Palette& palette, double min_m, double max_m) {
+  const double span = max_m > min_m ? max_m - min_m : 1.0;
+  std::vector<Rgba> out;
+  out.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) out.push_back(palette.at((p.norm() - min_m) / span));
+  return out;
+}
+
 cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3f>& points, const Pinhole& camera,
                           const Rigid3& camera_from_lidar, const Palette& palette, double min_m, double max_m,
                           int dot_radius) {

@@ -12,6 +12,7 @@
 #include "geometry/pinhole.h"
 #include "geometry/rigid3.h"
 #include "sensor/point_cloud.h"
+#include "view/drawables.h"
 #include "view/palette.h"
 
 namespace mv {
@@ -31,6 +32,17 @@ LidarWindow lidar_window(bool given, double given_min_m, double given_max_m, con
 cv::Mat points_over_image(const cv::Mat& image, const std::vector<Eigen::Vector3f>& points_in_lidar,
                           const Pinhole& camera, const Rigid3& camera_from_lidar, const Palette& palette, double min_m,
                           double max_m, int dot_radius = 1);
+
+// Each point's colour in the camera's image by true back-projection: the point (lidar
+// frame, metres) projected into the camera (camera_from_lidar; distortion applied) and
+// the pixel it lands on read (nearest pixel). Alpha 0 for points behind the camera or
+// off its image. A point the camera sees only past a nearer surface takes that
+// surface's colour (no occlusion test: the paper's back-projection has none either).
+std::vector<Rgba> camera_colors(const std::vector<Eigen::Vector3f>& points_in_lidar, const Pinhole& camera,
+                                const Rigid3& camera_from_lidar, const cv::Mat& image);
+// Each point's colour by its range over [min_m, max_m] (the palette's near to far end).
+std::vector<Rgba> range_colors(const std::vector<Eigen::Vector3f>& points_in_lidar, const Palette& palette, double min_m,
+                               double max_m);
 
 // The spherical range image as a picture, one pixel wide per cell and each beam as
 // many pixels tall as its spacing is azimuth steps (1-8), row 0 the top beam; cells

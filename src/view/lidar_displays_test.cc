@@ -46,5 +46,28 @@ TEST(PointsOverImage, ADotAtItsPixelNearerOverFarther) {
   EXPECT_EQ(out.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
 }
 
+TEST(CameraColors, EachPointTakesThePixelItProjectsTo) {
+  cv::Mat image(50, 60, CV_8UC3, cv::Scalar(10, 20, 30));
+  image.at<cv::Vec3b>(25, 30) = cv::Vec3b(200, 100, 50);
+  image.at<cv::Vec3b>(25, 35) = cv::Vec3b(0, 255, 0);
+  Pinhole k;
+  k.su = k.sv = 50, k.tu = 29.5, k.tv = 24.5, k.width = 60, k.height = 50;
+  // (0, 0, 10) -> (29.5, 24.5) rounds to (30, 25); (1, 0, 10) -> (34.5, 24.5) -> (35, 25);
+  // behind the camera and far off the image: no colour.
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 10}, {1, 0, 10}, {0, 0, -5}, {50, 0, 10}};
+  const std::vector<Rgba> c = camera_colors(points, k, Rigid3(), image);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(to_rgb8(c[0]), cv::Vec3b(200, 100, 50));
+  EXPECT_EQ(to_rgb8(c[1]), cv::Vec3b(0, 255, 0));
+  EXPECT_EQ(c[2].a, 0);
+  EXPECT_EQ(c[3].a, 0);
+  // Range colours: the palette's ends at the window's ends.
+  const Palette p = builtin_palette("gray");
+  const std::vector<Rgba> r = range_colors({{0, 0, 0}, {0, 3, 4}, {0, 0, 20}}, p, 0, 10);
+  EXPECT_EQ(r[0], p.at(0));
+  EXPECT_EQ(r[1], p.at(0.5));
+  EXPECT_EQ(r[2], p.at(1));
+}
+
 }  // namespace
 }  // namespace mv

@@ -56,12 +56,26 @@ struct SceneViews::Impl {
   std::size_t reference_sensor() const { return color ? *color : (thermal ? *thermal : 0); }
 
   OrbitCamera camera(const ViewOptions& o) const {
-    if (data.models.empty()) return OrbitCamera{};
-    OrbitCamera cam = orbit_camera_for(model(), world_from_model, rig.sensor_from_world(reference_sensor()));
+    OrbitCamera cam = data.models.empty() ? lidar_camera()
+                                          : orbit_camera_for(model(), world_from_model, rig.sensor_from_world(reference_sensor()));
     if (o.azimuth) cam.azimuth = *o.azimuth;
     if (o.elevation) cam.elevation = *o.elevation;
     if (o.distance) cam.distance = *o.distance;
     if (o.point_of_interest) cam.point_of_interest = *o.point_of_interest;
+    return cam;
+  }
+
+  // Recordings without a model: from behind and above the lidar, looking at the road
+  // 15 m ahead of it (OrbitCamera{} without a lidar).
+  OrbitCamera lidar_camera() const {
+    OrbitCamera cam;
+    if (!lidar) return cam;
+    const Rigid3 world_from_lidar = rig.sensor_from_world(*lidar).inverse();
+    cam.point_of_interest = world_from_lidar * Eigen::Vector3d(15, 0, 0);
+    const Eigen::Vector3d back = world_from_lidar.rotate(Eigen::Vector3d(-1, 0, 0));
+    cam.azimuth = std::atan2(back.x(), back.z());
+    cam.elevation = 0.45;
+    cam.distance = 40;
     return cam;
   }
 
@@ -135,8 +149,14 @@ Display zoomed_overlay(const Display& full, const PredictedEdges& edges, double 
 
 }  // namespace
 
-SceneViews::SceneViews(Scene scene) : impl_(std::make_unique<Impl>()) {
-  impl_->data = load_scene_data(scene);
+SceneViews::SceneViews(Scene scene) : SceneViews(scene, load_scene_data(scene)) {}
+
+SceneViews::SceneViews(Scene scene, SceneData data) : impl_(std::make_unique<Impl>()) {
+  impl_->data = std::move(data);
+  if (impl_->data.models.size() != scene.models.size())
+    throw InputError(scene.path.empty() ? "<scene>" : scene.path, "models",
+                     "the loaded data holds " + std::to_string(impl_->data.models.size()) + " models for the scene's " +
+                         std::to_string(scene.models.size()));
   impl_->rig = scene.rig();
   if (!scene.models.empty()) impl_->world_from_model = scene.models.front().world_from_model;
   impl_->scene = std::move(scene);
@@ -277,12 +297,40 @@ Display lidar_over_cameras(const SceneViews::Impl& m, const ViewOptions& o) {
   return image_display("lidar over every camera", out);
 }
 
+// The sweep in 3-D with the models: coloured by range, or painted with the first
+// colour camera's image by true back-projection (points it does not see left out).
+Display lidar_3d(const SceneViews::Impl& m, const ViewOptions& o, const OrbitCamera& cam, bool painted) {
+  const PointCloud& cloud = *m.lidar_data();
+  const Rigid3 world_from_lidar = m.rig.sensor_from_world(*m.lidar).inverse();
+  std::vector<Eigen::Vector3f> in_world;
+  in_world.reserve(cloud.size());
+  const Eigen::Matrix3f r = world_from_lidar.rotation_matrix().cast<float>();
+  const Eigen::Vector3f t = world_from_lidar.translation.cast<float>();
+  for (const Eigen::Vector3f& p : cloud.points) in_world.push_back(r * p + t);
+  std::vector<Rgba> colors;
+  if (painted) {
+    colors = camera_colors(cloud.points, m.rig.sensor(*m.color).pinhole(), m.rig.sensor_from_sensor(*m.color, *m.lidar),
+                           *m.image_of(m.color));
+  } else {
+    const LidarWindow w = lidar_window(o.range_window_set, o.range.sensor_min_m, o.range.sensor_max_m, cloud.points);
+    colors = range_colors(cloud.points, o.range.palette, w.min_m, w.max_m);
+  }
+  std::vector<PlacedModel> models;
+  for (std::size_t i = 0; i < m.data.models.size(); ++i)
+    models.push_back({&m.data.models[i], i == 0 ? m.world_from_model : m.scene.models[i].world_from_model});
+  return points_and_models(painted ? "lidar painted with color" : "lidar and models in 3-D", in_world, colors, models, cam,
+                           o.width, o.height);
+}
+
 Display lidar_image(const SceneViews::Impl& m, const ViewOptions& o) {
-  const SpinningLidar& l = std::get<SpinningLidar>(m.rig.sensor(*m.lidar).model);
+  // Unordered points have no beams: their spherical image at their resolution.
+  const SensorModel& model = m.rig.sensor(*m.lidar).model;
+  const auto* spinning = std::get_if<SpinningLidar>(&model);
+  const SpinningLidar l = spinning ? *spinning : spherical_grid(std::get<UnorderedPoints>(model));
   const PointCloud& cloud = *m.lidar_data();
   const LidarWindow w = lidar_window(o.range_window_set, o.range.sensor_min_m, o.range.sensor_max_m, cloud.points);
-  return image_display("lidar range image",
-                       spherical_picture(to_spherical_image(cloud, l, !cloud.ring.empty()), o.range.palette, w.min_m, w.max_m));
+  return image_display("lidar range image", spherical_picture(to_spherical_image(cloud, l, spinning && !cloud.ring.empty()),
+                                                              o.range.palette, w.min_m, w.max_m));
 }
 
 // Every display, in `modelview render`'s order.
@@ -337,6 +385,10 @@ const std::vector<CatalogEntry>& catalog_entries() {
        }},
       {{"lidar-over-color", "lidar over color", "lidar+color", S | R | G, true, true}, 14, [](I m, O o, Cam) { return lidar_over_color(m, o); }},
       {{"lidar-image", "lidar range image", "lidar", S | G}, 15, [](I m, O o, Cam) { return lidar_image(m, o); }},
+      {{"lidar-3d", "lidar and models in 3-D", "lidar", S | R | G | C, true, true}, 18,
+       [](I m, O o, Cam cam) { return lidar_3d(m, o, cam, false); }},
+      {{"lidar-color", "lidar painted with color", "lidar+color", S | R | C}, 19,
+       [](I m, O o, Cam cam) { return lidar_3d(m, o, cam, true); }},
       {{"lidar-over-cameras", "lidar over every camera", "lidar+color", S | R | G}, 16,
        [](I m, O o, Cam) { return lidar_over_cameras(m, o); }},
   };
@@ -393,7 +445,7 @@ std::string SceneViews::unavailable_reason(const std::string& name) const {
     if (k == "color" && !m.image_of(m.color)) return "needs the color sensor's data";
     if (k == "thermal" && !m.image_of(m.thermal)) return "needs the thermal sensor's data";
     if (k == "range" && !m.range_data()) return "needs the range sensor's data (a pinhole range image)";
-    if (k == "lidar" && !m.lidar_data()) return "needs a spinning lidar's sweep";
+    if (k == "lidar" && !m.lidar_data()) return "needs a lidar's points";
   }
   return "";
 }
@@ -404,8 +456,7 @@ Display SceneViews::build(const std::string& name, const ViewOptions& o) const {
     for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("<view>", name, why == "unknown display" ? why + "; known: " + known : why);
   }
-  // Displays without the model (images, lidar) have no orbit camera to frame.
-  const OrbitCamera cam = impl_->data.models.empty() ? OrbitCamera{} : impl_->camera(o);
+  const OrbitCamera cam = impl_->camera(o);  // on the model, or the lidar's road without one
   return find_entry(name)->build(*impl_, o, cam);
 }
 

@@ -58,6 +58,10 @@ class SceneViews {
   // without a model (recordings alone) has the displays that need none: the images
   // and the lidar displays (unavailable_reason says so for the rest).
   explicit SceneViews(Scene scene);
+  // The same on data already loaded (load_scene_data(scene), or frames an importer or
+  // a batch holds in memory): nothing is read from disk. Throws InputError when `data`
+  // does not hold one model per scene model.
+  SceneViews(Scene scene, SceneData data);
   ~SceneViews();
   SceneViews(SceneViews&&) noexcept;
   SceneViews& operator=(SceneViews&&) noexcept;
@@ -65,7 +69,8 @@ class SceneViews {
   // Every display (view/display_catalog.h), in `modelview render`'s order: model,
   // color, flir, range, color-overlay, flir-overlay, color-on-model, flir-on-model,
   // range-3d, range-vs-model, range-color, range-color-averaged, range-flir,
-  // fusion-value, fusion-saturation, lidar-over-color, lidar-image, lidar-over-cameras.
+  // fusion-value, fusion-saturation, flir-palette, lidar-over-color, lidar-image,
+  // lidar-over-cameras, lidar-3d, lidar-color.
   // The one list.
   static const std::vector<DisplayInfo>& catalog();
   static const std::vector<std::string>& names();  // the catalog's names
