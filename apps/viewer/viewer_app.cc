@@ -342,12 +342,15 @@ struct ViewerApp::Impl {
       p.display->height = h;
       if (p.decimated) p.decimated->width = w, p.decimated->height = h;
     }
-    const int samples = mv ? 1 : std::max(1, opt.msaa);
+    const Display& d = (mv && p.decimated) ? *p.decimated : *p.display;
+    // An image alone (sensor images, lidar dots drawn into the picture, fusion) has no
+    // edges to smooth: multisampling would only cost llvmpipe 4x the fill.
+    const bool image_alone = d.scene.empty() && d.overlay.lines.empty() && d.overlay.points.empty();
+    const int samples = mv || image_alone ? 1 : std::max(1, opt.msaa);
     if (p.target.width != w || p.target.height != h) p.dirty = true;
     if (p.drawn_moving && !mv) p.dirty = true;  // the view came to rest: full quality
     if (!p.dirty) return;
     p.target.ensure(w, h, samples > 1 ? samples : 1);
-    const Display& d = (mv && p.decimated) ? *p.decimated : *p.display;
     try {
       if (samples > 1 && p.target.ms_fbo) {
         glBindFramebuffer(GL_FRAMEBUFFER, p.target.ms_fbo);

@@ -125,14 +125,13 @@ layout(location = 0) in vec3 p;
 layout(location = 1) in vec4 color;
 uniform float size;  // pixels
 flat out vec4 v_color;
-const vec2 kOffset[6] = vec2[6](vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(-1, 1));
+// One vertex a point, rasterised by GL as a size x size square around it (a point
+// sprite; GL_PROGRAM_POINT_SIZE): a sixth of the vertices of two triangles, which is
+// what llvmpipe spends its time on with 100k+ lidar points.
 void main() {
   vec4 c = clip_from_world * vec4(p, 1.0);
-  if (c.z + c.w < 0.0) {
-    gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-  } else {
-    gl_Position = c + vec4(kOffset[gl_VertexID] * size / viewport_size * c.w, 0.0, 0.0);
-  }
+  gl_Position = c.z + c.w < 0.0 ? vec4(0.0, 0.0, 2.0, 1.0) : c;  // behind the eye: clipped away
+  gl_PointSize = size;
   v_color = color;
 }
 )";
@@ -402,9 +401,10 @@ struct Renderer::Impl {
     reset_attribs();
     use(point, clip);
     glUniform1f(point.size, points.pixel_size);
-    attrib(0, stream(points.positions), Point::RowsAtCompileTime, 0, 0, 1);
-    attrib(1, stream(points.colors), 4, 0, 0, 1);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(points.size()));
+    attrib(0, stream(points.positions), Point::RowsAtCompileTime, 0, 0, 0);
+    attrib(1, stream(points.colors), 4, 0, 0, 0);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size()));
   }
 
   // Instances of `corners` consecutive vec3 each; one color per instance.
