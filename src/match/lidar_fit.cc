@@ -1,0 +1,199 @@
+#include "match/lidar_fit.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+
+#include "geometry/error.h"
+#include "raycast/ray_scene.h"
+
+namespace mv {
+
+void LidarFitOptions::validate() const {
+  const auto bad = [](const char* key, const std::string& what) { throw InputError("<lidar fit>", key, what); };
+  if (!(tau_m > 0 && tau_m < 10)) bad("tau_m", "must be in (0, 10) metres");
+  if (!(occluded_cost >= 0 && occluded_cost <= 1)) bad("occluded_cost", "must be in [0, 1]");
+  if (!(unexplained_cost >= 0 && unexplained_cost <= 1)) bad("unexplained_cost", "must be in [0, 1]");
+  if (!(region_margin_m >= 0 && region_margin_m < 50)) bad("region_margin_m", "must be in [0, 50) metres");
+  if (!(ground_clearance_m >= 0 && ground_clearance_m < 10)) bad("ground_clearance_m", "must be in [0, 10) metres");
+  for (int i = 0; i < 6; ++i)
+    if (!(floor_steps[i] > 0 && initial_steps[i] >= floor_steps[i] && initial_steps[i] < 100))
+      bad("initial_steps", "each step must be positive, at least its floor and below 100");
+  if (max_evaluations < 1 || max_evaluations > 10'000'000) bad("max_evaluations", "must be 1 to 10000000");
+  for (double h : heading_restarts)
+    if (!std::isfinite(h)) bad("heading_restarts", "must be finite");
+  for (double t : tau_schedule_m)
+    if (!(t > 0 && t < 10)) bad("tau_schedule_m", "each tau must be in (0, 10) metres");
+}
+
+namespace {
+
+// Samples of the model's surface (model frame) in a hash grid of kCell cells, for the
+// distance from a point to the surface (to the nearest sample; kFar when none within).
+class SurfaceSamples {
+ public:
+  static constexpr double kCell = 0.5, kSpacing = 0.05, kFar = 0.5;
+  explicit SurfaceSamples(const Model& m) {
+    for (const Face& f : m.faces)
+      for (const auto& t : f.triangles) {
+        const Eigen::Vector3d a = m.vertices[t[0]], b = m.vertices[t[1]], c = m.vertices[t[2]];
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(2 * area) / kSpacing)), 1, 400);
+        for (int i = 0; i <= n; ++i)
+          for (int j = 0; i + j <= n; ++j) add(a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n));
+      }
+  }
+  double distance(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3i c = cell_of(p);
+    double best = kFar * kFar;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (const Eigen::Vector3f& s : it->second) best = std::min(best, (s.cast<double>() - p).squaredNorm());
+        }
+    return std::sqrt(best);
+  }
+
+ private:
+  static Eigen::Vector3i cell_of(const Eigen::Vector3d& p) {
+    return (p / kCell).array().floor().cast<int>();
+  }
+  static std::int64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::int64_t>(c.x() & 0x1fffff) << 42) | (static_cast<std::int64_t>(c.y() & 0x1fffff) << 21) |
+           static_cast<std::int64_t>(c.z() & 0x1fffff);
+  }
+  void add(const Eigen::Vector3d& p) { cells_[key(cell_of(p))].push_back(p.cast<float>()); }
+  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;
+};
+
+// The model's ray scene and surface samples in its own frame, built once per fit;
+// points and rays are brought into it.
+struct ModelRays {
+  const Model& model;
+  RayScene scene;
+  SurfaceSamples surface;
+  explicit ModelRays(const Model& m) : model(m), scene({mesh_from_model(m, Rigid3(), 0)}), surface(m) {}
+
+  double error(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
+               const LidarFitOptions& o, int* counted) const {
+    const Rigid3 model_from_world = world_from_model.inverse();
+    const Eigen::Vector3d origin = model_from_world * lidar;
+    std::vector<Ray> rays(points.size());
+    std::vector<Eigen::Vector3d> in_model(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      in_model[i] = model_from_world * points[i];
+      rays[i].origin = origin;
+      rays[i].direction = (in_model[i] - origin).normalized();
+    }
+    const auto hits = scene.intersect(rays);
+    const double tau2 = o.tau_m * o.tau_m;
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double s = surface.distance(in_model[i]);
+      const double c = s * s / (s * s + tau2);
+      if (!hits[i]) {
+        sum += std::min(c, o.unexplained_cost);
+        continue;
+      }
+      const bool in_front = (in_model[i] - origin).norm() < hits[i]->t;
+      sum += in_front ? std::min(c, o.occluded_cost) : c;
+      ++n;
+    }
+    if (counted) *counted = n;
+    return points.empty() ? 1.0 : sum / static_cast<double>(points.size());
+  }
+};
+
+Rigid3 moved(const Rigid3& start, const std::array<double, 6>& p) {
+  const Eigen::Quaterniond turn = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitX());
+  return Rigid3(turn * start.rotation, start.translation + Eigen::Vector3d(p[0], p[1], p[2]));
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> lidar_region(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud,
+                                          const LidarFitOptions& o) {
+  const Rigid3 model_from_world = start.inverse();
+  const Eigen::Vector3d lo = model.bbox_min(), hi = model.bbox_max();
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3f& p : cloud) {
+    const Eigen::Vector3d w = p.cast<double>(), m = model_from_world * w;
+    if (m.x() < lo.x() - o.region_margin_m || m.x() > hi.x() + o.region_margin_m) continue;
+    if (m.z() < lo.z() - o.region_margin_m || m.z() > hi.z() + o.region_margin_m) continue;
+    if (m.y() < lo.y() + o.ground_clearance_m || m.y() > hi.y() + o.region_margin_m) continue;
+    out.push_back(w);
+  }
+  return out;
+}
+
+double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points,
+                       const Eigen::Vector3d& lidar, const LidarFitOptions& options, int* counted) {
+  options.validate();
+  return ModelRays(model).error(world_from_model, points, lidar, options, counted);
+}
+
+LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud,
+                                  const Eigen::Vector3d& lidar, const LidarFitOptions& o) {
+  o.validate();
+  const ModelRays rays(model);
+  const std::vector<Eigen::Vector3d> points = lidar_region(model, start, cloud, o);
+  LidarFitResult best;
+  best.points = static_cast<int>(points.size());
+  best.world_from_model = start;
+  best.start_error = best.error = rays.error(start, points, lidar, o, &best.counted);
+  int evaluations = 1;
+  std::vector<double> headings = {0.0};
+  headings.insert(headings.end(), o.heading_restarts.begin(), o.heading_restarts.end());
+  std::vector<double> taus = o.tau_schedule_m;
+  taus.push_back(o.tau_m);
+  for (const double h : headings) {
+    std::array<double, 6> p{};
+    p[3] = h;
+    double e = 1;
+    for (const double tau : taus) {
+      LidarFitOptions stage = o;
+      stage.tau_m = tau;
+      std::array<double, 6> step = o.initial_steps;
+      e = rays.error(moved(start, p), points, lidar, stage, nullptr);
+      ++evaluations;
+      while (evaluations < o.max_evaluations) {
+        double best_e = e;
+        int best_i = -1, best_sign = 0;
+        for (int i = 0; i < 6; ++i) {
+          if (!o.free[i]) continue;
+          for (const int sign : {+1, -1}) {
+            std::array<double, 6> q = p;
+            q[i] += sign * step[i];
+            const double eq = rays.error(moved(start, q), points, lidar, stage, nullptr);
+            ++evaluations;
+            if (eq < best_e - 1e-9) best_e = eq, best_i = i, best_sign = sign;
+          }
+        }
+        if (best_i >= 0) {
+          p[best_i] += best_sign * step[best_i];
+          e = best_e;
+          continue;
+        }
+        bool at_floor = true;
+        for (int i = 0; i < 6; ++i)
+          if (o.free[i] && step[i] > o.floor_steps[i]) step[i] = std::max(o.floor_steps[i], step[i] / 2), at_floor = false;
+        if (at_floor) break;
+      }
+    }
+    if (e < best.error) {
+      best.error = e;
+      best.world_from_model = moved(start, p);
+    }
+  }
+  rays.error(best.world_from_model, points, lidar, o, &best.counted);
+  best.evaluations = evaluations;
+  return best;
+}
+
+}  // namespace mv

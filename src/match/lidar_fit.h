@@ -1,0 +1,95 @@
+// match/lidar_fit.h
+// Fitting a model's pose to a lidar's points (issue 15's range term for lidar
+// points): point to surface, robust, with the paper's LADAR-term logic for occlusion
+// and omission (match/match_error.h) decided ray by ray. For each lidar point near the
+// object, with s its distance to the model's surface (at the hypothesis pose) and
+// c(s) = s^2 / (s^2 + tau^2), the cost is min(c(s), cap) where the ray from the lidar
+// through the point, cast at the model, decides the cap:
+//   the model's surface lies in front of the point (the point is on, in or behind the
+//     model):                     cap 1 — a point well behind the model's surface is
+//                                  the lidar seeing through where the model would be
+//                                  (omission), a point on it costs nothing;
+//   the point lies in front of the model: cap occluded_cost (something occludes the
+//                                  model: no reward, but no more than a mediocre fit);
+//   the ray misses the model:      cap unexplained_cost (a return the model does not
+//                                  explain: the vehicle's, or clutter in the region).
+// Point to surface rather than along the ray, because a label's box or a mesh scaled
+// to it encloses the vehicle loosely (the bonnet below the box's top, rounded corners):
+// along the ray those points lie 0.2-0.5 m behind the box's face and would pull the
+// box onto them; to the surface they lie as close as they are. s is the distance to
+// the nearest of the surface's samples (spacing 5 cm, so within 3.5 cm of the true
+// distance), taken as 0.5 m when none is within 0.5 m (c(0.5 m) = 0.86 at tau 0.2 m).
+// E = sum of costs / the region's points (1 when none). Every region point counts at
+// every pose, so errors of different poses compare and a model cannot earn by moving
+// where no ray meets it (it then explains nothing: E = unexplained_cost); clutter adds
+// the same cost at every pose unless the model covers it, when the lidar sees through
+// the model (cost -> 1). Two-sided at the silhouette, as the LADAR term, so the model
+// is pinned from every side the lidar sees.
+//
+// The points: those within the START pose's box grown by region_margin_m, above its
+// bottom by ground_clearance_m (the ground under a vehicle is not the vehicle's), fixed
+// for the whole search so that errors of different poses compare. World frame W
+// (metres, +y up); the model frame as model/model.h (+x nose, +y up).
+//
+// The search: local, over x, z (ground plane) and heading (about +y) by default — a
+// labelled or detected vehicle stands on the ground; y, pitch and roll can be freed. Step
+// halving from 0.5 m / 8 deg to 1 cm / 0.1 deg, the best of +-step in each free
+// parameter each round (deterministic). Coarse to fine in tau: with tau = 0.1 m every
+// cost saturates within a few tau, so from a metre off the error is a plateau; the
+// search runs with each tau of tau_schedule_m in turn (1 m, 0.3 m, then tau_m), each
+// from where the last ended, steps reset.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "geometry/rigid3.h"
+#include "model/model.h"
+
+namespace mv {
+
+struct LidarFitOptions {
+  // A lidar's range noise is a few cm; a label's box or a library mesh scaled to it
+  // differs from the vehicle's surface by 0.1-0.3 m.
+  double tau_m = 0.2;
+  std::vector<double> tau_schedule_m = {1.0, 0.5};  // coarser taus searched first (then tau_m)
+  double occluded_cost = 0.5;
+  double unexplained_cost = 0.5;
+  double region_margin_m = 1.5;       // points counted: the start box grown by this (start error ~1 m)
+  double ground_clearance_m = 0.25;   // and above its bottom by this
+  // Free parameters, in order x, y, z (metres, world), heading, pitch, roll (radians,
+  // about the model's +y, +z, +x at its centre).
+  std::array<bool, 6> free = {true, false, true, true, false, false};
+  std::array<double, 6> initial_steps = {0.5, 0.2, 0.5, 0.1396, 0.02, 0.02};
+  std::array<double, 6> floor_steps = {0.01, 0.01, 0.01, 0.00175, 0.00175, 0.00175};
+  int max_evaluations = 4000;
+  // Headings tried as starts besides the given one (radians added to it: a box's
+  // front and back look alike to a lidar); the best after a coarse search is refined.
+  std::vector<double> heading_restarts = {};
+  void validate() const;  // InputError("<lidar fit>", field, ...)
+};
+
+struct LidarFitResult {
+  Rigid3 world_from_model;
+  double error = 1;        // E at the result, [0, 1]
+  double start_error = 1;  // E at the start
+  int points = 0;          // points in the region
+  int counted = 0;         // rays meeting the model at the result
+  int evaluations = 0;
+};
+
+// E (above) of `model` at `world_from_model` for the points (world frame) seen from
+// `lidar_in_world`; `counted` (optional) receives the number of rays meeting the model.
+double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points_in_world,
+                       const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options, int* counted = nullptr);
+
+// The points of `cloud_in_world` in the region of the start pose (above).
+std::vector<Eigen::Vector3d> lidar_region(const Model& model, const Rigid3& start_world_from_model,
+                                          const std::vector<Eigen::Vector3f>& cloud_in_world, const LidarFitOptions& options);
+
+// The local search from `start` (above).
+LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud_in_world,
+                                  const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {});
+
+}  // namespace mv

@@ -1,0 +1,101 @@
+// Fitting a model to lidar points: on points cast here from a lidar at a known pose
+// (the truth), with a ground plane under the vehicle, the fit recovers the pose from
+// starts a metre and 12 degrees off, and the error terms behave as the header says.
+#include "match/lidar_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "geometry/error.h"
+#include "model/builtin.h"
+#include "raycast/ray_scene.h"
+
+namespace mv {
+namespace {
+
+// A lidar at the origin, 1.7 m above flat ground (world y = 0), beams every 0.2 deg
+// over +-20 deg of azimuth around the vehicle and -15..+2 deg elevation; the vehicle
+// (its box's bottom on the ground) at `truth`. Returns the points, noise-free or with
+// Gaussian range noise of `sigma_m`.
+std::vector<Eigen::Vector3f> cast_sweep(const Model& model, const Rigid3& truth, double sigma_m, unsigned seed) {
+  TriangleMesh ground;
+  ground.vertices = {{-200, 0, -200}, {200, 0, -200}, {200, 0, 200}, {-200, 0, 200}};
+  ground.triangles = {{0, 2, 1}, {0, 3, 2}};
+  const RayScene scene({mesh_from_model(model, truth, 1), ground});
+  const Eigen::Vector3d lidar(0, 1.7, 0);
+  const Eigen::Vector3d to = truth.translation - lidar;
+  const double az0 = std::atan2(to.z(), to.x());
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, sigma_m);
+  std::vector<Eigen::Vector3f> out;
+  for (double el = -15; el <= 2; el += 0.4)
+    for (double az = -20; az <= 20; az += 0.2) {
+      const double a = az0 + az * M_PI / 180, e = el * M_PI / 180;
+      Ray r;
+      r.origin = lidar;
+      r.direction = Eigen::Vector3d(std::cos(e) * std::cos(a), std::sin(e), std::cos(e) * std::sin(a));
+      const auto hit = scene.intersect(r);
+      if (!hit || hit->t > 120) continue;
+      out.push_back((lidar + (hit->t + (sigma_m > 0 ? noise(rng) : 0)) * r.direction).cast<float>());
+    }
+  return out;
+}
+
+Rigid3 standing(const Model& m, double x, double z, double heading) {
+  // The model's box bottom on y = 0.
+  return Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY())), Eigen::Vector3d(x, -m.bbox_min().y(), z));
+}
+
+double heading_of(const Rigid3& p) {
+  const Eigen::Vector3d nose = p.rotation * Eigen::Vector3d::UnitX();
+  return std::atan2(-nose.z(), nose.x());  // about +y: x towards -z
+}
+
+TEST(LidarFit, ErrorIsLowAtTheTruthAndTheRegionDropsTheGround) {
+  const Model apc = builtin_model("apc");
+  const Rigid3 truth = standing(apc, 25, 4, 0.5);
+  const std::vector<Eigen::Vector3f> sweep = cast_sweep(apc, truth, 0, 1);
+  const LidarFitOptions o;
+  const std::vector<Eigen::Vector3d> region = lidar_region(apc, truth, sweep, o);
+  ASSERT_GT(region.size(), 200u);
+  for (const Eigen::Vector3d& p : region) EXPECT_GE(p.y(), o.ground_clearance_m - 1e-9);
+  int counted = 0;
+  const double at_truth = lidar_fit_error(apc, truth, region, {0, 1.7, 0}, o, &counted);
+  EXPECT_LT(at_truth, 0.03);  // the surface is sampled every 5 cm: s within 3.5 cm of the true distance
+  EXPECT_GT(counted, 200);
+  // Half a metre off: the lidar sees through where the model would be, and vehicle
+  // where it is not.
+  const Rigid3 off(truth.rotation, truth.translation + Eigen::Vector3d(0, 0, 0.5));
+  EXPECT_GT(lidar_fit_error(apc, off, region, {0, 1.7, 0}, o), 0.2);
+  // Nothing in the region: E = 1.
+  EXPECT_EQ(lidar_fit_error(apc, truth, {}, {0, 1.7, 0}, o), 1.0);
+  LidarFitOptions bad;
+  bad.tau_m = 0;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
+TEST(LidarFit, RecoversThePoseFromStartsAMetreAndTwelveDegreesOff) {
+  for (const char* name : {"apc", "truck"}) {
+    SCOPED_TRACE(name);
+    const Model m = builtin_model(name);
+    const Rigid3 truth = standing(m, 20, -3, -0.7);
+    const std::vector<Eigen::Vector3f> sweep = cast_sweep(m, truth, 0.02, 7);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < 4; ++k) {
+      const Rigid3 start = standing(m, 20 + u(rng), -3 + u(rng), -0.7 + 0.21 * u(rng));
+      const LidarFitResult r = fit_model_to_lidar(m, start, sweep, {0, 1.7, 0});
+      EXPECT_LT(r.error, r.start_error);
+      const Eigen::Vector3d d = r.world_from_model.translation - truth.translation;
+      EXPECT_LT(std::hypot(d.x(), d.z()), 0.05) << "start " << k << ": " << d.transpose();
+      EXPECT_LT(std::abs(std::remainder(heading_of(r.world_from_model) - heading_of(truth), 2 * M_PI)), 0.5 * M_PI / 180)
+          << "start " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mv
