@@ -20,7 +20,7 @@ target_compile_definitions(modelview_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FI
 target_include_directories(modelview_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(modelview_cli_test modelview)
 
-modelview_test(simulate_render_cli_test simulate_render_cli_test.cc LIBS mv_sensor)
+modelview_test(simulate_render_cli_test simulate_render_cli_test.cc LIBS mv_scene mv_sensor)
 target_compile_definitions(simulate_render_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
 add_dependencies(simulate_render_cli_test modelview)
 target_include_directories(simulate_render_cli_test PRIVATE ${PROJECT_SOURCE_DIR})

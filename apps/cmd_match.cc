@@ -2,6 +2,7 @@
 // LADAR data (paper §4.3, §8): the local search over pose and sensor offsets.
 // The result is a scene file with the refined pose and rig, loadable everywhere;
 // --trace writes every accepted step as a JSON line (match/trace.h).
+#include <chrono>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "apps/match_options_file.h"
 #include "geometry/file_io.h"
 #include "geometry/error.h"
+#include "match/lidar_scene_fit.h"
 #include "match/run_match.h"
 #include "match/trace.h"
 
@@ -68,6 +70,27 @@ void print_confidence(const MatchConfidence& c) {
             << " px; LADAR " << v(kLadarDx) << ", " << v(kLadarDy) << " px\n";
 }
 
+// A lidar scene: every model fitted to the lidar's points (match/lidar_scene_fit.h).
+int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& options) {
+  if (!a.trace.empty()) throw InputError("<command line>", "--trace", "is not written for a lidar fit yet");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<LidarModelFit> fits = fit_scene_to_lidar(scene, options.init, options.seed);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Scene out = with_fitted_poses(scene, fits);
+  save_scene(out, a.out);
+  std::cout << "lidar fit (points to the model's surface; the cameras do not enter yet), start " << to_string(options.init) << "\n";
+  for (const LidarModelFit& f : fits) {
+    std::cout << std::fixed << std::setprecision(3) << "  " << f.model << ": " << f.fit.points << " points, error "
+              << f.fit.start_error << " -> " << f.fit.error << ", " << f.fit.evaluations << " evaluations";
+    if (f.truth)
+      std::cout << "; against the truth: centre " << f.centre_error_m << " m, heading " << std::setprecision(2) << f.heading_error_deg
+                << " deg";
+    std::cout << "\n";
+  }
+  std::cout << std::setprecision(2) << s << " s; wrote " << a.out << "\n";
+  return 0;
+}
+
 int run(const MatchArgs& a) {
   const MatchOptions options = match_options(a);
   if (a.print_options) {
@@ -83,6 +106,7 @@ int run(const MatchArgs& a) {
   const Scene scene = load_scene(a.scene);
   const std::vector<std::string> inputs = scene.input_files();
   require_output_distinct(a.out, inputs, "--out");
+  if (has_lidar(scene)) return run_lidar(a, scene, options);
   if (!a.trace.empty()) {
     require_output_distinct(a.trace, inputs, "--trace");
     if (std::filesystem::absolute(a.trace).lexically_normal() == std::filesystem::absolute(a.out).lexically_normal())

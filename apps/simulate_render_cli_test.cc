@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/cli_test_support.h"
+#include "scene/scene.h"
 #include "sensor/range_image.h"
 
 namespace {
@@ -160,6 +161,36 @@ TEST(SimulateCli, KittiFramesImportAndRenderAsKitti) {
   dir.write("mine/notes.txt", "keep me");
   expect_refused(run(dir, "simulate --format kitti --out mine"), "other files");
   EXPECT_EQ(slurp(dir.file("mine/notes.txt")), "keep me");
+}
+
+// `modelview match` on a KITTI-format frame from the simulator, re-imported with its
+// simulated vehicle as the model (a library naming the built-in): every vehicle fitted
+// to the lidar points from starts a metre and 15 degrees off lands on the exact truth.
+TEST(SimulateCli, MatchOnASimulatedKittiFrameRecoversTheTruth) {
+  TempDir dir;
+  const Result sim = run(dir, "simulate --format kitti --out kitti --count 1 --seed 5 --lidar-azimuth-step 0.2");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  dir.write("lib.yaml", "modelview_models: 1\nmodels:\n  - name: vehicle\n    source: builtin:apc\n");
+  const Result imported = run(dir, "import kitti kitti --frame 000000 --library lib.yaml --out scene/scene.yaml");
+  ASSERT_EQ(imported.status, 0) << imported.err;
+  int checked = 0;
+  for (const char* seed : {"1", "2", "3"}) {
+    SCOPED_TRACE(seed);
+    const Result m = run(dir, std::string("match scene/scene.yaml --init perturb --seed ") + seed + " --out scene/fit.yaml");
+    ASSERT_EQ(m.status, 0) << m.err;
+    EXPECT_NE(m.out.find("lidar fit"), std::string::npos) << m.out;
+    const mv::Scene fit = mv::load_scene(dir.file("scene/fit.yaml"));
+    ASSERT_TRUE(fit.truth);
+    ASSERT_FALSE(fit.models.empty());
+    for (std::size_t i = 0; i < fit.models.size(); ++i) {
+      if (fit.models[i].source != "builtin:apc") continue;
+      const Eigen::Vector3d d = fit.models[i].world_from_model.translation - fit.truth->world_from_model[i].translation;
+      EXPECT_LT(std::hypot(d.x(), d.z()), 0.05) << fit.models[i].name << ": " << d.transpose();
+      EXPECT_LT(fit.models[i].world_from_model.rotation.angularDistance(fit.truth->world_from_model[i].rotation), 0.5 * M_PI / 180);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3);  // a vehicle each seed
 }
 
 }  // namespace

@@ -1,0 +1,78 @@
+#include "match/lidar_scene_fit.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "geometry/error.h"
+
+namespace mv {
+namespace {
+
+std::optional<std::size_t> lidar_of(const Scene& scene) {
+  for (std::size_t i = 0; i < scene.sensors.size(); ++i)
+    if (scene.sensors[i].sensor.kind == SensorKind::range) {
+      if (scene.sensors[i].sensor.is_pinhole()) return std::nullopt;  // the paper's LADAR: run_match's
+      return i;
+    }
+  return std::nullopt;
+}
+
+double heading_of(const Rigid3& p) {
+  const Eigen::Vector3d nose = p.rotation * Eigen::Vector3d::UnitX();
+  return std::atan2(-nose.z(), nose.x());
+}
+
+}  // namespace
+
+bool has_lidar(const Scene& scene) { return lidar_of(scene).has_value(); }
+
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {
+  options.validate();
+  const std::string file = scene.path.empty() ? "<scene>" : scene.path;
+  const auto l = lidar_of(scene);
+  if (!l) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
+  if (scene.models.empty()) throw InputError(file, "models", "has no model to fit");
+  if (init == MatchInit::headings) throw InputError("<command line>", "--init", "headings is for the paper's rig; a lidar fit starts from pose, truth or perturb");
+  const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
+  if ((init == MatchInit::truth || init == MatchInit::perturb) && !has_truth)
+    throw InputError(file, "truth", std::string("--init ") + to_string(init) + " needs the models' true poses in the scene");
+  const SceneData data = load_scene_data(scene);
+  const Rig rig = scene.rig();
+  const auto cloud = data.clouds.find(rig.sensor(*l).name);
+  if (cloud == data.clouds.end()) throw InputError(file, "sensors", "the lidar '" + rig.sensor(*l).name + "' has no data");
+  const Rigid3 world_from_lidar = rig.sensor_from_world(*l).inverse();
+  std::vector<Eigen::Vector3f> in_world;
+  in_world.reserve(cloud->second.size());
+  for (const Eigen::Vector3f& p : cloud->second.points) in_world.push_back((world_from_lidar * p.cast<double>()).cast<float>());
+  std::vector<LidarModelFit> out;
+  for (std::size_t m = 0; m < scene.models.size(); ++m) {
+    LidarModelFit f;
+    f.model = scene.models[m].name;
+    if (has_truth) f.truth = scene.truth->world_from_model[m];
+    f.start = init == MatchInit::pose ? scene.models[m].world_from_model : *f.truth;
+    if (init == MatchInit::perturb) {
+      std::mt19937_64 rng(seed * 1000003ull + m);
+      std::uniform_real_distribution<double> u(-1, 1);
+      const double dx = u(rng), dz = u(rng), dh = u(rng) * 15 * M_PI / 180;
+      f.start = Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * f.start.rotation,
+                       f.start.translation + Eigen::Vector3d(dx, 0, dz));
+    }
+    f.fit = fit_model_to_lidar(data.models[m], f.start, in_world, world_from_lidar.translation, options);
+    if (f.truth) {
+      const Eigen::Vector3d d = f.fit.world_from_model.translation - f.truth->translation;
+      f.centre_error_m = std::hypot(d.x(), d.z());
+      f.heading_error_deg =
+          std::abs(std::remainder(heading_of(f.fit.world_from_model) - heading_of(*f.truth), 2 * M_PI)) * 180 / M_PI;
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits) {
+  for (std::size_t m = 0; m < scene.models.size() && m < fits.size(); ++m) scene.models[m].world_from_model = fits[m].fit.world_from_model;
+  return scene;
+}
+
+}  // namespace mv

@@ -1,0 +1,40 @@
+// match/lidar_scene_fit.h
+// `modelview match` on a scene whose range sensor is a lidar (a spinning lidar or
+// unordered points: KITTI, nuScenes, PCD/PLY imports, simulated KITTI frames): every
+// model is fitted to the lidar's points alone (match/lidar_fit.h), each from its own
+// start. The cameras do not enter yet, nor do the sensors' alignment or a joint search
+// over several objects (issue 15).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "match/lidar_fit.h"
+#include "match/run_match.h"
+#include "scene/scene.h"
+
+namespace mv {
+
+// Whether the scene's first range sensor is a lidar (then match works through this).
+bool has_lidar(const Scene& scene);
+
+struct LidarModelFit {
+  std::string model;                 // ModelEntry::name
+  Rigid3 start;                      // world_from_model the search began from
+  LidarFitResult fit;
+  std::optional<Rigid3> truth;       // the scene's truth for this model, when it has one
+  double centre_error_m = 0, heading_error_deg = 0;  // against the truth (horizontal centre; heading about +y)
+};
+
+// Every model of `scene`: start from its scene pose (MatchInit::pose), its truth
+// (truth), or its truth moved by +-1 m horizontally and +-15 deg of heading at random
+// (perturb; seeded with `seed` and the model's index). Throws InputError for a scene
+// without a lidar or its data, or init `headings` / `truth` where there is no truth.
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed,
+                                              const LidarFitOptions& options = {});
+
+// The scene with each model at its fitted pose (the truth kept).
+Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits);
+
+}  // namespace mv
