@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "geometry/error.h"
+#include "testing/brute_force_ray.h"
 #include "geometry/file_io.h"
 #include "io/kitti.h"
 #include "io/kitti_scene.h"
@@ -53,29 +54,6 @@ KittiSimOptions quiet_options() {
 }
 
 KittiSimFrame simulate(const KittiSimOptions& o) { return simulate_kitti_frame(o, load_vehicle_models(o.sim)); }
-
-// Möller-Trumbore against every triangle of the model placed by world_from_model.
-std::optional<double> model_range(const Model& m, const Rigid3& world_from_model, const Eigen::Vector3d& o,
-                                  const Eigen::Vector3d& d) {
-  std::optional<double> best;
-  for (const auto& f : m.faces)
-    for (const auto& t : f.triangles) {
-      const Eigen::Vector3d a = world_from_model * m.vertices[t[0]], b = world_from_model * m.vertices[t[1]],
-                            c = world_from_model * m.vertices[t[2]];
-      const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2);
-      const double det = e1.dot(pv);
-      if (std::abs(det) < 1e-12) continue;
-      const Eigen::Vector3d tv = o - a;
-      const double u = tv.dot(pv) / det;
-      if (u < 0 || u > 1) continue;
-      const Eigen::Vector3d qv = tv.cross(e1);
-      const double v = d.dot(qv) / det;
-      if (v < 0 || u + v > 1) continue;
-      const double dist = e2.dot(qv) / det;
-      if (dist > 0 && (!best || dist < *best)) best = dist;
-    }
-  return best;
-}
 
 // Distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -216,7 +194,7 @@ TEST(KittiSim, NoiseFreePointsLieOnTheMeshAndTheirCountMatchesABruteForceCast) {
     for (int col = 0; col < cols; ++col) {
       const Eigen::Vector3d d = beam_direction(o.lidar, row, col, cols);
       if (std::abs(std::remainder(std::atan2(d.y(), d.x()) - centre_azimuth, 2 * kPi)) > half_width + 0.01) continue;
-      const auto r = model_range(m, f.vehicles[0].world_from_model, Eigen::Vector3d::Zero(), world_of_velo(d));
+      const auto r = testing_rays::brute_force_range(m, f.vehicles[0].world_from_model, Eigen::Vector3d::Zero(), world_of_velo(d));
       const double ground = d.z() < 0 ? -o.lidar_height_m / d.z() : std::numeric_limits<double>::infinity();
       if (r && *r < ground && *r >= o.lidar.min_range_m && *r <= o.lidar.max_range_m) ++expected;
     }
@@ -361,12 +339,12 @@ TEST(KittiSim, FirstAndLastReturnsDifferOnlyAtEdges) {
       EXPECT_TRUE(a_on_vehicle) << row << " " << col;
       // ... and the cell is at a depth edge of the vehicle: one of its own or its
       // neighbours' centre rays misses the model or meets it more than 0.3 m away.
-      const auto here = model_range(m, world_from_model, Eigen::Vector3d::Zero(), world_of_velo(beam_direction(o.lidar, row, col, cols)));
+      const auto here = testing_rays::brute_force_range(m, world_from_model, Eigen::Vector3d::Zero(), world_of_velo(beam_direction(o.lidar, row, col, cols)));
       bool edge = !here;
       for (int dr = -1; dr <= 1 && !edge; ++dr)
         for (int dc = -1; dc <= 1 && !edge; ++dc) {
           if (row + dr < 0 || row + dr >= o.lidar.beams) continue;
-          const auto there = model_range(m, world_from_model, Eigen::Vector3d::Zero(),
+          const auto there = testing_rays::brute_force_range(m, world_from_model, Eigen::Vector3d::Zero(),
                                          world_of_velo(beam_direction(o.lidar, row + dr, (col + dc + cols) % cols, cols)));
           edge = !there || std::abs(*there - *here) > 0.3;
         }

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/error.h"
+#include "testing/brute_force_ray.h"
 #include "geometry/fort_carson.h"
 #include "model/builtin.h"
 #include "model/import.h"
@@ -37,30 +38,6 @@ Model box_model(const Eigen::Vector3d& size, const Material& material = {}) {
   Model m = build_brep("box", p, tris, std::vector<int>(tris.size(), 0), {Surface{"hull", material}});
   recentre(m);
   return m;
-}
-
-// Möller-Trumbore: distance along the unit ray to the nearest model triangle, the
-// model placed by world_from_model; independent of Embree.
-std::optional<double> brute_force_range(const Model& m, const Rigid3& world_from_model, const Eigen::Vector3d& o,
-                                        const Eigen::Vector3d& d) {
-  std::optional<double> best;
-  for (const auto& f : m.faces)
-    for (const auto& t : f.triangles) {
-      const Eigen::Vector3d a = world_from_model * m.vertices[t[0]], b = world_from_model * m.vertices[t[1]],
-                            c = world_from_model * m.vertices[t[2]];
-      const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2);
-      const double det = e1.dot(pv);
-      if (std::abs(det) < 1e-12) continue;
-      const Eigen::Vector3d tv = o - a;
-      const double u = tv.dot(pv) / det;
-      if (u < 0 || u > 1) continue;
-      const Eigen::Vector3d qv = tv.cross(e1);
-      const double v = d.dot(qv) / det;
-      if (v < 0 || u + v > 1) continue;
-      const double dist = e2.dot(qv) / det;
-      if (dist > 0 && (!best || dist < *best)) best = dist;
-    }
-  return best;
 }
 
 // The model's silhouette in a sensor: pixel centres inside any projected triangle
@@ -321,7 +298,7 @@ TEST_P(EachVehicle, LadarRangeOnTargetMatchesTrueRangeWithinThreeSigma) {
         for (int b = 0; b < 3; ++b) {
           const Eigen::Vector2d px(u + (b + 0.5) / 3 - 0.5, v + (a + 0.5) / 3 - 0.5);
           const Eigen::Vector3d d = world_from_ladar.rotate(pixel_to_ray(s.pinhole(), px));
-          const auto r = brute_force_range(c.model, f.world_from_model[0], world_from_ladar.translation, d);
+          const auto r = testing_rays::brute_force_range(c.model, f.world_from_model[0], world_from_ladar.translation, d);
           if (r && (!truth || *r < *truth)) truth = r;
         }
       if (truth && std::abs(f.range.measured.at(u, v) - *truth) <= 3 * fort_carson::kLadarSigmaFt * kFt) ++within;
