@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ struct Vehicle {
   Rigid3 truth;
   std::vector<Eigen::Vector3f> cloud;  // the frame's sweep, world frame
   Eigen::Vector3d lidar = Eigen::Vector3d::Zero();
+  std::shared_ptr<std::vector<FitCamera>> cameras;  // every colour camera of the frame
   int points_in_box = 0;
 };
 
@@ -53,6 +55,13 @@ std::vector<Vehicle> vehicles_of(const std::string& frame, const std::string& sc
   std::vector<Eigen::Vector3f> cloud;
   for (const Eigen::Vector3f& p : data.clouds.at(rig.sensor(lidar).name).points)
     cloud.push_back((world_from_lidar * p.cast<double>()).cast<float>());
+  auto cameras = std::make_shared<std::vector<FitCamera>>();
+  OpticalTermOptions optical;
+  optical.gradient_upsample = 1;  // whole 1600 x 900 images: no 4x window
+  for (std::size_t i = 0; i < rig.sensors().size(); ++i)
+    if (rig.sensor(i).kind == SensorKind::color && rig.sensor(i).is_pinhole())
+      cameras->push_back({rig.sensor(i).pinhole(), rig.sensor_from_world(i),
+                          make_gradient_image(data.images.at(rig.sensor(i).name), optical)});
   for (std::size_t m = 0; m < s.models.size(); ++m) {
     Vehicle v;
     v.frame = frame;
@@ -61,6 +70,7 @@ std::vector<Vehicle> vehicles_of(const std::string& frame, const std::string& sc
     v.truth = s.models[m].world_from_model;
     v.cloud = cloud;
     v.lidar = world_from_lidar.translation;
+    v.cameras = cameras;
     const Rigid3 inv = v.truth.inverse();
     for (const Eigen::Vector3f& p : cloud) {
       const Eigen::Vector3d q = inv * p.cast<double>();
@@ -98,7 +108,10 @@ int main(int argc, char** argv) {
   fs::create_directories(work);
   const std::string library_file = (fs::path(MODELVIEW_SOURCE_DIR) / "data/model-library.yaml").string();
   const std::vector<ModelEntry> library = load_model_library(library_file);
-  for (const bool use_library : {false, true}) {
+  for (const int mode : {0, 1, 2}) {  // boxes; library meshes; library meshes and the cameras
+    const bool use_library = mode > 0;
+    LidarFitOptions fit_options;
+    if (mode == 2) fit_options.camera_weight = 0.5;
     std::vector<Vehicle> all;
     for (const char* frame : {"000000", "000001", "000002"}) {
       const std::string path = (work / (std::string("kitti-") + frame + (use_library ? "-lib" : "") + ".yaml")).string();
@@ -109,7 +122,9 @@ int main(int argc, char** argv) {
     import_nuscenes_sample((shared / "nuscenes-sample/sample_info.json").string(), nu, nullptr, use_library ? &library : nullptr);
     for (Vehicle& v : vehicles_of("nuscenes", nu)) all.push_back(std::move(v));
 
-    std::printf("\n## models: %s (seed %u, %d starts per vehicle, +-1 m, +-15 deg)\n\n", use_library ? "library meshes fitted to the box" : "boxes of the label's size", seed, starts);
+    std::printf("\n## models: %s (seed %u, %d starts per vehicle, +-1 m, +-15 deg)\n\n",
+                mode == 0 ? "boxes of the label's size" : mode == 1 ? "library meshes fitted to the box" : "library meshes, lidar and every camera's silhouettes (camera weight 0.5)",
+                seed, starts);
     std::printf("| frame | vehicle | points in box | fit: centre m (median) | heading deg (median) | success | start: centre m | centroid: centre m | ms per fit |\n|---|---|---|---|---|---|---|---|---|\n");
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -118,6 +133,13 @@ int main(int argc, char** argv) {
     };
     std::vector<Band> bands = {{0, 49}, {50, 149}, {150, 499}, {500, 1 << 30}};
     for (const Vehicle& v : all) {
+      // The cameras that see the vehicle's centre (nuScenes: one or two of six).
+      const std::vector<FitCamera> none;
+      std::vector<FitCamera> seeing;
+      for (const FitCamera& c : *v.cameras) {
+        const Eigen::Vector3d p = c.camera_from_world * v.truth.translation;
+        if (const auto px = project(c.camera, p); px && p.z() > 0 && c.camera.contains(*px)) seeing.push_back(c);
+      }
       std::vector<double> centre, heading, start_c, centroid_c, ms;
       int ok = 0, ok_start = 0, ok_centroid = 0;
       for (int k = 0; k < starts; ++k) {
@@ -125,7 +147,7 @@ int main(int argc, char** argv) {
         const Rigid3 start(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * v.truth.rotation,
                            v.truth.translation + Eigen::Vector3d(dx, 0, dz));
         const auto t0 = std::chrono::steady_clock::now();
-        const LidarFitResult r = fit_model_to_lidar(v.model, start, v.cloud, v.lidar);
+        const LidarFitResult r = fit_model_to_lidar(v.model, start, v.cloud, v.lidar, fit_options, mode == 2 ? seeing : none);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         const Outcome f = judge(v, r.world_from_model), s0 = judge(v, start);
         // Centroid baseline: the start's centre moved to the region's points' centroid

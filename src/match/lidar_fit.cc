@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <limits>
+#include <memory>
 #include <unordered_map>
 
 #include "geometry/error.h"
+#include "predict/features.h"
 #include "raycast/ray_scene.h"
 
 namespace mv {
@@ -18,6 +21,7 @@ void LidarFitOptions::validate() const {
   if (!(unexplained_cost >= 0 && unexplained_cost <= 1)) bad("unexplained_cost", "must be in [0, 1]");
   if (!(region_margin_m >= 0 && region_margin_m < 50)) bad("region_margin_m", "must be in [0, 50) metres");
   if (!(ground_clearance_m >= 0 && ground_clearance_m < 10)) bad("ground_clearance_m", "must be in [0, 10) metres");
+  if (!(camera_weight >= 0 && camera_weight <= 100)) bad("camera_weight", "must be in [0, 100]");
   for (int i = 0; i < 6; ++i)
     if (!(floor_steps[i] > 0 && initial_steps[i] >= floor_steps[i] && initial_steps[i] < 100))
       bad("initial_steps", "each step must be positive, at least its floor and below 100");
@@ -132,6 +136,27 @@ std::vector<Eigen::Vector3d> lidar_region(const Model& model, const Rigid3& star
   return out;
 }
 
+double camera_silhouette_term(const FeaturePredictor& predictor, const FitCamera& c, const Rigid3& world_from_model) {
+  const PredictedEdges edges = predictor.predict_edges(c.camera, c.camera_from_world, world_from_model);
+  double sum = 0;
+  int n = 0;
+  for (const PredictedEdge& e : edges.edges) {
+    if (e.kind != EdgeKind::silhouette) continue;
+    const Eigen::Vector2d d = e.b_pixel - e.a_pixel;
+    const double len = d.norm();
+    if (!(len > 1e-6)) continue;
+    const Eigen::Vector2d normal(-d.y() / len, d.x() / len);
+    const int samples = std::max(1, static_cast<int>(len / 2));
+    for (int k = 0; k < samples; ++k) {
+      const Eigen::Vector2d p = e.a_pixel + d * ((k + 0.5) / samples);
+      if (!c.camera.contains(p)) continue;
+      sum += std::tanh(std::abs(sample_gradient(c.gradient, p).dot(normal)) / c.gradient.saturation);
+      ++n;
+    }
+  }
+  return n ? 1 - sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
 double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points,
                        const Eigen::Vector3d& lidar, const LidarFitOptions& options, int* counted) {
   options.validate();
@@ -139,14 +164,29 @@ double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const
 }
 
 LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud,
-                                  const Eigen::Vector3d& lidar, const LidarFitOptions& o) {
+                                  const Eigen::Vector3d& lidar, const LidarFitOptions& o, const std::vector<FitCamera>& cameras) {
   o.validate();
   const ModelRays rays(model);
   const std::vector<Eigen::Vector3d> points = lidar_region(model, start, cloud, o);
+  std::unique_ptr<FeaturePredictor> predictor;
+  if (o.camera_weight > 0 && !cameras.empty()) predictor = std::make_unique<FeaturePredictor>(model);
+  // The lidar term, and the cameras' silhouette terms when asked for (see the header).
+  const auto total = [&](const Rigid3& pose, const LidarFitOptions& stage, int* counted) {
+    const double lidar_term = rays.error(pose, points, lidar, stage, counted);
+    if (!predictor) return lidar_term;
+    double sum = lidar_term, weight = 1;
+    for (const FitCamera& c : cameras) {
+      const double e = camera_silhouette_term(*predictor, c, pose);
+      if (std::isnan(e)) continue;
+      sum += o.camera_weight * e;
+      weight += o.camera_weight;
+    }
+    return sum / weight;
+  };
   LidarFitResult best;
   best.points = static_cast<int>(points.size());
   best.world_from_model = start;
-  best.start_error = best.error = rays.error(start, points, lidar, o, &best.counted);
+  best.start_error = best.error = total(start, o, &best.counted);
   int evaluations = 1;
   std::vector<double> headings = {0.0};
   headings.insert(headings.end(), o.heading_restarts.begin(), o.heading_restarts.end());
@@ -160,7 +200,7 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
       LidarFitOptions stage = o;
       stage.tau_m = tau;
       std::array<double, 6> step = o.initial_steps;
-      e = rays.error(moved(start, p), points, lidar, stage, nullptr);
+      e = total(moved(start, p), stage, nullptr);
       ++evaluations;
       while (evaluations < o.max_evaluations) {
         double best_e = e;
@@ -170,7 +210,7 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
           for (const int sign : {+1, -1}) {
             std::array<double, 6> q = p;
             q[i] += sign * step[i];
-            const double eq = rays.error(moved(start, q), points, lidar, stage, nullptr);
+            const double eq = total(moved(start, q), stage, nullptr);
             ++evaluations;
             if (eq < best_e - 1e-9) best_e = eq, best_i = i, best_sign = sign;
           }
@@ -191,7 +231,7 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
       best.world_from_model = moved(start, p);
     }
   }
-  rays.error(best.world_from_model, points, lidar, o, &best.counted);
+  total(best.world_from_model, o, &best.counted);
   best.evaluations = evaluations;
   return best;
 }

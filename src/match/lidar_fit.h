@@ -44,12 +44,29 @@
 #include <array>
 #include <vector>
 
+#include "geometry/pinhole.h"
 #include "geometry/rigid3.h"
+#include "match/match_error.h"
 #include "model/model.h"
 
 namespace mv {
 
+// A camera that sees the object, for the optical term: its pinhole, pose and gradient
+// image (make_gradient_image, match/match_error.h; made once per frame).
+struct FitCamera {
+  Pinhole camera;
+  Rigid3 camera_from_world;
+  GradientImage gradient;
+};
+
 struct LidarFitOptions {
+  // Weight of each camera's silhouette term against the lidar term's 1: along every
+  // visible predicted silhouette edge (FeaturePredictor) a sample every 2 pixels scores
+  // tanh(|g . n| / g_sat), n the edge's image normal (match_error.h's optical term,
+  // silhouettes only: a box's or a scaled mesh's internal edges are not the vehicle's);
+  // E_camera = 1 - mean score. E = (E_lidar + w sum E_camera) / (1 + w * cameras with
+  // samples). 0: the lidar alone.
+  double camera_weight = 0;
   // A lidar's range noise is a few cm; a label's box or a library mesh scaled to it
   // differs from the vehicle's surface by 0.1-0.3 m.
   double tau_m = 0.2;
@@ -88,8 +105,14 @@ double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const
 std::vector<Eigen::Vector3d> lidar_region(const Model& model, const Rigid3& start_world_from_model,
                                           const std::vector<Eigen::Vector3f>& cloud_in_world, const LidarFitOptions& options);
 
-// The local search from `start` (above).
+// The local search from `start` (above), with the cameras' silhouette terms when
+// options.camera_weight > 0 and cameras are given.
 LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud_in_world,
-                                  const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {});
+                                  const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {},
+                                  const std::vector<FitCamera>& cameras = {});
+
+// One camera's silhouette term (above) of `model` at `world_from_model`; NaN when no
+// silhouette sample lands on the image.
+double camera_silhouette_term(const FeaturePredictor& predictor, const FitCamera& camera, const Rigid3& world_from_model);
 
 }  // namespace mv

@@ -11,7 +11,10 @@
 
 #include "geometry/error.h"
 #include "model/builtin.h"
+#include "predict/features.h"
 #include "raycast/ray_scene.h"
+
+#include <opencv2/imgproc.hpp>
 
 namespace mv {
 namespace {
@@ -95,6 +98,46 @@ TEST(LidarFit, RecoversThePoseFromStartsAMetreAndTwelveDegreesOff) {
           << "start " << k;
     }
   }
+}
+
+// The cameras' silhouette term: an image of the model's projection (white on black,
+// every triangle filled by hand) scores low at the truth and high half a metre off, and
+// with it the fit still lands on the truth.
+TEST(LidarFit, CameraSilhouetteTermScoresTheProjection) {
+  const Model apc = builtin_model("apc");
+  const Rigid3 truth = standing(apc, 20, 2, 0.4);
+  Pinhole k;
+  k.su = k.sv = 800, k.tu = 319.5, k.tv = 239.5, k.width = 640, k.height = 480;
+  // A camera at the lidar, looking along world +x (camera +z), +x right = world +z, +y down.
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, 0, -1, 0, 1, 0, 0;
+  const Rigid3 camera_from_world = Rigid3(Eigen::Quaterniond(r), Eigen::Vector3d::Zero()) *
+                                   Rigid3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, -1.7, 0));
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  for (const Face& f : apc.faces)
+    for (const auto& t : f.triangles) {
+      std::vector<cv::Point> poly;
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d c = camera_from_world * (truth * apc.vertices[t[i]]);
+        poly.emplace_back(static_cast<int>(std::lround(k.su * c.x() / c.z() + k.tu)), static_cast<int>(std::lround(k.sv * c.y() / c.z() + k.tv)));
+      }
+      cv::fillConvexPoly(image, poly, cv::Scalar(255, 255, 255));
+    }
+  OpticalTermOptions optical;
+  optical.gradient_upsample = 1;
+  const FitCamera camera{k, camera_from_world, make_gradient_image(image, optical)};
+  const FeaturePredictor predictor(apc);
+  const double at_truth = camera_silhouette_term(predictor, camera, truth);
+  const double off = camera_silhouette_term(predictor, camera, Rigid3(truth.rotation, truth.translation + Eigen::Vector3d(0, 0, 0.5)));
+  EXPECT_LT(at_truth, 0.35);
+  EXPECT_GT(off, at_truth + 0.3);
+  LidarFitOptions o;
+  o.camera_weight = 0.5;
+  const std::vector<Eigen::Vector3f> sweep = cast_sweep(apc, truth, 0.02, 3);
+  const Rigid3 start = standing(apc, 20.6, 1.3, 0.4 + 0.15);
+  const LidarFitResult fit = fit_model_to_lidar(apc, start, sweep, {0, 1.7, 0}, o, {camera});
+  const Eigen::Vector3d d = fit.world_from_model.translation - truth.translation;
+  EXPECT_LT(std::hypot(d.x(), d.z()), 0.05) << d.transpose();
 }
 
 }  // namespace
