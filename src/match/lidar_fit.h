@@ -89,8 +89,8 @@ struct LidarFitOptions {
 
 struct LidarFitResult {
   Rigid3 world_from_model;
-  double error = 1;        // E at the result, [0, 1]
-  double start_error = 1;  // E at the start
+  double error = 1;        // E at the result, [0, 1] (with the cameras' terms when they were used)
+  double start_error = 1;  // the same at the start
   int points = 0;          // points in the region
   int counted = 0;         // rays meeting the model at the result
   int evaluations = 0;
