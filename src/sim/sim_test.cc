@@ -8,6 +8,7 @@
 
 #include "geometry/error.h"
 #include "testing/brute_force_ray.h"
+#include "testing/projected_silhouette.h"
 #include "geometry/fort_carson.h"
 #include "model/builtin.h"
 #include "model/import.h"
@@ -44,35 +45,8 @@ Model box_model(const Eigen::Vector3d& size, const Material& material = {}) {
 // (edge functions), computed with geometry/pinhole project() only.
 cv::Mat projected_silhouette(const Model& m, const Rigid3& world_from_model, const Pinhole& k,
                              const Rigid3& sensor_from_world) {
-  cv::Mat mask(k.height, k.width, CV_8UC1, cv::Scalar(0));
-  for (const auto& f : m.faces)
-    for (const auto& t : f.triangles) {
-      Eigen::Vector2d p[3];
-      bool ok = true;
-      for (int i = 0; i < 3; ++i) {
-        const auto q = project(k, sensor_from_world * (world_from_model * m.vertices[t[i]]));
-        if (!q) ok = false;
-        else p[i] = *q;
-      }
-      if (!ok) continue;
-      const double area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
-      if (std::abs(area) < 1e-12) continue;
-      const int u0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
-      const int u1 = std::min(k.width - 1, static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
-      const int v0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
-      const int v1 = std::min(k.height - 1, static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
-      for (int v = v0; v <= v1; ++v)
-        for (int u = u0; u <= u1; ++u) {
-          const Eigen::Vector2d x(u, v);
-          double w[3];
-          for (int i = 0; i < 3; ++i) {
-            const Eigen::Vector2d a = p[i], b = p[(i + 1) % 3];
-            w[i] = ((b - a).x() * (x - a).y() - (b - a).y() * (x - a).x()) / area;
-          }
-          if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) mask.at<std::uint8_t>(v, u) = 1;
-        }
-    }
-  return mask;
+  return testing_rays::projected_silhouette(m, world_from_model, k.width, k.height,
+                                            [&](const Eigen::Vector3d& w) { return project(k, sensor_from_world * w); });
 }
 
 bool same_bytes(const cv::Mat& a, const cv::Mat& b) {
