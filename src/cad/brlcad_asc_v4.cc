@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cad/brlcad_asc_internal.h"
+#include "geometry/text_words.h"
 
 namespace mv::brlcad::detail {
 namespace {
@@ -76,12 +77,6 @@ std::size_t split(std::string_view line, std::vector<std::string_view>& tokens) 
     if (++count <= kMaxFields) tokens.push_back(line.substr(i, end - i));
     i = end;
   }
-}
-
-std::string_view trimmed(std::string_view s) {
-  const std::size_t b = s.find_first_not_of(" \t");
-  if (b == std::string_view::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
 std::string count_text(std::size_t n) { return std::to_string(n); }
@@ -146,7 +141,7 @@ class V4Parser {
     integer(st_, line.number, tok_[1], "ident units code", 0, 9);
     Line title;
     if (!in_.next(title)) fail(st_.path, line.number, "ident record (I) without its title line");
-    st_.db.title = std::string(trimmed(title.text));
+    st_.db.title = std::string(trimmed(title.text, " \t"));
   }
 
   void solid(const Line& line) {
@@ -293,7 +288,7 @@ void V4Parser::combination(const Line& line) {
   Line extra;
   if (has_shader) {
     if (!in_.next(extra)) fail(st_.path, line.number, "combination " + quote(c.name) + " lacks its shader line");
-    c.shader = std::string(trimmed(extra.text));
+    c.shader = std::string(trimmed(extra.text, " \t"));
   }
   if (has_args && !in_.next(extra))
     fail(st_.path, line.number, "combination " + quote(c.name) + " lacks its shader argument line");

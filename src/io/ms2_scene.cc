@@ -8,6 +8,7 @@
 
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "geometry/text_words.h"
 #include "io/box_models.h"
 #include "io/frames.h"
 #include "sensor/image.h"
@@ -27,12 +28,6 @@ bool is_identifier(std::string_view s) {
   return true;
 }
 
-std::string_view trimmed(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
 // One matrix in NumPy's print, accumulated line by line.
 struct MatrixText {
   std::string key;
@@ -42,7 +37,8 @@ struct MatrixText {
   bool open() const { return !key.empty(); }
 };
 
-// Reads the brackets and numbers of one line into `m`; true when its matrix closed.
+// Reads the brackets and numbers of one trimmed line into `m`; true when its matrix
+// closed.
 bool read_matrix_line(std::string_view line, MatrixText& m, const std::string& name, int line_no) {
   const std::string where = "line " + std::to_string(line_no);
   std::size_t i = 0;
@@ -60,7 +56,7 @@ bool read_matrix_line(std::string_view line, MatrixText& m, const std::string& n
       }
       ++i;
       if (--m.depth == 0) {
-        if (i < trimmed(line).size()) throw InputError(name, where, "text after the matrix's closing ']'");
+        if (i < line.size()) throw InputError(name, where, "text after the matrix's closing ']'");
         return true;
       }
     } else if (std::isspace(static_cast<unsigned char>(c)) || c == ',') {
