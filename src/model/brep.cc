@@ -25,8 +25,6 @@ void validate_options(const std::string& source, const ImportOptions& o) {
     bad("coplanar_tolerance_m", "must be a finite length >= 0, got " + std::to_string(o.coplanar_tolerance_m));
   if (!std::isfinite(o.weld_tolerance_m) || o.weld_tolerance_m < 0)
     bad("weld_tolerance_m", "must be a finite length >= 0, got " + std::to_string(o.weld_tolerance_m));
-  if (o.fit_size_m && !(o.fit_size_m->minCoeff() > 0 && o.fit_size_m->maxCoeff() <= kMaxFitSizeM))
-    bad("fit_size_m", "each of length, height, width must be in (0, 1000] metres");
 }
 
 struct CellHash {

@@ -79,10 +79,10 @@ void fit_to_size(const std::string& path, std::vector<Eigen::Vector3d>& position
 Model model_from_soup(const std::string& path, std::vector<Eigen::Vector3d> positions,
                       const std::vector<std::array<int, 3>>& triangles, const std::vector<int>& triangle_surface,
                       std::vector<Surface> surfaces, const ImportOptions& options, ImportReport* report) {
-  if (options.fit_size_m && !triangles.empty()) {
+  if (options.fit_size_m) {
     if (!(options.fit_size_m->minCoeff() > 0 && options.fit_size_m->maxCoeff() <= kMaxFitSizeM))
       throw InputError(path, "fit_size_m", "each of length, height, width must be in (0, 1000] metres");
-    fit_to_size(path, positions, triangles, *options.fit_size_m);
+    if (!triangles.empty()) fit_to_size(path, positions, triangles, *options.fit_size_m);
   }
   Model model;
   try {
