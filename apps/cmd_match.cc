@@ -83,7 +83,7 @@ int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& option
     std::cout << std::fixed << std::setprecision(3) << "  " << f.model << ": " << f.fit.points << " points, error "
               << f.fit.start_error << " -> " << f.fit.error << ", " << f.fit.evaluations << " evaluations";
     if (f.truth)
-      std::cout << "; against the truth: centre " << f.centre_error_m << " m, heading " << std::setprecision(2) << f.heading_error_deg
+      std::cout << "; against the truth: centre " << f.error.centre_m << " m, heading " << std::setprecision(2) << f.error.heading_deg
                 << " deg";
     std::cout << "\n";
   }

@@ -21,6 +21,7 @@
 #include "io/kitti_scene.h"
 #include "io/nuscenes_scene.h"
 #include "match/lidar_fit.h"
+#include "match/lidar_scene_fit.h"
 #include "scene/scene.h"
 
 namespace fs = std::filesystem;
@@ -38,23 +39,13 @@ struct Vehicle {
   int points_in_box = 0;
 };
 
-double heading_of(const Rigid3& p) {
-  const Eigen::Vector3d nose = p.rotation * Eigen::Vector3d::UnitX();
-  return std::atan2(-nose.z(), nose.x());
-}
-
 std::vector<Vehicle> vehicles_of(const std::string& frame, const std::string& scene_path) {
   const Scene s = load_scene(scene_path);
   const SceneData data = load_scene_data(s);
   const Rig rig = s.rig();
   std::vector<Vehicle> out;
-  std::size_t lidar = 0;
-  for (std::size_t i = 0; i < rig.sensors().size(); ++i)
-    if (!rig.sensor(i).is_pinhole()) lidar = i;
-  const Rigid3 world_from_lidar = rig.sensor_from_world(lidar).inverse();
-  std::vector<Eigen::Vector3f> cloud;
-  for (const Eigen::Vector3f& p : data.clouds.at(rig.sensor(lidar).name).points)
-    cloud.push_back((world_from_lidar * p.cast<double>()).cast<float>());
+  const LidarInWorld lidar = lidar_in_world(s, data);
+  const std::vector<Eigen::Vector3f>& cloud = lidar.points;
   auto cameras = std::make_shared<std::vector<FitCamera>>();
   OpticalTermOptions optical;
   optical.gradient_upsample = 1;  // whole 1600 x 900 images: no 4x window
@@ -69,7 +60,7 @@ std::vector<Vehicle> vehicles_of(const std::string& frame, const std::string& sc
     v.model = data.models[m];
     v.truth = s.models[m].world_from_model;
     v.cloud = cloud;
-    v.lidar = world_from_lidar.translation;
+    v.lidar = lidar.origin;
     v.cameras = cameras;
     const Rigid3 inv = v.truth.inverse();
     for (const Eigen::Vector3f& p : cloud) {
@@ -86,8 +77,8 @@ struct Outcome {
 };
 
 Outcome judge(const Vehicle& v, const Rigid3& pose) {
-  const Eigen::Vector3d d = pose.translation - v.truth.translation;
-  return {std::hypot(d.x(), d.z()), std::abs(std::remainder(heading_of(pose) - heading_of(v.truth), 2 * M_PI)) * 180 / M_PI, 0, 0};
+  const GroundPoseError e = ground_pose_error(pose, v.truth);
+  return {e.centre_m, e.heading_deg, 0, 0};
 }
 
 }  // namespace

@@ -27,24 +27,37 @@ double heading_of(const Rigid3& p) {
 
 bool has_lidar(const Scene& scene) { return lidar_of(scene).has_value(); }
 
-std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {
-  options.validate();
+LidarInWorld lidar_in_world(const Scene& scene, const SceneData& data) {
   const std::string file = scene.path.empty() ? "<scene>" : scene.path;
   const auto l = lidar_of(scene);
   if (!l) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
+  const Rig rig = scene.rig();
+  const auto cloud = data.clouds.find(rig.sensor(*l).name);
+  if (cloud == data.clouds.end()) throw InputError(file, "sensors", "the lidar '" + rig.sensor(*l).name + "' has no data");
+  const Rigid3 world_from_lidar = rig.sensor_from_world(*l).inverse();
+  LidarInWorld out;
+  out.origin = world_from_lidar.translation;
+  out.points.reserve(cloud->second.size());
+  for (const Eigen::Vector3f& p : cloud->second.points) out.points.push_back((world_from_lidar * p.cast<double>()).cast<float>());
+  return out;
+}
+
+GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth) {
+  const Eigen::Vector3d d = estimate.translation - truth.translation;
+  return {std::hypot(d.x(), d.z()), std::abs(std::remainder(heading_of(estimate) - heading_of(truth), 2 * M_PI)) * 180 / M_PI};
+}
+
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {
+  options.validate();
+  const std::string file = scene.path.empty() ? "<scene>" : scene.path;
+  if (!lidar_of(scene)) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
   if (scene.models.empty()) throw InputError(file, "models", "has no model to fit");
   if (init == MatchInit::headings) throw InputError("<command line>", "--init", "headings is for the paper's rig; a lidar fit starts from pose, truth or perturb");
   const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
   if ((init == MatchInit::truth || init == MatchInit::perturb) && !has_truth)
     throw InputError(file, "truth", std::string("--init ") + to_string(init) + " needs the models' true poses in the scene");
   const SceneData data = load_scene_data(scene);
-  const Rig rig = scene.rig();
-  const auto cloud = data.clouds.find(rig.sensor(*l).name);
-  if (cloud == data.clouds.end()) throw InputError(file, "sensors", "the lidar '" + rig.sensor(*l).name + "' has no data");
-  const Rigid3 world_from_lidar = rig.sensor_from_world(*l).inverse();
-  std::vector<Eigen::Vector3f> in_world;
-  in_world.reserve(cloud->second.size());
-  for (const Eigen::Vector3f& p : cloud->second.points) in_world.push_back((world_from_lidar * p.cast<double>()).cast<float>());
+  const LidarInWorld lidar = lidar_in_world(scene, data);
   std::vector<LidarModelFit> out;
   for (std::size_t m = 0; m < scene.models.size(); ++m) {
     LidarModelFit f;
@@ -58,13 +71,8 @@ std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init
       f.start = Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * f.start.rotation,
                        f.start.translation + Eigen::Vector3d(dx, 0, dz));
     }
-    f.fit = fit_model_to_lidar(data.models[m], f.start, in_world, world_from_lidar.translation, options);
-    if (f.truth) {
-      const Eigen::Vector3d d = f.fit.world_from_model.translation - f.truth->translation;
-      f.centre_error_m = std::hypot(d.x(), d.z());
-      f.heading_error_deg =
-          std::abs(std::remainder(heading_of(f.fit.world_from_model) - heading_of(*f.truth), 2 * M_PI)) * 180 / M_PI;
-    }
+    f.fit = fit_model_to_lidar(data.models[m], f.start, lidar.points, lidar.origin, options);
+    if (f.truth) f.error = ground_pose_error(f.fit.world_from_model, *f.truth);
     out.push_back(std::move(f));
   }
   return out;

@@ -19,12 +19,27 @@ namespace mv {
 // Whether the scene's first range sensor is a lidar (then match works through this).
 bool has_lidar(const Scene& scene);
 
+// The first lidar's points in the world frame (metres) and the lidar's origin there.
+// Throws InputError for a scene without a lidar or without its data.
+struct LidarInWorld {
+  std::vector<Eigen::Vector3f> points;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+};
+LidarInWorld lidar_in_world(const Scene& scene, const SceneData& data);
+
+// A fitted pose against the truth: the horizontal (world x-z) distance of the centres,
+// metres, and the heading difference about world +y, degrees in [0, 180].
+struct GroundPoseError {
+  double centre_m = 0, heading_deg = 0;
+};
+GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth);
+
 struct LidarModelFit {
   std::string model;                 // ModelEntry::name
   Rigid3 start;                      // world_from_model the search began from
   LidarFitResult fit;
   std::optional<Rigid3> truth;       // the scene's truth for this model, when it has one
-  double centre_error_m = 0, heading_error_deg = 0;  // against the truth (horizontal centre; heading about +y)
+  GroundPoseError error;             // against the truth, when it has one
 };
 
 // Every model of `scene`: start from its scene pose (MatchInit::pose), its truth
