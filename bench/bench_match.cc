@@ -541,6 +541,50 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
   return 0;
 }
 
+// --ground-profile: per frame, the ground fitted around the model (match/ground_contact.h)
+// at the truth and at the perturbed start: inliers, 1-sigmas, and the angle between the
+// fitted normal and the true up axis (the vehicles stand level in the simulator).
+int ground_profile(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
+  std::vector<double> at_truth, at_start;
+  for (int i = first; i < first + frames; ++i) {
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const MatchInputs& in = bf.inputs;
+    const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const Model m = matched_model(bf.model, th, settings.base);
+    const Eigen::Vector3d lo = m.bbox_min(), hi = m.bbox_max();
+    const Eigen::Vector3d up = th.platform_from_model0().rotation * Eigen::Vector3d::UnitY();
+    std::printf("frame %2d %-20s %3.0f m %02.0f h", i, vehicle_name(bf.options.vehicles[0]).c_str(), bf.options.range_m,
+                bf.options.time_hours);
+    const MatchParams starts[2] = {MatchParams{}, sample_perturbation(th, settings.base.perturbation, settings.base.seed + i)};
+    for (int k = 0; k < 2; ++k) {
+      const std::optional<GroundPlane> g = estimate_ground(th, starts[k], *in.data.range, lo, hi, settings.base.ground);
+      if (!g) {
+        std::printf(" | %s: none", k ? "start" : "truth");
+        continue;
+      }
+      const Eigen::Vector3d n = th.platform_from_model(starts[k]).rotation * g->normal_in_model();
+      const double err = std::acos(std::clamp(n.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+      (k ? at_start : at_truth).push_back(err);
+      // The error of the rested model's up (only the measured components taken).
+      std::array<bool, 2> taken{};
+      const MatchParams rested = rest_on_ground(th, starts[k], *g, lo, hi, settings.base.ground.max_sigma_deg, &taken);
+      const Eigen::Vector3d u = th.platform_from_model(rested).rotation * Eigen::Vector3d::UnitY();
+      const Eigen::Vector3d u0 = th.platform_from_model(starts[k]).rotation * Eigen::Vector3d::UnitY();
+      const double rested_err = std::acos(std::clamp(u.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+      const double before = std::acos(std::clamp(u0.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+      std::printf(" | %s: %3d pts sigma along %.2f across %.2f deg rms %.3f m, normal %.2f, up %.2f -> %.2f deg (%c%c)",
+                  k ? "start" : "truth", g->points, g->sigma_along_deg, g->sigma_across_deg, g->rms_m, err, before,
+                  rested_err, taken[0] ? 'A' : '-', taken[1] ? 'X' : '-');
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  std::printf("normal error, degrees: at the truth median %.2f p90 %.2f (%zu fits); at the start median %.2f p90 %.2f (%zu fits)\n",
+              quantile(at_truth, 0.5), quantile(at_truth, 0.9), at_truth.size(), quantile(at_start, 0.5),
+              quantile(at_start, 0.9), at_start.size());
+  return 0;
+}
+
 // The confidence's calibration (match/confidence.h) on the full match: how often each
 // verdict is right, and what share of the failures it flags (not "matched").
 void print_verdicts(const Variant& v) {
@@ -789,7 +833,7 @@ int accuracy_main(int argc, char** argv) {
   CLI::App app{"bench_match --accuracy: coregistration accuracy on simulated frames (docs/matching.md)"};
   int frames = 60, first = 0, range_grid = -1;
   std::uint64_t seed = 1;
-  bool accuracy = false, flir_profile = false, sensitivity = false, flir_dump = false, diag = false;
+  bool accuracy = false, flir_profile = false, sensitivity = false, flir_dump = false, diag = false, ground_profile = false;
   std::string options_file;
   std::vector<std::string> assignments;
   mv::BenchSettings settings;
@@ -801,6 +845,7 @@ int accuracy_main(int argc, char** argv) {
   app.add_flag("--sensitivity", sensitivity, "each term's rise for a small move from the truth");
   app.add_flag("--flir-dump", flir_dump, "the fine FLIR term's minimum over the offset box at the truth");
   app.add_option("--range-grid", range_grid, "frame I's range term per LADAR pixel")->check(CLI::Range(0, 100000));
+  app.add_flag("--ground-profile", ground_profile, "per frame: the ground fitted around the model against the true up axis");
   app.add_flag("--diag", diag, "per frame: start, final and truth errors, and a search from the truth");
   app.add_option("--options", options_file, "match options file (YAML; docs/matching.md)");
   app.add_option("--set", assignments, "one match option, key=value (repeatable; after --options)");
@@ -825,6 +870,7 @@ int accuracy_main(int argc, char** argv) {
   if (flir_dump) return mv::flir_dump(settings, frames, seed);
   if (range_grid >= 0) return mv::range_grid(settings, range_grid, seed);
   if (diag) return mv::diagnose(settings, frames, seed, first);
+  if (ground_profile) return mv::ground_profile(settings, frames, seed, first);
   return mv::accuracy(settings, frames, seed);
 }
 

@@ -156,6 +156,23 @@ std::vector<MatchOptionField> make_fields() {
                    "width of the band around the silhouette the region contrast compares with, FLIR pixels"));
   f.push_back(real("offset_scan.flir_region_scale", [](MatchOptions& o) -> double& { return o.flir_region_scale; }, 0.001, 1e6,
                    "grey levels of region contrast worth one unit of FLIR term"));
+  // Ground contact (match/ground_contact.h), after the range stage.
+  f.push_back(boolean("ground.enabled", [](MatchOptions& o) -> bool& { return o.ground.enabled; },
+                      "after the range stage, rest the model on the ground fitted to the range returns around it"));
+  f.push_back(boolean("ground.hold_tilt", [](MatchOptions& o) -> bool& { return o.ground.hold_tilt; },
+                      "once rested on the ground, the later stages hold pitch and roll"));
+  f.push_back(real("ground.annulus_m", [](MatchOptions& o) -> double& { return o.ground.annulus_m; }, 0.1, 100,
+                   "ground returns from the model's footprint out to this far beyond it, metres"));
+  f.push_back(real("ground.clearance_m", [](MatchOptions& o) -> double& { return o.ground.clearance_m; }, 0, 100,
+                   "ground returns at least this far outside the model's footprint, metres"));
+  f.push_back(real("ground.height_window_m", [](MatchOptions& o) -> double& { return o.ground.height_window_m; }, 0.01, 100,
+                   "ground returns within this height of the model's lowest point, metres"));
+  f.push_back(real("ground.robust_cutoff_sigmas", [](MatchOptions& o) -> double& { return o.ground.robust_cutoff_sigmas; }, 0.5, 100,
+                   "Tukey cut-off of the ground fit's height residuals, in each return's height uncertainties"));
+  f.push_back(integer<int>("ground.min_points", [](MatchOptions& o) -> int& { return o.ground.min_points; }, 3, 1e6,
+                           "fewer ground inliers than this: the model is not rested on the ground"));
+  f.push_back(real("ground.max_sigma_deg", [](MatchOptions& o) -> double& { return o.ground.max_sigma_deg; }, 0.001, 90,
+                   "a tilt component (along or across the line of sight) is taken from the fit only where its 1-sigma is below this, degrees"));
   // Model reduction (model/reduce.h), lengths in footprints: the colour pixel at the start's depth.
   f.push_back(boolean("reduction.enabled", [](MatchOptions& o) -> bool& { return o.reduce_model; },
                       "match a model reduced to the colour camera's footprint at the start's depth"));

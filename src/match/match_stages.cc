@@ -38,6 +38,8 @@ MatchStages::MatchStages(const Model& model_, const MatchInputs& inputs, const M
       error(predictor, start_, inputs.data, options.error),
       so(search_options(start_, options)),
       centre_in_model(model_.bbox_min() + 0.5 * model_.size()),
+      model_min(model_.bbox_min()),
+      model_max(model_.bbox_min() + model_.size()),
       use_flir_region(options.flir_region_scan && error.uses_flir() && so.free[kFlirDx] && so.free[kFlirDy]) {
   if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {
     MatchErrorOptions co = o.error;
@@ -214,6 +216,20 @@ SearchResult MatchStages::range_stage() {
   return rr;
 }
 
+bool MatchStages::ground_contact(MatchParams& p) {
+  ground_.reset();
+  if (!o.ground.enabled || !in.data.range || !error.uses_range() || !so.free[kDpitch] || !so.free[kDroll]) return false;
+  const std::optional<GroundPlane> g = estimate_ground(start, p, *in.data.range, model_min, model_max, o.ground);
+  if (!g) return false;
+  std::array<bool, 2> taken{};
+  const MatchParams rested = rest_on_ground(start, p, *g, model_min, model_max, o.ground.max_sigma_deg, &taken);
+  if (!taken[0] && !taken[1]) return false;
+  ground_ = g;
+  p = rested;
+  if (o.ground.hold_tilt) so.free[kDpitch] = so.free[kDroll] = false;
+  return true;
+}
+
 // Stage 2 (colour_scan.*), from `base` (moved to the best candidate); returns the
 // evaluations made.
 int MatchStages::colour_scan(MatchParams& base) {
@@ -271,6 +287,7 @@ SearchResult MatchStages::search_with_restarts(const TraceSink& trace) {
     return c;
   }
   MatchParams base = ranged.params;
+  ground_contact(base);
   evaluations += colour_scan(base);
   if (!coarse || o.restarts <= 0 || !so.free[kDheading]) {
     SearchResult r = search(base, trace);

@@ -5,6 +5,9 @@
 //   start (MatchInit)                       the hypothesis the search is relative to
 //   1. range stage       range_stage.*      range term alone: position, depth, heading,
 //                                           from the start and +-k restart_deg
+//   1b. ground contact   ground.*           the ground fitted around the object, the model
+//                                           rested on it (up = its normal); pitch and roll
+//                                           then held (ground.hold_tilt)
 //   2. colour scan       colour_scan.*      colour term alone: the lateral shift over a
 //                                           grid, the FLIR and LADAR offsets compensating;
 //                                           then the FLIR offset over its box
@@ -76,6 +79,11 @@ class MatchStages {
   // +-k restart_heading_deg (k = 1..restarts), the fine pass from the coarse result with
   // the lowest coarse error (ties to the earlier start). Only the winner's trace is kept.
   SearchResult range_stage();
+  // Stage 1b: rests the model at p on the ground fitted around it (p changed) and,
+  // with ground.hold_tilt, holds pitch and roll from then on. Returns whether it did.
+  bool ground_contact(MatchParams& p);
+  // The ground fitted at the last ground_contact, if any.
+  const std::optional<GroundPlane>& ground() const { return ground_; }
   int colour_scan(MatchParams& base);
   SearchResult search_with_restarts(const TraceSink& trace);
   // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
@@ -104,11 +112,13 @@ class MatchStages {
   const std::atomic<bool>* cancel;
   const FeaturePredictor predictor;
   const MatchError error;  // the fine match error (error.*)
-  const SearchOptions so;
+  SearchOptions so;  // pitch and roll become locked once the ground holds them
   std::optional<MatchError> coarse;  // blurred gradients (coarse.*); none without optical terms or at blur 0
   bool hold_ladar_in_coarse = false;  // set once the range stage and the colour scan have placed the LADAR offset
   cv::Mat flir_grey;  // made on first use
   const Eigen::Vector3d centre_in_model;
+  const Eigen::Vector3d model_min, model_max;  // the matched model's bounding box, model frame
+  std::optional<GroundPlane> ground_;
   const bool use_flir_region;
   std::vector<RivalBasin> rivals_;
 };

@@ -28,6 +28,7 @@
 #include "match/search.h"
 #include "model/model.h"
 #include "match/confidence.h"
+#include "match/ground_contact.h"
 #include "model/reduce.h"
 #include "scene/scene.h"
 
@@ -157,6 +158,10 @@ struct MatchOptions {
   double colour_scan_px = 6.0;
   double colour_scan_step_px = 0.5;
   double colour_scan_blur_px = 0.7;
+  // After the range stage (needs range data): the ground around the object fitted from
+  // the range returns and the model rested on it, its up axis the ground's normal;
+  // with ground.hold_tilt the later stages hold pitch and roll (match/ground_contact.h).
+  GroundContactOptions ground;
 };
 
 // One frame, in memory (what a scene and its data files give, or a simulated frame).
