@@ -70,6 +70,21 @@ void print_confidence(const MatchConfidence& c) {
             << " px; LADAR " << v(kLadarDx) << ", " << v(kLadarDy) << " px\n";
 }
 
+// The ground the model was rested on (match/ground_contact.h), if any.
+void print_ground(const MatchResult& r) {
+  if (!r.ground) {
+    std::cout << "ground: not fitted (too few range returns around the model, or ground.enabled false)\n";
+    return;
+  }
+  const GroundPlane& g = *r.ground;
+  std::ostringstream s;
+  s << std::setprecision(2) << std::fixed << "ground: slope 1-sigma " << g.sigma_along_deg << " deg along the line of sight ("
+    << (r.ground_taken[0] ? "taken" : "not measured") << ", within " << std::setprecision(0) << g.annulus_along_m
+    << " m), " << std::setprecision(2) << g.sigma_across_deg << " deg across (" << (r.ground_taken[1] ? "taken" : "not measured")
+    << ", within " << std::setprecision(0) << g.annulus_across_m << " m); " << g.points << " range returns\n";
+  std::cout << s.str();
+}
+
 // A lidar scene: every model fitted to the lidar's points (match/lidar_scene_fit.h).
 int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& options) {
   if (!a.trace.empty()) throw InputError("<command line>", "--trace", "is not written for a lidar fit yet");
@@ -131,6 +146,7 @@ int run(const MatchArgs& a) {
               << " deg, tilt " << e.tilt_deg << " deg, FLIR " << e.flir_px << " px, LADAR " << e.ladar_px << " px\n";
   }
   print_confidence(result.confidence);
+  print_ground(result);
   std::cout << "accepted steps " << steps.accepted_steps << ", evaluations " << steps.evaluations << ", " << std::setprecision(2)
             << result.seconds << " s\n";
   std::cout << "wrote " << a.out << (trace ? " and " + a.trace : std::string()) << "\n";

@@ -108,6 +108,18 @@ TEST(MatchCli, RefinesAPerturbedStartAndWritesALoadableResultAndTrace) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("against the truth"), std::string::npos) << r.out;
   EXPECT_EQ(run(dir, "info result.yaml").status, 0);
+  // The result records what the match found; its position error is the distance
+  // between the result's and the truth's object positions in the platform frame.
+  const mv::Scene result = mv::load_scene(dir.file("result.yaml"));
+  ASSERT_TRUE(result.match);
+  EXPECT_EQ(result.match->model, result.models.at(0).name);
+  EXPECT_TRUE(result.match->verdict == "matched" || result.match->verdict == "ambiguous") << result.match->verdict;
+  EXPECT_GT(result.match->sigma.count("dx"), 0u);
+  ASSERT_TRUE(result.truth);
+  const mv::Rigid3 found = result.platform_from_world * result.models.at(0).world_from_model;
+  const mv::Rigid3 truth = result.truth->platform_from_world * result.truth->world_from_model.at(0);
+  EXPECT_NEAR(result.match->errors.at("position_m"), (found.translation - truth.translation).norm(), 1e-6);
+  EXPECT_LT(result.match->errors.at("position_m"), 0.25);
   const std::string trace = slurp(dir.file("trace.jsonl"));
   EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 1);
   EXPECT_EQ(run(dir, "render frame/scene.yaml --trace trace.jsonl --step 1 --view range-vs-model --out step1.png --size 320x200").status, 0);

@@ -126,6 +126,7 @@ struct Outcome {
   bool success = false;
   std::string model;  // the frame's vehicle (vehicle_name)
   MatchVerdict verdict = MatchVerdict::matched;
+  std::string flagged;  // the confidence's ambiguous parameters, comma-separated
   double range_m = 0; // the frame's range
 };
 
@@ -666,6 +667,7 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
         o.seconds = r.seconds;
         o.success = success(o.e, variants[v].judges_flir, variants[v].judges_ladar);
         o.verdict = r.confidence.verdict;
+        for (const std::string& a : r.confidence.ambiguous_in) o.flagged += (o.flagged.empty() ? "" : ",") + a;
       }
       o.model = vehicle_name(so.vehicles[0]);
       o.range_m = so.range_m;
@@ -676,9 +678,12 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
       const Outcome& icp = variants[3].runs.back();
       std::fprintf(stderr, "          ICP: pos %.3f m hdg %.2f deg rot %.2f deg %.3f s\n", icp.e.position_m, icp.e.heading_deg, icp.e.rotation_deg, icp.seconds);
     }
-    std::fprintf(stderr, "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg flir %.2f px ladar %.2f px %s %.2f s\n", i,
-                 vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
-                 full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds);
+    std::fprintf(stderr,
+                 "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg tilt %.2f deg flir %.2f px ladar %.2f px %s %.2f s  "
+                 "%s%s%s\n",
+                 i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
+                 full.e.tilt_deg, full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds,
+                 to_string(full.verdict), full.flagged.empty() ? "" : ": ", full.flagged.c_str());
   }
   if (settings.frames_from == "users")
     std::printf("\nCoregistration accuracy: %d simulated frames (the shared meshes and the built-ins; headings 0-360°; 60-200 m; "

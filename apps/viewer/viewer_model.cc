@@ -406,6 +406,7 @@ void ViewerModel::update() {
                     r.search.accepted_steps, r.search.evaluations, r.search.start_terms.total, r.search.terms.total,
                     r.seconds);
       status_ = buf;
+      if (st == MatchState::done) status_ += std::string("; verdict: ") + to_string(r.confidence.verdict) + " (" + r.confidence.reason + ")";
     }
   }
 }

@@ -217,11 +217,14 @@ TEST(ViewerModel, SearchFromAPerturbedStartFollowsEveryStepToTheRefinedRig) {
   const auto total = m.term_series("total");
   for (std::size_t i = 1; i < total.size(); ++i)
     if (trace[i].phase == "search") {
-      EXPECT_LE(total[i], total[i - 1] + 1e-9) << "step " << i;
+      EXPECT_LE(total[i], total[i - 1] + 1e-9) << "step " << i << " after " << trace[i - 1].phase;
     }
   EXPECT_LT(total.back(), total.front());
   const Rig& refined = m.match().result()->rig;
   EXPECT_NEAR((m.rig().platform_from_world().translation - refined.platform_from_world().translation).norm(), 0, 1e-9);
+  // The status line gives the result's verdict.
+  EXPECT_NE(m.status().find(std::string("verdict: ") + to_string(m.match().result()->confidence.verdict)), std::string::npos)
+      << m.status();
   // Scrubbing back to the start shows the start's rig.
   m.show_step(0);
   EXPECT_FALSE(m.follow_latest);

@@ -29,7 +29,9 @@ TEST(OpenCalibScene, SharedFramesImportWithTheirDistortion) {
     import_cloud_with_camera(f, (out / (std::string(folder) + ".yaml")).string(), &r);
     EXPECT_EQ(r.image_width, 1920);
     EXPECT_EQ(r.image_height, 1200);
-    if (std::string(folder) == "manual_calib") EXPECT_NE(r.note.find("1920x1080"), std::string::npos) << r.note;
+    if (std::string(folder) == "manual_calib") {
+      EXPECT_NE(r.note.find("1920x1080"), std::string::npos) << r.note;
+    }
     const Scene s = load_scene((out / (std::string(folder) + ".yaml")).string());
     const Rig rig = s.rig();
     const Pinhole& k = rig.sensor(0).pinhole();
@@ -55,7 +57,9 @@ TEST(OpenCalibScene, SharedFramesImportWithTheirDistortion) {
     EXPECT_GT(compared, 300);
     // The lidar estimated from the cloud: the auto frame records rings (its beam count).
     const SpinningLidar& l = std::get<SpinningLidar>(rig.sensor(1).model);
-    if (!sweep.ring.empty()) EXPECT_EQ(static_cast<std::size_t>(l.rows()), std::set<int>(sweep.ring.begin(), sweep.ring.end()).size());
+    if (!sweep.ring.empty()) {
+      EXPECT_EQ(static_cast<std::size_t>(l.rows()), std::set<int>(sweep.ring.begin(), sweep.ring.end()).size());
+    }
   }
   CloudCameraFiles bad{(root / "manual_calib/0.pcd").string(), (root / "manual_calib/0.png").string(),
                        (root / "manual_calib/top_center_lidar-to-center_camera-extrinsic.json").string(),

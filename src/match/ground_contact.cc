@@ -29,10 +29,12 @@ double tukey_weight(double r, double c) {
 
 }  // namespace
 
-std::optional<GroundPlane> estimate_ground(const Hypothesis& h, const MatchParams& p, const RangeImage& range,
-                                           const Eigen::Vector3d& model_min, const Eigen::Vector3d& model_max,
-                                           const GroundContactOptions& o) {
-  if (!h.range || range.width <= 0 || !h.rig.sensor(*h.range).is_pinhole()) return std::nullopt;
+namespace {
+
+// One plane fit over the returns out to `annulus_m` beyond the footprint.
+std::optional<GroundPlane> fit_ground(const Hypothesis& h, const MatchParams& p, const RangeImage& range,
+                                      const Eigen::Vector3d& model_min, const Eigen::Vector3d& model_max,
+                                      const GroundContactOptions& o, double annulus_m) {
   const Rig rig = h.rig_at(p);
   const Pinhole& k = rig.sensor(*h.range).pinhole();
   const Rigid3 model_from_sensor = (rig.sensor_from_world(*h.range) * h.world_from_model).inverse();
@@ -51,7 +53,7 @@ std::optional<GroundPlane> estimate_ground(const Hypothesis& h, const MatchParam
       const Eigen::Vector3d x = model_from_sensor * back_project_range(k, u, v, d);
       const double out = distance_outside_footprint(x.x(), x.z(), model_min, model_max);
       const double height = x.y() - model_min.y();
-      if (out < o.clearance_m || out > o.annulus_m || std::abs(height) > o.height_window_m) continue;
+      if (out < std::max(o.clearance_m, o.clearance_px * d / k.su) || out > annulus_m || std::abs(height) > o.height_window_m) continue;
       pts.push_back({{x.x(), height, x.z()}, std::max(0.02, d / k.sv / std::sqrt(12.0))});
     }
   if (static_cast<int>(pts.size()) < o.min_points) return std::nullopt;
@@ -104,6 +106,39 @@ std::optional<GroundPlane> estimate_ground(const Hypothesis& h, const MatchParam
   g.sigma_across_deg = std::sqrt(std::max(0.0, across.dot(c2 * across))) * kDeg;
   g.rms_m = std::sqrt(wr2 / std::max(wsum, 1e-12));
   g.points = inliers;
+  g.annulus_along_m = g.annulus_across_m = annulus_m;
+  return g;
+}
+
+}  // namespace
+
+std::optional<GroundPlane> estimate_ground(const Hypothesis& h, const MatchParams& p, const RangeImage& range,
+                                           const Eigen::Vector3d& model_min, const Eigen::Vector3d& model_max,
+                                           const GroundContactOptions& o) {
+  if (!h.range || range.width <= 0 || !h.rig.sensor(*h.range).is_pinhole()) return std::nullopt;
+  std::optional<GroundPlane> along, across, widest;
+  const double step = std::max(0.1, std::min(o.annulus_step_m, o.annulus_m));
+  for (double a = step;; a = std::min(o.annulus_m, a + step)) {
+    const std::optional<GroundPlane> g = fit_ground(h, p, range, model_min, model_max, o, a);
+    if (g) {
+      widest = g;
+      if (!along && g->sigma_along_deg <= o.max_sigma_deg) along = g;
+      if (!across && g->sigma_across_deg <= o.max_sigma_deg) across = g;
+    }
+    if ((along && across) || a >= o.annulus_m) break;
+  }
+  if (!widest) return std::nullopt;
+  if (!along) along = widest;
+  if (!across) across = widest;
+  // The slope vector from each component's own fit: along t from `along`, across n from `across`.
+  GroundPlane g = *widest;
+  const Eigen::Vector2d t = g.toward_sensor, n(-t.y(), t.x());
+  const Eigen::Vector2d sa(along->slope_x, along->slope_z), sc(across->slope_x, across->slope_z);
+  const Eigen::Vector2d s = sa.dot(t) * t + sc.dot(n) * n;
+  g.slope_x = s.x(), g.slope_z = s.y();
+  g.sigma_along_deg = along->sigma_along_deg, g.annulus_along_m = along->annulus_along_m;
+  g.sigma_across_deg = across->sigma_across_deg, g.annulus_across_m = across->annulus_across_m;
+  g.offset_m = across->offset_m;
   return g;
 }
 

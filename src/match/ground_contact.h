@@ -32,16 +32,22 @@ namespace mv {
 struct GroundContactOptions {
   bool enabled = true;
   // Ground returns are taken from the model's footprint (its bounding box in model x
-  // and z) out to annulus_m beyond it, but at least clearance_m outside it (returns of
-  // the hull itself, smeared by the footprint and the position's error, stay out).
-  // 12 m: at 100-200 m one LADAR row covers 10-20 m of ground (mast 2.5 m), so the
-  // slope along the line of sight needs rows that far apart; the choice assumes the
-  // ground is one plane within about 15 m of the vehicle. Where it is not, the fit's
-  // chi-square inflates its sigmas and the component is not taken. With 4 m the slope
-  // along the line of sight was measured only up to ~100 m (built-in benchmark, seed 1:
-  // 43 of 60 within the tilt rule, against 56 with 12 m).
+  // and z) out to an annulus beyond it, but at least clearance_m (and clearance_px
+  // range pixels) outside it, so that returns of the hull itself, smeared by the
+  // footprint and the position's error, stay out. The annulus starts at
+  // annulus_step_m and grows by that step up to annulus_m until both slope components
+  // are measured; each component is taken from the smallest annulus that measures it.
+  // Far off one LADAR row covers 10-20 m of ground (mast 2.5 m at 100-200 m), so the
+  // slope along the line of sight needs rows 12 m out. Default: one annulus of 12 m.
+  // Growing from 4 m (the ground nearest the wheels first) did worse on the built-in
+  // benchmark (seed 1: 51 of 60 within the tilt rule against 56): at 120-150 m the
+  // small annuli's few returns gave confident slopes 2-4 degrees off. The choice
+  // assumes the ground is one plane within about 15 m of the vehicle; where it is not,
+  // the fit's chi-square inflates its sigmas and the component is not taken.
+  double annulus_step_m = 12.0;
   double annulus_m = 12.0;
   double clearance_m = 0.5;
+  double clearance_px = 2.0;  // range pixels' widths at the return's range
   // Only returns within this height of the model's lowest point (clutter, the hull's
   // upper parts and returns far behind stay out of the fit), metres.
   double height_window_m = 1.0;
@@ -68,14 +74,17 @@ struct GroundPlane {
   // slope along the line of sight is hardly measured while the slope across it is.
   Eigen::Vector2d toward_sensor = Eigen::Vector2d(1, 0);
   double sigma_along_deg = 0, sigma_across_deg = 0;
+  double annulus_along_m = 0, annulus_across_m = 0;  // the annulus each component was fitted in, metres
   double rms_m = 0;                         // weighted rms of the inliers' heights, metres
-  int points = 0;                           // inliers (Tukey weight > 0)
+  int points = 0;                           // inliers (Tukey weight > 0) of the widest fit used
   // The plane's unit normal in the model frame (+y side).
   Eigen::Vector3d normal_in_model() const;
 };
 
 // Fits the ground around the model at hypothesis parameters p from the range image
-// of sensor `h.range`. `model_min`/`model_max`: the model's bounding box, model frame,
+// of sensor `h.range`, in growing annuli (GroundContactOptions): each slope component
+// comes from the smallest annulus whose 1-sigma for it is at most max_sigma_deg, or
+// from the widest when none is. `model_min`/`model_max`: the model's bounding box, model frame,
 // metres. Empty when there is no range sensor or image, or fewer than min_points
 // ground returns.
 std::optional<GroundPlane> estimate_ground(const Hypothesis& h, const MatchParams& p, const RangeImage& range,

@@ -57,6 +57,16 @@ TEST(GroundContact, RecoversAHandWrittenSlopedPlaneAndRestsTheModelOnIt) {
   EXPECT_GT(g->points, 50);
   EXPECT_LT(g->sigma_along_deg, 0.5);
   EXPECT_LT(g->sigma_across_deg, 0.5);
+  EXPECT_EQ(g->annulus_along_m, 12.0);
+  // Growing from 4 m: at 40 m the nearest annulus already measures both components.
+  GroundContactOptions growing = o;
+  growing.annulus_step_m = 4;
+  const std::optional<GroundPlane> near = estimate_ground(h, MatchParams{}, img, lo, hi, growing);
+  ASSERT_TRUE(near);
+  EXPECT_EQ(near->annulus_along_m, 4.0);
+  EXPECT_EQ(near->annulus_across_m, 4.0);
+  EXPECT_NEAR(near->slope_x, sx, 2e-3);
+  EXPECT_NEAR(near->slope_z, sz, 2e-3);
   // Resting: the model's up becomes the plane's normal, and its bottom centre stays.
   std::array<bool, 2> taken{};
   const MatchParams p = rest_on_ground(h, MatchParams{}, *g, lo, hi, o.max_sigma_deg, &taken);
@@ -95,7 +105,7 @@ SimOptions level_frame(double range_m) {
 TEST(GroundContact, ATiltedStartIsRestedLevelOnTheSimulatedGround) {
   // Within 0.3 degrees at 70 m and 0.5 at 160 m, where one LADAR row covers ~25 m of
   // ground and the slope along the line of sight rests on two or three rows.
-  for (const auto [range, bound_deg] : {std::pair{70.0, 0.3}, std::pair{160.0, 0.5}}) {
+  for (const auto& [range, bound_deg] : {std::pair{70.0, 0.3}, std::pair{160.0, 0.5}}) {
     SCOPED_TRACE(range);
     const SimOptions so = level_frame(range);
     const SimFrame f = simulate_frame(so);

@@ -310,11 +310,12 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
       predictor_->predict_edges(rs.pinhole(), rig.sensor_from_world(sensor), start_.world_from_model, options_.edges);
   const double inv_sat = 1.0 / image.saturation;
   const double spacing = std::max(0.25, o.sample_spacing_px);
-  double score = 0;
+  double score = 0, weight_sum = 0;
   samples = 0;
   edge_count = 0;
   for (const PredictedEdge& e : pe.edges) {
     if (!internal_edges && e.kind == EdgeKind::internal) continue;
+    const double weight = e.kind == EdgeKind::internal ? o.internal_edge_weight : 1.0;
     ++edge_count;
     const Eigen::Vector2d d = e.b_pixel - e.a_pixel;
     const double len = d.norm();
@@ -350,7 +351,8 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
         offsets.push_back(best_t);
       }
     }
-    score += edge_score;
+    score += weight * edge_score;
+    weight_sum += weight * edge_samples;
     samples += edge_samples;
     if (details && edge_samples > 0) {
       std::nth_element(offsets.begin(), offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2), offsets.end());
@@ -359,7 +361,7 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
                           edge_score / edge_samples});
     }
   }
-  return samples > 0 ? 1.0 - score / samples : 1.0;
+  return weight_sum > 0 ? 1.0 - score / weight_sum : 1.0;
 }
 
 ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const {

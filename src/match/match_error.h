@@ -113,6 +113,8 @@ struct OpticalTermOptions {
   double tangential_weight = 1.0;
   bool color_internal_edges = true;
   bool flir_internal_edges = false;
+  // Weight of an internal edge's sample against a silhouette's in the mean score.
+  double internal_edge_weight = 1.0;
   // FLIR contrast polarity at the silhouette: +1 = the object is hotter (brighter)
   // than its surroundings, so across a silhouette edge the grey level rises INTO the
   // object and only -g.n_out (n_out the outward normal) earns; 0 = unsigned |g.n| as

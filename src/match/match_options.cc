@@ -161,10 +161,14 @@ std::vector<MatchOptionField> make_fields() {
                       "after the range stage, rest the model on the ground fitted to the range returns around it"));
   f.push_back(boolean("ground.hold_tilt", [](MatchOptions& o) -> bool& { return o.ground.hold_tilt; },
                       "once rested on the ground, the later stages hold pitch and roll"));
+  f.push_back(real("ground.annulus_step_m", [](MatchOptions& o) -> double& { return o.ground.annulus_step_m; }, 0.1, 100,
+                   "the ground is fitted out to this far beyond the model's footprint, then farther by this step, metres"));
   f.push_back(real("ground.annulus_m", [](MatchOptions& o) -> double& { return o.ground.annulus_m; }, 0.1, 100,
-                   "ground returns from the model's footprint out to this far beyond it, metres"));
+                   "the farthest beyond the model's footprint the ground fit reaches, metres"));
   f.push_back(real("ground.clearance_m", [](MatchOptions& o) -> double& { return o.ground.clearance_m; }, 0, 100,
                    "ground returns at least this far outside the model's footprint, metres"));
+  f.push_back(real("ground.clearance_px", [](MatchOptions& o) -> double& { return o.ground.clearance_px; }, 0, 100,
+                   "ground returns at least this many range-pixel widths (at their range) outside the model's footprint"));
   f.push_back(real("ground.height_window_m", [](MatchOptions& o) -> double& { return o.ground.height_window_m; }, 0.01, 100,
                    "ground returns within this height of the model's lowest point, metres"));
   f.push_back(real("ground.robust_cutoff_sigmas", [](MatchOptions& o) -> double& { return o.ground.robust_cutoff_sigmas; }, 0.5, 100,
@@ -230,6 +234,8 @@ std::vector<MatchOptionField> make_fields() {
                    "score max(0, |g.n| - k |g.t|): k"));
   f.push_back(boolean("error.optical.color_internal_edges", [](MatchOptions& o) -> bool& { return o.error.optical.color_internal_edges; },
                       "the colour term scores internal edges too"));
+  f.push_back(real("error.optical.internal_edge_weight", [](MatchOptions& o) -> double& { return o.error.optical.internal_edge_weight; },
+                   0, 10, "weight of an internal edge's sample against a silhouette's in the optical terms' mean"));
   f.push_back(boolean("error.optical.flir_internal_edges", [](MatchOptions& o) -> bool& { return o.error.optical.flir_internal_edges; },
                       "the FLIR term scores internal edges too"));
   f.push_back(real("error.optical.flir_polarity", [](MatchOptions& o) -> double& { return o.error.optical.flir_polarity; }, -1, 1,

@@ -218,13 +218,15 @@ SearchResult MatchStages::range_stage() {
 
 bool MatchStages::ground_contact(MatchParams& p) {
   ground_.reset();
+  ground_taken_ = {};
   if (!o.ground.enabled || !in.data.range || !error.uses_range() || !so.free[kDpitch] || !so.free[kDroll]) return false;
   const std::optional<GroundPlane> g = estimate_ground(start, p, *in.data.range, model_min, model_max, o.ground);
   if (!g) return false;
+  ground_ = g;
   std::array<bool, 2> taken{};
   const MatchParams rested = rest_on_ground(start, p, *g, model_min, model_max, o.ground.max_sigma_deg, &taken);
+  ground_taken_ = taken;
   if (!taken[0] && !taken[1]) return false;
-  ground_ = g;
   p = rested;
   if (o.ground.hold_tilt) so.free[kDpitch] = so.free[kDroll] = false;
   return true;
@@ -393,8 +395,8 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
   SearchOptions fine = so;
   for (int i = 0; i < kMatchParamCount; ++i)
     fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor * 0.5);
-  // The re-run's steps reach the trace only if it is kept, and without its own
-  // "start" line (the trace has one start per pass it shows).
+  // The re-run's steps reach the trace only if it is kept; its start line becomes an
+  // "offset scan" line (the trace has one start per pass it shows).
   std::vector<TraceStep> steps;
   TraceSink collect;
   if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
@@ -402,8 +404,12 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
   // Kept only if the whole match error (with the region score) improves on the
   // search's result.
   if (total_with_region(rf.params, rf.terms.total) < total_with_region(rs.params, rs.terms.total)) {
-    for (const TraceStep& t : steps)
-      if (t.phase != "start") trace(t);
+    // The scan moved the offsets by a jump the local search did not make: its first
+    // line (the scanned point) is shown as such, and the re-run's steps follow.
+    for (TraceStep t : steps) {
+      if (t.phase == "start") t.phase = "offset scan";
+      trace(t);
+    }
     rf.evaluations += rs.evaluations + evals;
     rf.accepted_steps += rs.accepted_steps;
     rf.seconds += rs.seconds;

@@ -82,8 +82,10 @@ class MatchStages {
   // Stage 1b: rests the model at p on the ground fitted around it (p changed) and,
   // with ground.hold_tilt, holds pitch and roll from then on. Returns whether it did.
   bool ground_contact(MatchParams& p);
-  // The ground fitted at the last ground_contact, if any.
+  // The ground fitted at the last ground_contact, if any, and which tilt components
+  // (along, across the line of sight) it set.
   const std::optional<GroundPlane>& ground() const { return ground_; }
+  std::array<bool, 2> ground_taken() const { return ground_taken_; }
   int colour_scan(MatchParams& base);
   SearchResult search_with_restarts(const TraceSink& trace);
   // Offset scan: with the pose fixed, the FLIR offset changes only the FLIR term and the
@@ -119,6 +121,7 @@ class MatchStages {
   const Eigen::Vector3d centre_in_model;
   const Eigen::Vector3d model_min, model_max;  // the matched model's bounding box, model frame
   std::optional<GroundPlane> ground_;
+  std::array<bool, 2> ground_taken_{};
   const bool use_flir_region;
   std::vector<RivalBasin> rivals_;
 };

@@ -116,6 +116,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   if (!r.search.cancelled)
     r.confidence = assess_match(error, r.search, stages.local_search_options().free, stages.local_search_options().floor_steps,
                                 stages.rivals(), o.confidence);
+  r.ground = stages.ground();
+  r.ground_taken = stages.ground_taken();
   r.rig = start.rig_at(r.search.params);
   const double depth = (r.rig.platform_from_world() * start.world_from_model).translation.z();
   r.offsets_px = offsets_in_pixels(start, r.rig, depth);
@@ -137,6 +139,28 @@ std::optional<std::size_t> first_of(const Scene& s, SensorKind k) {
 }
 
 }  // namespace
+
+MatchRecord match_record(const MatchResult& r, const std::string& model_name) {
+  MatchRecord m;
+  m.model = model_name;
+  m.verdict = to_string(r.confidence.verdict);
+  m.reason = r.confidence.reason;
+  m.ambiguous_in = r.confidence.ambiguous_in;
+  for (int i = 0; i < kMatchParamCount; ++i)
+    if (std::isfinite(r.confidence.sigma[i])) m.sigma[match_param_name(i)] = r.confidence.sigma[i];
+  const auto term = [&](const char* name, double v) {
+    if (std::isfinite(v)) m.terms[name] = v;
+  };
+  term("total", r.search.terms.total), term("range", r.search.terms.range), term("color", r.search.terms.color);
+  term("flir", r.search.terms.flir);
+  if (r.errors) {
+    const PoseErrors& e = *r.errors;
+    m.errors = {{"position_m", e.position_m}, {"heading_deg", e.heading_deg}, {"tilt_deg", e.tilt_deg}};
+    if (r.start.thermal) m.errors["flir_px"] = e.flir_px;
+    if (r.start.range) m.errors["ladar_px"] = e.ladar_px;
+  }
+  return m;
+}
 
 MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOptions& o, const TraceSink& sink,
                       const std::atomic<bool>* cancel) {
@@ -169,6 +193,7 @@ MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOpti
 
   MatchResult r = match_frame(data.models[o.model], in, o, sink, cancel);
   r.scene = scene;
+  if (!r.search.cancelled) r.scene.match = match_record(r, scene.models[o.model].name);
   r.scene.platform_from_world = r.rig.platform_from_world();
   for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
     r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;

@@ -181,6 +181,8 @@ struct MatchResult {
   OffsetsPx offsets_px;             // refined FLIR / LADAR offsets relative to colour, pixels at the object's depth
   std::optional<PoseErrors> start_errors, errors;  // against the truth, when known
   MatchConfidence confidence;       // per-parameter uncertainty and the verdict (match/confidence.h)
+  std::optional<GroundPlane> ground;  // the ground the model was rested on (match/ground_contact.h), if fitted
+  std::array<bool, 2> ground_taken{};  // which tilt components it set: along, across the line of sight
   double seconds = 0;               // wall time of the whole call
 };
 
@@ -198,6 +200,10 @@ Model matched_model(const Model& model, const Hypothesis& start, const MatchOpti
 // `cancel` may be null (see local_search).
 MatchResult match_frame(const Model& model, const MatchInputs& inputs, const MatchOptions& options,
                         const TraceSink& sink = {}, const std::atomic<bool>* cancel = nullptr);
+
+// What the result scene's `match:` section records (scene/scene.h MatchRecord): the
+// verdict, sigmas, terms and, with a truth, the errors.
+MatchRecord match_record(const MatchResult& result, const std::string& model_name);
 
 // The same from a scene and its loaded data (scene/scene.h load_scene_data). Throws
 // InputError(scene.path, "models", "the scene has no model to match") and the above.

@@ -498,6 +498,40 @@ GroundTruth parse_truth(const Reader& rd, const Scene& scene, const YAML::Node& 
   return t;
 }
 
+MatchRecord parse_match_record(const Reader& rd, const Scene& scene, const YAML::Node& n) {
+  const std::string key = "match";
+  rd.check_keys(n, key, {"model", "verdict", "reason", "ambiguous_in", "sigma", "terms", "errors"});
+  MatchRecord m;
+  m.model = rd.name(rd.required(n, key, "model"), child(key, "model"));
+  bool known = false;
+  for (const ModelEntry& e : scene.models) known = known || e.name == m.model;
+  if (!known) rd.fail(child(key, "model"), n["model"], "no model called '" + m.model + "' in models");
+  const YAML::Node v = rd.required(n, key, "verdict");
+  m.verdict = rd.string(v, child(key, "verdict"));
+  if (m.verdict != "matched" && m.verdict != "ambiguous" && m.verdict != "no match")
+    rd.fail(child(key, "verdict"), v, "unknown verdict '" + m.verdict + "' (allowed: matched, ambiguous, no match)");
+  if (const YAML::Node r = n["reason"]) m.reason = rd.string(r, child(key, "reason"));
+  if (const YAML::Node a = n["ambiguous_in"]) {
+    rd.expect_sequence(a, child(key, "ambiguous_in"));
+    for (std::size_t i = 0; i < a.size(); ++i) m.ambiguous_in.push_back(rd.name(a[i], index(child(key, "ambiguous_in"), i)));
+  }
+  const auto numbers_by_name = [&](const char* name, std::map<std::string, double>& out) {
+    const YAML::Node t = n[name];
+    if (!t) return;
+    const std::string k = child(key, name);
+    rd.expect_map(t, k);
+    for (const auto& kv : t) {
+      const std::string entry = rd.name(kv.first, k);
+      if (out.count(entry)) rd.fail(child(k, entry), kv.first, "'" + entry + "' appears twice");
+      out[entry] = rd.number(kv.second, child(k, entry));
+    }
+  };
+  numbers_by_name("sigma", m.sigma);
+  numbers_by_name("terms", m.terms);
+  numbers_by_name("errors", m.errors);
+  return m;
+}
+
 // Counts the documents of a YAML text, stopping at two: yaml-cpp 0.7's LoadAll never
 // returns on a stray top-level ',' (its parser reports an endless run of empty
 // documents), so the documents are counted with the event parser, bounded.
@@ -554,7 +588,7 @@ Scene parse(const std::string& text, const std::string& path, bool check_files) 
     rd.fail("modelview_scene", version,
             "unsupported version " + std::to_string(v) + " (this program reads versions 1 to " +
                 std::to_string(kSceneFormatVersion) + ")");
-  rd.check_keys(root, "", {"modelview_scene", "rig", "sensors", "models", "truth"});
+  rd.check_keys(root, "", {"modelview_scene", "rig", "sensors", "models", "truth", "match"});
 
   Scene scene;
   scene.path = path;
@@ -589,6 +623,7 @@ Scene parse(const std::string& text, const std::string& path, bool check_files) 
     }
   }
   if (const YAML::Node truth = root["truth"]) scene.truth = parse_truth(rd, scene, truth);
+  if (const YAML::Node match = root["match"]) scene.match = parse_match_record(rd, scene, match);
 
   (void)scene.rig();  // the rig's own constraints (constrained-mode mountings)
   return scene;
@@ -835,6 +870,27 @@ std::vector<ModelEntry> load_model_library(const std::string& path) {
   return out;
 }
 
+void write_match_record(std::string& out, const MatchRecord& m) {
+  out += "# What the match found (docs/scene-format.md, \"Match results\"); sigmas in metres, degrees, pixels.\n";
+  out += "match:\n";
+  out += "  model: " + quoted(m.model) + "\n";
+  out += "  verdict: " + quoted(m.verdict) + "\n";
+  if (!m.reason.empty()) out += "  reason: " + quoted(m.reason) + "\n";
+  if (!m.ambiguous_in.empty()) {
+    out += "  ambiguous_in: [";
+    for (std::size_t i = 0; i < m.ambiguous_in.size(); ++i) out += (i ? ", " : "") + quoted(m.ambiguous_in[i]);
+    out += "]\n";
+  }
+  const auto by_name = [&](const char* name, const std::map<std::string, double>& values) {
+    if (values.empty()) return;
+    out += std::string("  ") + name + ":\n";
+    for (const auto& [k, v] : values) out += "    " + quoted(k) + ": " + number_text(v) + "\n";
+  };
+  by_name("sigma", m.sigma);
+  by_name("terms", m.terms);
+  by_name("errors", m.errors);
+}
+
 std::string to_yaml(const Scene& scene) {
   std::string out;
   out += "# ModelView scene; the format is described in docs/scene-format.md.\n";
@@ -860,6 +916,7 @@ std::string to_yaml(const Scene& scene) {
       for (const Rigid3& p : t.world_from_model) write_pose_lines(out, "    - ", "      ", p);
     }
   }
+  if (scene.match) write_match_record(out, *scene.match);
   return out;
 }
 

@@ -56,6 +56,22 @@ struct GroundTruth {
   std::vector<Rigid3> world_from_model;                // per model, in `models` order; may be empty
 };
 
+// What `modelview match` found, written into its result scene (`match:`) for people,
+// scripts and the viewer. Informational: nothing else in a scene depends on it.
+struct MatchRecord {
+  std::string model;                      // the matched model's name (a models[] entry)
+  std::string verdict;                    // "matched", "ambiguous" or "no match" (match/confidence.h)
+  std::string reason;                     // one line for people
+  std::vector<std::string> ambiguous_in;  // the parameters the verdict doubts
+  // 1-sigma per free parameter (match/hypothesis.h names: dx .. ladar_dy) in the
+  // success rule's units: metres, degrees, pixels at the object's depth. Parameters
+  // along which the error is flat (an infinite sigma) are left out; their group
+  // (position, heading, tilt, flir_offset, ladar_offset) is in ambiguous_in.
+  std::map<std::string, double> sigma;
+  std::map<std::string, double> terms;    // "total", "range", "color", "flir" at the result, [0, 1]
+  std::map<std::string, double> errors;   // against the scene's truth when it has one: position_m, heading_deg, tilt_deg, flir_px, ladar_px
+};
+
 struct Scene {
   std::string path;  // the file it came from ("" when built in); relative data paths resolve against its folder
   RigMode rig_mode = RigMode::constrained;
@@ -63,6 +79,7 @@ struct Scene {
   std::vector<SensorEntry> sensors;
   std::vector<ModelEntry> models;
   std::optional<GroundTruth> truth;
+  std::optional<MatchRecord> match;  // written by `modelview match`
 
   // The rig of these sensors at platform_from_world. Throws InputError(path, "sensors[i]...", ...)
   // when a sensor is invalid for the rig (duplicate name, constrained-mode mounting that is

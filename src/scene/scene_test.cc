@@ -726,3 +726,46 @@ TEST(SceneLidar, ErrorsNameTheKey) {
 
 }  // namespace
 }  // namespace mv
+
+namespace mv {
+namespace {
+
+TEST(SceneMatchRecord, ReadWrittenBackAndRefusedWhenWrong) {
+  const std::string text = kValid + R"(match:
+  model: apc
+  verdict: ambiguous
+  reason: "the error is flat in: tilt"
+  ambiguous_in: [tilt]
+  sigma: {dx: 0.02, dheading: 0.4}
+  terms: {total: 0.21, range: 0.1}
+  errors: {position_m: 0.05, tilt_deg: 0.3}
+)";
+  const Scene s = parse_scene(text, "dir/test.yaml");
+  ASSERT_TRUE(s.match);
+  EXPECT_EQ(s.match->model, "apc");
+  EXPECT_EQ(s.match->verdict, "ambiguous");
+  EXPECT_EQ(s.match->reason, "the error is flat in: tilt");
+  EXPECT_EQ(s.match->ambiguous_in, std::vector<std::string>{"tilt"});
+  EXPECT_DOUBLE_EQ(s.match->sigma.at("dheading"), 0.4);
+  EXPECT_DOUBLE_EQ(s.match->terms.at("total"), 0.21);
+  EXPECT_DOUBLE_EQ(s.match->errors.at("tilt_deg"), 0.3);
+  // Written back and read again, field for field.
+  const Scene again = parse_scene(to_yaml(s), "dir/test.yaml");
+  ASSERT_TRUE(again.match);
+  EXPECT_EQ(again.match->model, s.match->model);
+  EXPECT_EQ(again.match->verdict, s.match->verdict);
+  EXPECT_EQ(again.match->reason, s.match->reason);
+  EXPECT_EQ(again.match->ambiguous_in, s.match->ambiguous_in);
+  EXPECT_EQ(again.match->sigma, s.match->sigma);
+  EXPECT_EQ(again.match->terms, s.match->terms);
+  EXPECT_EQ(again.match->errors, s.match->errors);
+  EXPECT_FALSE(parse_scene(kValid, "dir/test.yaml").match);
+  expect_error(kValid + "match:\n  model: apc\n  verdict: maybe\n", "match.verdict", "unknown verdict 'maybe'");
+  expect_error(kValid + "match:\n  model: tank\n  verdict: matched\n", "match.model", "no model called 'tank'");
+  expect_error(kValid + "match:\n  model: apc\n", "match.verdict", "missing required key");
+  expect_error(kValid + "match:\n  model: apc\n  verdict: matched\n  sigma: {dx: .inf}\n", "match.sigma.dx", "finite");
+  expect_error(kValid + "match:\n  model: apc\n  verdict: matched\n  score: 1\n", "match.score", "unknown key");
+}
+
+}  // namespace
+}  // namespace mv
