@@ -119,4 +119,32 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
   return c;
 }
 
+void add_ground_tilt(MatchConfidence& c, const GroundPlane& g, std::array<bool, 2> taken, const ConfidenceOptions& o) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double sa = taken[0] ? g.sigma_along_deg : inf, sc = taken[1] ? g.sigma_across_deg : inf;
+  // Slope covariance in the model's x-z plane: sa^2 t t^T + sc^2 n n^T (t toward the
+  // sensor, n across); pitch tilts the up axis along x, roll along z.
+  const Eigen::Vector2d& t = g.toward_sensor;
+  const auto axis_sigma = [&](int k) {
+    const double tk = t(k), nk = k == 0 ? -t(1) : t(0);
+    const double a = tk == 0 ? 0.0 : sa * sa * tk * tk, b = nk == 0 ? 0.0 : sc * sc * nk * nk;
+    return std::sqrt(a + b);
+  };
+  c.sigma[kDpitch] = axis_sigma(0);
+  c.sigma[kDroll] = axis_sigma(1);
+  if (c.verdict == MatchVerdict::no_match) return;
+  const bool doubted = !taken[0] || !taken[1] || std::max(sa, sc) > o.tilt_deg;
+  if (!doubted || std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "tilt") != c.ambiguous_in.end()) return;
+  c.ambiguous_in.push_back("tilt");
+  const std::string why = !taken[0] ? "the ground fit did not measure the slope along the line of sight"
+                          : !taken[1] ? "the ground fit did not measure the slope across the line of sight"
+                                      : "the ground fit's slope is uncertain";
+  if (c.verdict == MatchVerdict::matched) {
+    c.verdict = MatchVerdict::ambiguous;
+    c.reason = "tilt: " + why;
+  } else {
+    c.reason += "; tilt: " + why;
+  }
+}
+
 }  // namespace mv

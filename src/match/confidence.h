@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "match/ground_contact.h"
 #include "match/match_error.h"
 #include "match/search.h"
 
@@ -61,5 +62,13 @@ struct MatchConfidence {
 MatchConfidence assess_match(const MatchError& error, const SearchResult& best, const MatchParamMask& free,
                              const MatchParams& floor_steps, const std::vector<RivalBasin>& rivals,
                              const ConfidenceOptions& options = {});
+
+// When the search held pitch and roll at the ground's (match/ground_contact.h): the
+// pitch and roll sigmas become the ground fit's (its along- and across-the-line-of-
+// sight sigmas turned into the model's axes), and "tilt" is doubted when a component
+// was not measured (it is the start's) or its sigma exceeds tilt_deg; a "matched"
+// verdict then becomes "ambiguous". `taken`: [0] along, [1] across the line of sight.
+void add_ground_tilt(MatchConfidence& c, const GroundPlane& ground, std::array<bool, 2> taken,
+                     const ConfidenceOptions& options = {});
 
 }  // namespace mv

@@ -3,6 +3,8 @@
 // ground.
 #include "match/ground_contact.h"
 
+#include "match/confidence.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -125,6 +127,38 @@ TEST(GroundContact, ATiltedStartIsRestedLevelOnTheSimulatedGround) {
     EXPECT_TRUE(taken[0] && taken[1]);
     EXPECT_LT(angle_deg(truth.platform_from_model(rested).rotation * Eigen::Vector3d::UnitY(), up_true), bound_deg);
   }
+}
+
+TEST(GroundContact, TheHeldTiltTakesTheGroundsSigmasAndIsDoubtedWhereUnmeasured) {
+  GroundPlane g;
+  g.toward_sensor = Eigen::Vector2d(1, 0);  // the sensor lies along the model's +x
+  g.sigma_along_deg = 0.2, g.sigma_across_deg = 0.1;
+  MatchConfidence measured;
+  add_ground_tilt(measured, g, {true, true});
+  // Pitch tilts the up axis along x (toward the sensor here), roll along z.
+  EXPECT_NEAR(measured.sigma[kDpitch], 0.2, 1e-12);
+  EXPECT_NEAR(measured.sigma[kDroll], 0.1, 1e-12);
+  EXPECT_EQ(measured.verdict, MatchVerdict::matched);
+  EXPECT_TRUE(measured.ambiguous_in.empty());
+  // The sensor at 45 degrees: each axis sees half of each variance.
+  g.toward_sensor = Eigen::Vector2d(1, 1).normalized();
+  MatchConfidence diagonal;
+  add_ground_tilt(diagonal, g, {true, true});
+  EXPECT_NEAR(diagonal.sigma[kDpitch], std::sqrt(0.5 * 0.04 + 0.5 * 0.01), 1e-12);
+  // The slope along the line of sight not measured: the tilt is the start's.
+  g.toward_sensor = Eigen::Vector2d(1, 0);
+  MatchConfidence unmeasured;
+  add_ground_tilt(unmeasured, g, {false, true});
+  EXPECT_EQ(unmeasured.verdict, MatchVerdict::ambiguous);
+  EXPECT_EQ(unmeasured.ambiguous_in, std::vector<std::string>{"tilt"});
+  EXPECT_NE(unmeasured.reason.find("along the line of sight"), std::string::npos) << unmeasured.reason;
+  EXPECT_TRUE(std::isinf(unmeasured.sigma[kDpitch]));
+  EXPECT_NEAR(unmeasured.sigma[kDroll], 0.1, 1e-12);
+  // No match stays no match.
+  MatchConfidence none;
+  none.verdict = MatchVerdict::no_match;
+  add_ground_tilt(none, g, {false, true});
+  EXPECT_EQ(none.verdict, MatchVerdict::no_match);
 }
 
 }  // namespace

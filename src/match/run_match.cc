@@ -118,6 +118,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
                                 stages.rivals(), o.confidence);
   r.ground = stages.ground();
   r.ground_taken = stages.ground_taken();
+  if (!r.search.cancelled && r.ground && o.ground.hold_tilt && (r.ground_taken[0] || r.ground_taken[1]))
+    add_ground_tilt(r.confidence, *r.ground, r.ground_taken, o.confidence);
   r.rig = start.rig_at(r.search.params);
   const double depth = (r.rig.platform_from_world() * start.world_from_model).translation.z();
   r.offsets_px = offsets_in_pixels(start, r.rig, depth);
