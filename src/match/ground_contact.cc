@@ -27,10 +27,6 @@ double tukey_weight(double r, double c) {
   return t * t;
 }
 
-}  // namespace
-
-namespace {
-
 // One plane fit over the returns out to `annulus_m` beyond the footprint.
 std::optional<GroundPlane> fit_ground(const Hypothesis& h, const MatchParams& p, const RangeImage& range,
                                       const Eigen::Vector3d& model_min, const Eigen::Vector3d& model_max,

@@ -188,6 +188,8 @@ std::vector<MatchOptionField> make_fields() {
                    0, 100, "face merge: the largest distance from the face's plane, footprints"));
   f.push_back(real("reduction.merge_angle_deg", [](MatchOptions& o) -> double& { return o.reduction.merge_angle_deg; }, 0, 89.9,
                    "face merge: the largest angle between neighbouring normals, degrees"));
+  f.push_back(boolean("reduction.lock_borders", [](MatchOptions& o) -> bool& { return o.reduction.lock_borders; },
+                      "the simplification keeps each surface's open borders and seams in place"));
   f.push_back(real("reduction.coarse_median_edge_footprints",
                    [](MatchOptions& o) -> double& { return o.reduction.coarse_median_edge_footprints; }, 0, 1000,
                    "a model whose median edge is at least this many footprints long is matched as it is"));

@@ -60,10 +60,11 @@ std::vector<std::array<int, 3>> without_small_parts(const Model& m, const std::v
   return kept;
 }
 
-// meshoptimizer's quadric simplification of one surface's triangles, borders locked,
+// meshoptimizer's quadric simplification of one surface's triangles (borders locked or not),
 // stopping before the surface moves by more than `tolerance_m`. Indices stay model
 // vertex indices.
-std::vector<std::array<int, 3>> simplified(const Model& m, const std::vector<std::array<int, 3>>& tris, double tolerance_m) {
+std::vector<std::array<int, 3>> simplified(const Model& m, const std::vector<std::array<int, 3>>& tris, double tolerance_m,
+                                           bool lock_borders) {
   if (tris.empty() || tolerance_m <= 0) return tris;
   std::unordered_map<int, unsigned> local;
   std::vector<int> global;
@@ -84,7 +85,7 @@ std::vector<std::array<int, 3>> simplified(const Model& m, const std::vector<std
   std::vector<unsigned> out(indices.size());
   const std::size_t n = meshopt_simplify(out.data(), indices.data(), indices.size(), xyz.data(), global.size(),
                                          3 * sizeof(float), 0, static_cast<float>(tolerance_m / scale),
-                                         meshopt_SimplifyLockBorder, nullptr);
+                                         lock_borders ? meshopt_SimplifyLockBorder : 0u, nullptr);
   std::vector<std::array<int, 3>> result;
   result.reserve(n / 3);
   for (std::size_t i = 0; i + 2 < n; i += 3)
@@ -123,7 +124,7 @@ Model reduce_model(const Model& model, const ReductionOptions& options, Reductio
   std::vector<int> triangle_surface;
   for (std::size_t s = 0; s < by_surface.size(); ++s) {
     const auto kept = without_small_parts(model, by_surface[s], options.min_part_footprints * fp, r.parts_dropped);
-    for (const auto& t : simplified(model, kept, options.tolerance_footprints * fp)) {
+    for (const auto& t : simplified(model, kept, options.tolerance_footprints * fp, options.lock_borders)) {
       triangles.push_back(t);
       triangle_surface.push_back(static_cast<int>(s));
     }

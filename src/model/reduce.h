@@ -37,6 +37,12 @@ struct ReductionOptions {
   // the sensor's granularity (the built-in vehicles at their ranges) and is returned as
   // it is: reducing it only perturbs what the sensor resolves. 0 = always reduce.
   double coarse_median_edge_footprints = 1.0;
+  // Keep each surface's open borders (and the seams between surfaces) in place during
+  // the simplification. Off: CAD meshes users bring are often open along part and UV
+  // seams, and locked borders kept most of their triangles (the MAN truck at 150 m:
+  // 4,796 of 13,467). Unlocked, the shared-mesh benchmark (seed 1, 60 frames) matched
+  // as often (24 against 23) and the sedan took 0.76 s instead of 1.85 s (median).
+  bool lock_borders = false;
   // Throws InputError("<reduce>", key, ...) for a footprint <= 0 or non-finite, negative
   // multiples, or a merge angle outside [0, 90).
   void validate() const;
