@@ -80,6 +80,11 @@ bool ViewerModel::open(Scene scene, const std::string& label) {
   options_.fusion_depth_m.reset();
   error_.clear();
   status_ = "opened " + label;
+  // A match result scene says what the match found (scene/scene.h MatchRecord).
+  if (const auto& m = views_->scene().match) {
+    status_ += "; match of " + m->model + ": " + m->verdict;
+    if (!m->reason.empty()) status_ += " (" + m->reason + ")";
+  }
   reset_camera();
   touch(~0u);
   return true;

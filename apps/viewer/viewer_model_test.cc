@@ -22,6 +22,22 @@ Eigen::AlignedBox2d edge_box(const PredictedEdges& e) {
   return b;
 }
 
+TEST(ViewerModel, OpeningAMatchResultShowsItsVerdict) {
+  Scene s = load_scene(simulated_scene());
+  ASSERT_FALSE(s.models.empty());
+  MatchRecord r;
+  r.model = s.models[0].name;
+  r.verdict = "ambiguous";
+  r.reason = "the error is flat in: tilt";
+  s.match = r;
+  const std::string path = temp_path("result.yaml");
+  save_scene(s, path);
+  ViewerModel m;
+  ASSERT_TRUE(m.open(path)) << m.error();
+  EXPECT_NE(m.status().find("match of " + r.model + ": ambiguous (the error is flat in: tilt)"), std::string::npos)
+      << m.status();
+}
+
 TEST(ViewerModel, OpeningABadSceneKeepsTheLastGoodOne) {
   ViewerModel m;
   ASSERT_TRUE(m.open(simulated_scene())) << m.error();
