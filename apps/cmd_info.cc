@@ -192,6 +192,17 @@ void print_truth(std::ostream& out, const Scene& scene) {
         << " world_from_model: " << pose(t.world_from_model[i]) << "\n";
 }
 
+// A match result's record (scene/scene.h MatchRecord).
+void print_match_record(std::ostream& out, const Scene& scene) {
+  if (!scene.match) return;
+  const MatchRecord& m = *scene.match;
+  out << "match result: " << m.model << " " << m.verdict << (m.reason.empty() ? "" : " (" + m.reason + ")") << "\n";
+  if (m.errors.empty()) return;
+  out << "  against the truth:";
+  for (const auto& [name, v] : m.errors) out << " " << name << " " << fmt("%.3f", v);
+  out << "\n";
+}
+
 bool is_scene_file(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return ext == ".yaml" || ext == ".yml";
@@ -272,6 +283,7 @@ void print_scene_info(std::ostream& out, const std::string& label, const Scene& 
   print_rig(out, scene);
   print_models(out, scene, data);
   print_truth(out, scene);
+  print_match_record(out, scene);
 }
 
 Command add_info_command(CLI::App& modelview) {

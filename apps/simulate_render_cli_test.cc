@@ -107,7 +107,8 @@ TEST(MatchCli, RefinesAPerturbedStartAndWritesALoadableResultAndTrace) {
   const Result r = run(dir, "match frame/scene.yaml --init perturb --seed 5 --out result.yaml --trace trace.jsonl");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("against the truth"), std::string::npos) << r.out;
-  EXPECT_EQ(run(dir, "info result.yaml").status, 0);
+  const Result info = run(dir, "info result.yaml");
+  EXPECT_EQ(info.status, 0);
   // The result records what the match found; its position error is the distance
   // between the result's and the truth's object positions in the platform frame.
   const mv::Scene result = mv::load_scene(dir.file("result.yaml"));
@@ -120,6 +121,7 @@ TEST(MatchCli, RefinesAPerturbedStartAndWritesALoadableResultAndTrace) {
   const mv::Rigid3 truth = result.truth->platform_from_world * result.truth->world_from_model.at(0);
   EXPECT_NEAR(result.match->errors.at("position_m"), (found.translation - truth.translation).norm(), 1e-6);
   EXPECT_LT(result.match->errors.at("position_m"), 0.25);
+  EXPECT_NE(info.out.find("match result: " + result.match->model + " " + result.match->verdict), std::string::npos) << info.out;
   const std::string trace = slurp(dir.file("trace.jsonl"));
   EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 1);
   EXPECT_EQ(run(dir, "render frame/scene.yaml --trace trace.jsonl --step 1 --view range-vs-model --out step1.png --size 320x200").status, 0);
