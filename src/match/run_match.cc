@@ -66,7 +66,7 @@ Model matched_model(const Model& model, const Hypothesis& start, const MatchOpti
   if (!options.reduce_model || !sensor) return model;
   const Pinhole& k = start.rig.sensor(*sensor).pinhole();
   ReductionOptions r = options.reduction;
-  r.footprint_m = start.depth_m() / std::max(k.su, k.sv);
+  r.footprint_m = pixel_footprint_m(start.depth_m(), k.su, k.sv);
   return reduce_model(model, r);
 }
 

@@ -19,6 +19,8 @@
 // The model frame is kept (vertices only move by the simplification's error).
 #pragma once
 
+#include <algorithm>
+
 #include <cstddef>
 
 #include "model/model.h"
@@ -56,6 +58,10 @@ struct ReductionReport {
   double median_edge_m = 0;       // of the input model's BREP edges
   bool reduced = false;           // false: already coarse (coarse_median_edge_footprints) or nothing left
 };
+
+// The footprint the matcher reduces to: one pixel of a camera with focal lengths su,
+// sv (pixels) at the object's depth (metres, at least 1 m), metres.
+inline double pixel_footprint_m(double depth_m, double su, double sv) { return std::max(1.0, depth_m) / std::max(su, sv); }
 
 // The reduced model. A model with nothing left after dropping small parts (a model
 // smaller than the footprint) is returned unreduced, so a model never vanishes.

@@ -18,31 +18,8 @@ Model model_of(const Soup& s) {
   return build_brep("soup", s.positions, s.triangles, std::vector<int>(s.triangles.size(), 0), {Surface{"hull", Material{}}});
 }
 
-// A UV sphere of radius r about the origin, counter-clockwise seen from outside.
-Soup sphere(double r, int rings, int segments) {
-  Soup s;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
-      s.positions.emplace_back(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph));
-    }
-  const auto at = [&](int i, int j) { return i * segments + (j % segments); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const int a = at(i, j), b = at(i, j + 1), c = at(i + 1, j), d = at(i + 1, j + 1);
-      if (i > 0) s.triangles.push_back({a, b, c});
-      if (i < rings - 1) s.triangles.push_back({b, d, c});
-    }
-  // Wind outward (checked against the centre: the fixture must not depend on the table).
-  for (auto& t : s.triangles) {
-    const Eigen::Vector3d n = (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]);
-    if (n.dot(s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]) < 0) std::swap(t[1], t[2]);
-  }
-  return s;
-}
-
 TEST(ReduceModel, AFineSphereLosesMostTrianglesButStaysWithinTheTolerance) {
-  const Model fine = model_of(sphere(1.0, 48, 96));
+  const Model fine = model_of(test::uv_sphere(1.0, 48, 96));
   ReductionOptions o;
   o.footprint_m = 0.1;  // tolerance 0.25 footprints = 2.5 cm
   ReductionReport r;

@@ -3,6 +3,9 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
+#include <numbers>
+#include <utility>
 #include <vector>
 
 #include "model/model.h"
@@ -33,6 +36,29 @@ inline Soup box_soup(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
       s.triangles.push_back({q[0], q[1], q[2]});
       s.triangles.push_back({q[0], q[2], q[3]});
     }
+  return s;
+}
+
+// A UV sphere of radius r about the origin (rings x segments), counter-clockwise seen
+// from outside; winding fixed against the centre.
+inline Soup uv_sphere(double r, int rings, int segments) {
+  Soup s;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
+      s.positions.emplace_back(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph));
+    }
+  const auto at = [&](int i, int j) { return i * segments + (j % segments); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = at(i, j), b = at(i, j + 1), c = at(i + 1, j), d = at(i + 1, j + 1);
+      if (i > 0) s.triangles.push_back({a, b, c});
+      if (i < rings - 1) s.triangles.push_back({b, d, c});
+    }
+  for (auto& t : s.triangles) {
+    const Eigen::Vector3d n = (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]);
+    if (n.dot(s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]) < 0) std::swap(t[1], t[2]);
+  }
   return s;
 }
 

@@ -3,4 +3,4 @@ add_library(mv_view STATIC drawables.cc orbit_camera.cc palette.cc displays.cc l
 target_include_directories(mv_view PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_view PUBLIC mv_scene mv_predict mv_fusion mv_raycast mv_sensor mv_model mv_geometry mv_opencv)
 
-modelview_test(view_test drawables_test.cc orbit_camera_test.cc displays_test.cc lidar_displays_test.cc LIBS mv_view)
+modelview_test(view_test drawables_test.cc orbit_camera_test.cc displays_test.cc lidar_displays_test.cc scene_views_test.cc LIBS mv_view)

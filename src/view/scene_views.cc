@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 
 #include "fusion/pixel_mapping.h"
 #include "geometry/error.h"
+#include "model/reduce.h"
 #include "sensor/point_cloud.h"
 #include "view/lidar_displays.h"
 
@@ -25,6 +27,40 @@ struct SceneViews::Impl {
   std::vector<int> matched;
 
   const Model& model() const { return data.models.front(); }
+
+  // The model reduced as the matcher reduces it (match/run_match.h matched_model): to
+  // one pixel of the colour camera (else the FLIR, else the LADAR) at the object's
+  // depth. Made once per footprint: the reduction of a detailed mesh takes a few
+  // hundred milliseconds, too long for every redraw.
+  struct Reduced {
+    double footprint_m = 0;
+    Model model;
+    ReductionReport report;
+  };
+  const Reduced& reduced_model() const {
+    const std::optional<std::size_t> k = color ? color : thermal ? thermal : range;
+    double fp = 0;
+    if (k) {
+      const Pinhole& p = rig.sensor(*k).pinhole();
+      fp = pixel_footprint_m((rig.platform_from_world() * world_from_model).translation.z(), p.su, p.sv);
+    }
+    std::lock_guard<std::mutex> lock(reduced_mutex);
+    if (!reduced || reduced->footprint_m != fp) {
+      Reduced r;
+      r.footprint_m = fp;
+      if (fp > 0) {
+        ReductionOptions o;
+        o.footprint_m = fp;
+        r.model = reduce_model(model(), o, &r.report);
+      } else {
+        r.model = model();
+      }
+      reduced = std::move(r);
+    }
+    return *reduced;
+  }
+  mutable std::mutex reduced_mutex;
+  mutable std::optional<Reduced> reduced;
 
   const cv::Mat* image_of(const std::optional<std::size_t>& sensor) const {
     if (!sensor) return nullptr;
@@ -333,6 +369,17 @@ Display lidar_image(const SceneViews::Impl& m, const ViewOptions& o) {
                                                               o.range.palette, w.min_m, w.max_m));
 }
 
+Display reduced_model_view(const SceneViews::Impl& m, const ViewOptions& o, const OrbitCamera& cam) {
+  const SceneViews::Impl::Reduced& r = m.reduced_model();
+  char title[160];
+  if (r.footprint_m > 0)
+    std::snprintf(title, sizeof title, "model reduced to %.3f m (%zu triangles, %zu edges; the mesh has %zu)", r.footprint_m,
+                  r.model.triangle_count(), r.model.edges.size(), m.model().triangle_count());
+  else
+    std::snprintf(title, sizeof title, "model (no camera to reduce to)");
+  return model_alone(title, r.model, m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
+}
+
 // Every display, in `modelview render`'s order.
 const std::vector<CatalogEntry>& catalog_entries() {
   using I = const SceneViews::Impl&;
@@ -343,6 +390,8 @@ const std::vector<CatalogEntry>& catalog_entries() {
        [](I m, O o, Cam cam) {
          return model_alone("model", m.model(), m.world_from_model, cam, Eigen::Vector3d(0.3, 0.9, 0.3), o.width, o.height);
        }},
+      {{"model-reduced", "model as the matcher reduces it", "model", S | R | C, true, false}, 20,
+       [](I m, O o, Cam cam) { return reduced_model_view(m, o, cam); }},
       {{"color", "color", "color", S}, 7, [](I m, O, Cam) { return image_display("color", *m.image_of(m.color)); }},
       {{"flir", "FLIR", "thermal", S}, 8,
        [](I m, O, Cam) {
