@@ -85,7 +85,7 @@ std::vector<std::array<int, 3>> simplified(const Model& m, const std::vector<std
   std::vector<unsigned> out(indices.size());
   const std::size_t n = meshopt_simplify(out.data(), indices.data(), indices.size(), xyz.data(), global.size(),
                                          3 * sizeof(float), 0, static_cast<float>(tolerance_m / scale),
-                                         lock_borders ? meshopt_SimplifyLockBorder : 0u, nullptr);
+                                         lock_borders ? unsigned{meshopt_SimplifyLockBorder} : 0u, nullptr);
   std::vector<std::array<int, 3>> result;
   result.reserve(n / 3);
   for (std::size_t i = 0; i + 2 < n; i += 3)
