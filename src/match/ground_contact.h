@@ -37,7 +37,7 @@ struct GroundContactOptions {
   // footprint and the position's error, stay out. The annulus starts at
   // annulus_step_m and grows by that step up to annulus_m until both slope components
   // are measured; each component is taken from the smallest annulus that measures it.
-  // Far off one LADAR row covers 10-20 m of ground (mast 2.5 m at 100-200 m), so the
+  // Far off one LADAR row covers 10-64 m of ground (mast 2.5 m at 100-200 m), so the
   // slope along the line of sight needs rows 12 m out. Default: one annulus of 12 m.
   // Growing from 4 m (the ground nearest the wheels first) did worse on the built-in
   // benchmark (seed 1: 51 of 60 within the tilt rule against 56): at 120-150 m the
