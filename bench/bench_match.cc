@@ -554,6 +554,10 @@ int ground_profile(const BenchSettings& settings, int frames, std::uint64_t seed
     const Model m = matched_model(bf.model, th, settings.base);
     const Eigen::Vector3d lo = m.bbox_min(), hi = m.bbox_max();
     const Eigen::Vector3d up = th.platform_from_model0().rotation * Eigen::Vector3d::UnitY();
+    const auto degrees_from_up = [&](const Eigen::Vector3d& u) {
+      return std::acos(std::clamp(u.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+    };
+    const auto model_up = [&](const MatchParams& q) { return th.platform_from_model(q).rotation * Eigen::Vector3d::UnitY(); };
     std::printf("frame %2d %-20s %3.0f m %02.0f h", i, vehicle_name(bf.options.vehicles[0]).c_str(), bf.options.range_m,
                 bf.options.time_hours);
     const MatchParams starts[2] = {MatchParams{}, sample_perturbation(th, settings.base.perturbation, settings.base.seed + i)};
@@ -563,16 +567,12 @@ int ground_profile(const BenchSettings& settings, int frames, std::uint64_t seed
         std::printf(" | %s: none", k ? "start" : "truth");
         continue;
       }
-      const Eigen::Vector3d n = th.platform_from_model(starts[k]).rotation * g->normal_in_model();
-      const double err = std::acos(std::clamp(n.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+      const double err = degrees_from_up(th.platform_from_model(starts[k]).rotation * g->normal_in_model());
       (k ? at_start : at_truth).push_back(err);
       // The error of the rested model's up (only the measured components taken).
       std::array<bool, 2> taken{};
       const MatchParams rested = rest_on_ground(th, starts[k], *g, lo, hi, settings.base.ground.max_sigma_deg, &taken);
-      const Eigen::Vector3d u = th.platform_from_model(rested).rotation * Eigen::Vector3d::UnitY();
-      const Eigen::Vector3d u0 = th.platform_from_model(starts[k]).rotation * Eigen::Vector3d::UnitY();
-      const double rested_err = std::acos(std::clamp(u.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
-      const double before = std::acos(std::clamp(u0.dot(up), -1.0, 1.0)) * 180 / std::numbers::pi;
+      const double rested_err = degrees_from_up(model_up(rested)), before = degrees_from_up(model_up(starts[k]));
       std::printf(" | %s: %3d pts sigma along %.2f across %.2f deg rms %.3f m, normal %.2f, up %.2f -> %.2f deg (%c%c)",
                   k ? "start" : "truth", g->points, g->sigma_along_deg, g->sigma_across_deg, g->rms_m, err, before,
                   rested_err, taken[0] ? 'A' : '-', taken[1] ? 'X' : '-');

@@ -35,7 +35,6 @@ struct SceneViews::Impl {
   struct Reduced {
     double footprint_m = 0;
     Model model;
-    ReductionReport report;
   };
   const Reduced& reduced_model() const {
     const std::optional<std::size_t> k = color ? color : thermal ? thermal : range;
@@ -51,7 +50,7 @@ struct SceneViews::Impl {
       if (fp > 0) {
         ReductionOptions o;
         o.footprint_m = fp;
-        r.model = reduce_model(model(), o, &r.report);
+        r.model = reduce_model(model(), o);
       } else {
         r.model = model();
       }
