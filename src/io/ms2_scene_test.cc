@@ -164,7 +164,7 @@ TEST(Ms2Scene, SharedFramesThermalEdgesLandOnColourEdges) {
     const cv::Mat thr = read_image_file((kMs2 / "left" / (std::string(frame) + "_thr.png")).string());
     const double aligned = edge_agreement(rgb, thr, constant_depth_map(ck, fk, thermal_from_color, 20));
     // The calibration misread: no translation, the translation negated, the inverse.
-    const double no_offset = edge_agreement(rgb, thr, constant_depth_map(ck, fk, Rigid3(thermal_from_color.rotation, {}), 20));
+    const double no_offset = edge_agreement(rgb, thr, constant_depth_map(ck, fk, Rigid3(thermal_from_color.rotation, Eigen::Vector3d::Zero()), 20));
     const double negated =
         edge_agreement(rgb, thr, constant_depth_map(ck, fk, Rigid3(thermal_from_color.rotation, -thermal_from_color.translation), 20));
     const double inverted = edge_agreement(rgb, thr, constant_depth_map(ck, fk, thermal_from_color.inverse(), 20));
