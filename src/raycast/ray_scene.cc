@@ -107,6 +107,23 @@ void load_lane(RTCRay16& p, int j, const Ray& r, const Eigen::Vector3d& d) {
   p.flags[j] = 0;
 }
 
+// Fills lane j of a 16-packet that carries no ray. The valid mask alone is not enough:
+// on a CPU without AVX-512, Embree 3 casts a 16-packet as a ray stream that ignores the
+// mask and takes every lane whose tnear <= tfar (rtcore.cpp -> RayStreamFilter), so an
+// uninitialised lane is traced (and trips Embree's asserts). tfar = -inf < tnear = 0
+// makes the lane invalid under both rules.
+void idle_lane(RTCRay16& p, int j) {
+  p.org_x[j] = p.org_y[j] = p.org_z[j] = 0;
+  p.dir_x[j] = p.dir_y[j] = 0;
+  p.dir_z[j] = 1;
+  p.tnear[j] = 0;
+  p.tfar[j] = -std::numeric_limits<float>::infinity();
+  p.time[j] = 0;
+  p.mask[j] = 0xFFFFFFFFu;
+  p.id[j] = 0;
+  p.flags[j] = 0;
+}
+
 // 16-ray packets per parallel task: enough to amortise scheduling, few enough to balance.
 constexpr std::size_t kGrainPackets = 32;
 
@@ -186,6 +203,8 @@ struct RayScene::Impl {
       if (on) {
         dirs[j] = rays[j].direction.normalized();
         load_lane(rh.ray, j, rays[j], dirs[j]);
+      } else {
+        idle_lane(rh.ray, static_cast<int>(j));
       }
       rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
@@ -229,6 +248,7 @@ struct RayScene::Impl {
       p.mask[j] = 0xFFFFFFFFu;
       p.id[j] = 0;
       p.flags[j] = 0;
+      if (j >= n) idle_lane(p, static_cast<int>(j));
     }
   }
 
@@ -273,7 +293,10 @@ struct RayScene::Impl {
     for (int j = 0; j < 16; ++j) {
       const bool on = static_cast<std::size_t>(j) < n;
       valid[j] = on ? -1 : 0;
-      if (on) load_lane(p, j, rays[j], rays[j].direction.normalized());
+      if (on)
+        load_lane(p, j, rays[j], rays[j].direction.normalized());
+      else
+        idle_lane(p, j);
     }
     rtcOccluded16(valid, scene, &ctx, &p);
     for (std::size_t j = 0; j < n; ++j) out[j] = p.tfar[j] < 0 ? 1 : 0;

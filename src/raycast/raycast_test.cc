@@ -189,6 +189,9 @@ TEST(RayScene, FloatPacketsGiveTheRayHitsAndOcclusion) {
     const std::size_t n = 1 + p % 16;  // partial packets too
     std::vector<Ray> rays;
     RayPacket16 packet;
+    // Lanes past n hold what Embree must never trace (a negative tnear trips its
+    // asserts; without AVX-512 it casts a 16-packet as a stream that ignores the mask).
+    for (int j = 0; j < 16; ++j) packet.set(j, Eigen::Vector3f(0, 0, -40), Eigen::Vector3f(0, 0, 1), -1, 100);
     for (std::size_t j = 0; j < n; ++j) {
       Ray r = ray({0, 0, -40}, Eigen::Vector3d(dir(rng) * 0.5, dir(rng) * 0.5, 1).normalized());
       r.t_far = 30 + 30 * (j % 2);  // some rays end before what they would hit
