@@ -35,6 +35,7 @@
 #include "apps/match_options_file.h"
 #include "geometry/error.h"
 #include "geometry/range_projection.h"
+#include "match/flir_from_scene.h"
 #include "match/silhouette_region.h"
 #include "testing/shared_meshes.h"
 #include "testing/sim_match_inputs.h"
@@ -498,6 +499,39 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
   return 0;
 }
 
+// --flir-background: per frame, the FLIR offset from the scene around the object
+// (match/flir_from_scene.h) at the true pose with the FLIR offset moved by a known
+// (3, -2) px: the estimate should move it back.
+int flir_background(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
+  const Eigen::Vector2d moved_px(3.0, -2.0);
+  for (int i = first; i < first + frames; ++i) {
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const MatchInputs& in = bf.inputs;
+    const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
+    const double z = th.platform_from_model0().translation.z();
+    const Pinhole& fk = th.rig.sensor(*th.thermal).pinhole();
+    MatchParams q{};
+    q[kFlirDx] = moved_px.x() * z / fk.su, q[kFlirDy] = moved_px.y() * z / fk.sv;
+    const Eigen::Vector2d limits = 8.0 * Eigen::Vector2d(z / fk.su, z / fk.sv);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<FlirSceneEstimate> e = estimate_flir_offset_from_scene(
+        th, q, in.data, bf.model.bbox_min(), bf.model.bbox_min() + bf.model.size(), limits, settings.base.error.flir_scene);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!e) {
+      std::printf("frame %3d %-16s %3.0f m %02.0f h: no estimate\n", i, vehicle_name(bf.options.vehicles[0]).c_str(), bf.options.range_m,
+                  bf.options.time_hours);
+      continue;
+    }
+    const Eigen::Vector2d miss = e->shift_px + moved_px;
+    std::printf("frame %3d %-16s %3.0f m %02.0f h: shift %6.2f %6.2f miss %5.2f px sigma %.2f %.2f error %.3f at p %.3f median %.3f "
+                "features %4d %.0f ms\n",
+                i, vehicle_name(bf.options.vehicles[0]).c_str(), bf.options.range_m, bf.options.time_hours, e->shift_px.x(),
+                e->shift_px.y(), miss.norm(), e->sigma_px.x(), e->sigma_px.y(), e->error, e->error_at_p, e->grid_median, e->features, ms);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 // --flir-profile: per frame, the FLIR term alone around the truth (the pose held) over
 // the FLIR offset: the 2-D argmin over +-8 px at 0.5 px and the profile along flir_dx,
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
@@ -838,6 +872,7 @@ int accuracy_main(int argc, char** argv) {
   CLI::App app{"bench_match --accuracy: coregistration accuracy on simulated frames (docs/matching.md)"};
   int frames = 60, first = 0, range_grid = -1;
   std::uint64_t seed = 1;
+  bool flir_background_mode = false;
   bool accuracy = false, flir_profile = false, sensitivity = false, flir_dump = false, diag = false, ground_profile = false;
   std::string options_file;
   std::vector<std::string> assignments;
@@ -848,6 +883,7 @@ int accuracy_main(int argc, char** argv) {
   app.add_option("--first", first, "first frame (--diag, --flir-profile)")->check(CLI::Range(0, 100000));
   app.add_flag("--flir-profile", flir_profile, "the FLIR term alone around the truth");
   app.add_flag("--sensitivity", sensitivity, "each term's rise for a small move from the truth");
+  app.add_flag("--flir-background", flir_background_mode, "per frame: the FLIR offset from the scene around the object (colour warped, aligned)");
   app.add_flag("--flir-dump", flir_dump, "the fine FLIR term's minimum over the offset box at the truth");
   app.add_option("--range-grid", range_grid, "frame I's range term per LADAR pixel")->check(CLI::Range(0, 100000));
   app.add_flag("--ground-profile", ground_profile, "per frame: the ground fitted around the model against the true up axis");
@@ -873,6 +909,7 @@ int accuracy_main(int argc, char** argv) {
   if (flir_profile) return mv::flir_profile(settings, frames, seed, first);
   if (sensitivity) return mv::sensitivity(settings, frames, seed);
   if (flir_dump) return mv::flir_dump(settings, frames, seed);
+  if (flir_background_mode) return mv::flir_background(settings, frames, seed, first);
   if (range_grid >= 0) return mv::range_grid(settings, range_grid, seed);
   if (diag) return mv::diagnose(settings, frames, seed, first);
   if (ground_profile) return mv::ground_profile(settings, frames, seed, first);

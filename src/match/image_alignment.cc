@@ -1,5 +1,6 @@
 #include "match/image_alignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -14,16 +15,53 @@ cv::Mat shift_image(const cv::Mat& image, const Eigen::Vector2d& s) {
   return out;
 }
 
+std::vector<EdgeFeature> edge_features(const GradientImage& g, double quantile, int max_features, cv::Rect window) {
+  window &= cv::Rect(1, 1, std::max(0, g.width - 2), std::max(0, g.height - 2));
+  if (window.empty()) return {};
+  std::vector<float> mags;
+  mags.reserve(static_cast<std::size_t>(window.area()));
+  for (int v = window.y; v < window.y + window.height; ++v)
+    for (int u = window.x; u < window.x + window.width; ++u) {
+      const cv::Vec2f gr = g.g.at<cv::Vec2f>(v, u);
+      mags.push_back(std::hypot(gr[0], gr[1]));
+    }
+  std::vector<float> sorted = mags;
+  const std::size_t k = static_cast<std::size_t>(std::clamp(quantile, 0.0, 1.0) * static_cast<double>(sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+  const double thresh = std::max(1e-3, static_cast<double>(sorted[k]));
+  std::vector<EdgeFeature> fs;
+  for (int v = window.y; v < window.y + window.height; ++v)
+    for (int u = window.x; u < window.x + window.width; ++u) {
+      const double m = mags[static_cast<std::size_t>(v - window.y) * window.width + (u - window.x)];
+      if (m < thresh) continue;
+      const cv::Vec2f gr = g.g.at<cv::Vec2f>(v, u);
+      const Eigen::Vector2d n = Eigen::Vector2d(gr[0], gr[1]) / m;
+      const Eigen::Vector2d p(u, v);
+      const double mp = sample_gradient(g, p + n).norm(), mm = sample_gradient(g, p - n).norm();
+      if (mp > m || mm > m) continue;
+      // Sub-pixel position of the maximum across the edge (parabola through the three
+      // values): with every feature at an integer pixel, bilinear sampling of the other
+      // image would favour integer shifts ("pixel locking").
+      const double den = mp - 2 * m + mm;
+      const double t = den < 0 ? std::clamp(0.5 * (mm - mp) / den, -0.5, 0.5) : 0.0;
+      fs.push_back({p + t * n, n});
+    }
+  if (max_features > 0 && static_cast<int>(fs.size()) > max_features) {
+    // Even thinning: keeps the spatial spread and is deterministic.
+    std::vector<EdgeFeature> thin;
+    const double stride = static_cast<double>(fs.size()) / max_features;
+    for (int i = 0; i < max_features; ++i) thin.push_back(fs[static_cast<std::size_t>(i * stride)]);
+    fs = std::move(thin);
+  }
+  return fs;
+}
+
 namespace {
 
-struct Feature {
-  Eigen::Vector2d p, n;
-};
-
-double score(const std::vector<Feature>& fs, const GradientImage& g, const Eigen::Vector2d& s) {
+double score(const std::vector<EdgeFeature>& fs, const GradientImage& g, const Eigen::Vector2d& s) {
   double sum = 0;
   const double inv = 1.0 / g.saturation;
-  for (const Feature& f : fs) sum += std::tanh(std::abs(sample_gradient(g, f.p + s).dot(f.n)) * inv);
+  for (const EdgeFeature& f : fs) sum += std::tanh(std::abs(sample_gradient(g, f.p + s).dot(f.n)) * inv);
   return 1.0 - sum / static_cast<double>(fs.size());
 }
 
@@ -46,44 +84,10 @@ ImageAlignment align_images(const cv::Mat& reference, const cv::Mat& moving, con
   const GradientImage ref = make_gradient_image(reference, fine);
   const GradientImage mov_fine = make_gradient_image(moving, fine), mov_coarse = make_gradient_image(moving, coarse);
 
-  // Reference edge points: strong, and a maximum of |g| along the gradient direction
-  // (thin edges, so each edge counts by its length, not its blur width).
-  std::vector<float> mags;
-  for (int v = 0; v < ref.height; ++v)
-    for (int u = 0; u < ref.width; ++u) {
-      const cv::Vec2f g = ref.g.at<cv::Vec2f>(v, u);
-      mags.push_back(std::hypot(g[0], g[1]));
-    }
-  std::vector<float> sorted = mags;
-  const std::size_t k = static_cast<std::size_t>(std::clamp(o.feature_quantile, 0.0, 1.0) * (sorted.size() - 1));
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
-  const double thresh = std::max(1e-3, static_cast<double>(sorted[k]));
   const int margin = static_cast<int>(std::ceil(o.max_shift_px)) + 2;
-  std::vector<Feature> fs;
-  for (int v = margin; v < ref.height - margin; ++v)
-    for (int u = margin; u < ref.width - margin; ++u) {
-      const double m = mags[static_cast<std::size_t>(v) * ref.width + u];
-      if (m < thresh) continue;
-      const cv::Vec2f g = ref.g.at<cv::Vec2f>(v, u);
-      const Eigen::Vector2d n = Eigen::Vector2d(g[0], g[1]) / m;
-      const Eigen::Vector2d p(u, v);
-      const double mp = sample_gradient(ref, p + n).norm(), mm = sample_gradient(ref, p - n).norm();
-      if (mp > m || mm > m) continue;
-      // Sub-pixel position of the maximum across the edge (parabola through the three
-      // values): with every feature at an integer pixel, bilinear sampling of the moving
-      // image would favour integer shifts ("pixel locking").
-      const double den = mp - 2 * m + mm;
-      const double t = den < 0 ? std::clamp(0.5 * (mm - mp) / den, -0.5, 0.5) : 0.0;
-      fs.push_back({p + t * n, n});
-    }
+  const std::vector<EdgeFeature> fs = edge_features(ref, o.feature_quantile, o.max_features,
+                                                    cv::Rect(margin, margin, ref.width - 2 * margin, ref.height - 2 * margin));
   if (fs.empty()) throw InputError("<align>", "the reference image has no edges");
-  if (static_cast<int>(fs.size()) > o.max_features) {
-    // Even thinning: keeps the spatial spread and is deterministic.
-    std::vector<Feature> thin;
-    const double stride = static_cast<double>(fs.size()) / o.max_features;
-    for (int i = 0; i < o.max_features; ++i) thin.push_back(fs[static_cast<std::size_t>(i * stride)]);
-    fs = std::move(thin);
-  }
 
   ImageAlignment r;
   r.features = static_cast<int>(fs.size());

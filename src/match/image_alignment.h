@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "match/match_error.h"
 
@@ -39,6 +40,18 @@ struct ImageAlignment {
   int features = 0;
   int evaluations = 0;
 };
+
+// An edge point of an image: sub-pixel position p (pixels, u right, v down) of a local
+// maximum of |g| across the edge, and n, the unit gradient direction there.
+struct EdgeFeature {
+  Eigen::Vector2d p, n;
+};
+
+// The reference features of align_images, from the pixels of `window` (clipped to the
+// image less a 1-pixel border): |g| at or above its `quantile` over the window, a
+// maximum along n, located across the edge by a parabola; evenly thinned to at most
+// max_features (0: all), in row-major order.
+std::vector<EdgeFeature> edge_features(const GradientImage& g, double quantile, int max_features, cv::Rect window);
 
 // Both images single-channel (8 or 16 bit) or RGB, same size. Throws InputError
 // ("<align>", ...) for empty images, different sizes, or a reference without edges.

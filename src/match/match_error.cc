@@ -6,6 +6,7 @@
 
 #include "geometry/error.h"
 #include "geometry/pinhole.h"
+#include "match/flir_from_scene.h"
 
 namespace mv {
 
@@ -169,6 +170,14 @@ cv::Rect object_window(const Hypothesis& h, std::size_t i, const Model& model, d
 
 }  // namespace
 
+namespace {
+// Whether two option sets give the same scene points (the share may differ).
+bool same_scene_points(const FlirSceneOptions& a, const FlirSceneOptions& b) {
+  return a.window_boxes == b.window_boxes && a.feature_quantile == b.feature_quantile && a.max_features == b.max_features &&
+         a.max_depth_spread == b.max_depth_spread && a.blur_px == b.blur_px && a.min_features == b.min_features;
+}
+}  // namespace
+
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
                        MatchErrorOptions options, const MatchError* gradients_from)
     : predictor_(&predictor), start_(std::move(start)), options_(options) {
@@ -193,6 +202,14 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
       flir_grad_ = make_gradient_image(data.thermal, fo,
                                        object_window(start_, *start_.thermal, predictor.model(), fo.fine_window_margin_m));
     use_flir_ = true;
+    const FlirSceneOptions& so = options_.flir_scene;
+    if (so.share > 0) {
+      if (gradients_from && gradients_from->flir_scene_ && same_scene_points(gradients_from->options_.flir_scene, so))
+        flir_scene_ = gradients_from->flir_scene_;
+      else
+        flir_scene_ = std::make_shared<const std::vector<FlirScenePoint>>(flir_scene_points(
+            start_, MatchParams{}, data, predictor.model().bbox_min(), predictor.model().bbox_min() + predictor.model().size(), so));
+    }
   }
   if (start_.range && data.range && w.range > 0) {
     const Pinhole& k = start_.rig.sensor(*start_.range).pinhole();
@@ -381,6 +398,12 @@ ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const
     t.flir = optical_term(flir_grad_, *start_.thermal, rig, options_.optical.flir_internal_edges, t.flir_samples, t.flir_edges,
                           details ? &details->flir : nullptr, options_.optical.flir_polarity,
                           options_.optical.flir_signed_share);
+    if (flir_scene_ && !flir_scene_->empty()) {
+      const double share = options_.flir_scene.share;
+      const Rigid3 flir_from_colour = rig.sensor_from_world(*start_.thermal) * rig.sensor_from_world(*start_.color).inverse();
+      t.flir = (1 - share) * t.flir +
+               share * flir_scene_error(*flir_scene_, flir_grad_, rig.sensor(*start_.thermal).pinhole(), flir_from_colour);
+    }
     sum += w.flir * t.flir, wsum += w.flir;
   }
   t.total = wsum > 0 ? sum / wsum : 1.0;

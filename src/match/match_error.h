@@ -43,10 +43,12 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
+#include "match/flir_scene_options.h"
 #include "match/hypothesis.h"
 #include "predict/features.h"
 #include "sensor/range_image.h"
@@ -143,6 +145,7 @@ struct MatchErrorOptions {
   RangeTermOptions range;
   OpticalTermOptions optical;
   EdgePredictionOptions edges;
+  FlirSceneOptions flir_scene;  // the FLIR term's scene part (match/flir_from_scene.h)
 };
 
 // One frame of sensor data. Empty images / no range image = that sensor has no data.
@@ -214,6 +217,8 @@ struct MatchDetails {
 
 // Scores hypotheses of one model against one frame. The predictor is referenced, not
 // owned: it must outlive this object. evaluate() is const and thread-safe.
+struct FlirScenePoint;  // match/flir_from_scene.h
+
 class MatchError {
  public:
   // Throws InputError("<match>", ...) when a data image's size differs from its sensor's.
@@ -255,6 +260,8 @@ class MatchError {
   GradientImage color_grad_, flir_grad_;
   std::optional<RangeImage> range_;
   bool use_range_ = false, use_color_ = false, use_flir_ = false;
+  // The FLIR term's scene part (options.flir_scene.share > 0), made at the start.
+  std::shared_ptr<const std::vector<FlirScenePoint>> flir_scene_;
 };
 
 }  // namespace mv

@@ -216,6 +216,21 @@ std::vector<MatchOptionField> make_fields() {
                            "how far around the model's pixels unexplained returns count, LADAR pixels"));
   f.push_back(integer<int>("error.range.footprint_samples", [](MatchOptions& o) -> int& { return o.error.range.footprint_samples; },
                            1, 16, "n x n rays per LADAR pixel"));
+  // The FLIR term's scene part (match/flir_from_scene.h).
+  f.push_back(real("error.flir_scene.share", [](MatchOptions& o) -> double& { return o.error.flir_scene.share; }, 0, 1,
+                   "share of the FLIR term given to the scene's edges around the object (depths from the range data); 0: the object's edges only"));
+  f.push_back(real("error.flir_scene.window_boxes", [](MatchOptions& o) -> double& { return o.error.flir_scene.window_boxes; }, 0, 100,
+                   "the scene window reaches this many object boxes beyond the object's colour box on each side"));
+  f.push_back(real("error.flir_scene.feature_quantile", [](MatchOptions& o) -> double& { return o.error.flir_scene.feature_quantile; },
+                   0, 0.999, "scene points: colour gradient magnitude at or above this quantile over the window"));
+  f.push_back(integer<int>("error.flir_scene.max_features", [](MatchOptions& o) -> int& { return o.error.flir_scene.max_features; }, 1,
+                           1e6, "at most this many scene points (evenly thinned)"));
+  f.push_back(real("error.flir_scene.max_depth_spread", [](MatchOptions& o) -> double& { return o.error.flir_scene.max_depth_spread; },
+                   0, 10, "a scene point's range depths may differ by at most this fraction over its LADAR footprint"));
+  f.push_back(real("error.flir_scene.blur_px", [](MatchOptions& o) -> double& { return o.error.flir_scene.blur_px; }, 0.3, 50,
+                   "blur of the colour gradient the scene points are found on, pixels"));
+  f.push_back(integer<int>("error.flir_scene.min_features", [](MatchOptions& o) -> int& { return o.error.flir_scene.min_features; }, 1,
+                           1e6, "fewer scene points with a depth than this: the FLIR term is the object's alone"));
   f.push_back(boolean("error.range.ground_plane", [](MatchOptions& o) -> bool& { return o.error.range.ground_plane; },
                       "footprint rays also hit the ground plane the object rests on"));
   f.push_back(real("error.optical.blur_px", [](MatchOptions& o) -> double& { return o.error.optical.blur_px; }, 0, 20,

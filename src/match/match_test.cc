@@ -297,7 +297,11 @@ TEST(SilhouetteRegion, ContrastPeaksWhereTheFlirImageHasTheObject) {
 TEST(MatchError, EachTermIsLowestNearTheTruth) {
   const Frame& f = apc_frame();
   const FeaturePredictor pred(f.model);
-  const MatchError err(pred, truth_hypothesis(f), f.inputs.data);
+  // The object's edges alone: the FLIR term's scene part (match/flir_from_scene.h)
+  // tells the rig's FLIR offset, not where the object is; it is checked below.
+  MatchErrorOptions object_only;
+  object_only.flir_scene.share = 0;
+  const MatchError err(pred, truth_hypothesis(f), f.inputs.data, object_only);
   const ErrorTerms at = err.evaluate(MatchParams{});
   EXPECT_GT(at.range_pixels, 50);
   EXPECT_GT(at.color_samples, 50);
@@ -313,6 +317,16 @@ TEST(MatchError, EachTermIsLowestNearTheTruth) {
   MatchParams deeper{};
   deeper[kDz] = 2.0;
   EXPECT_LT(at.range + 0.2, err.evaluate(deeper).range);
+  // With the scene part (the default), the FLIR term rises when the FLIR offset moves
+  // 3 px and the object stays put, by more than the object's edges alone make it rise.
+  const MatchError with_scene(pred, truth_hypothesis(f), f.inputs.data);
+  MatchParams flir_off{};
+  flir_off[kFlirDx] = 3 * truth_hypothesis(f).platform_from_model0().translation.z() /
+                      truth_hypothesis(f).rig.sensor(*truth_hypothesis(f).thermal).pinhole().su;
+  const double rise_scene = with_scene.evaluate(flir_off).flir - with_scene.evaluate(MatchParams{}).flir;
+  const double rise_object = err.evaluate(flir_off).flir - at.flir;
+  EXPECT_GT(rise_scene, 0.03);
+  EXPECT_GT(rise_scene, rise_object) << rise_object;
 }
 
 // The FLIR's silhouette score is signed: the vehicle is hotter than its surroundings,
@@ -328,6 +342,7 @@ TEST(MatchError, FlirPolarityRewardsOnlyAHotterObject) {
   inverted.data.thermal = inv;
   MatchErrorOptions o;
   o.weights = {0, 0, 1};
+  o.flir_scene.share = 0;       // the object's edges alone (the scene part has no polarity)
   o.optical.flir_polarity = 1;  // hotter than the background (the coarse pass's default)
   const MatchError hot(pred, truth_hypothesis(f), f.inputs.data, o);
   const MatchError cold(pred, truth_hypothesis(f), inverted.data, o);

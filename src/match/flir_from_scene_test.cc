@@ -1,0 +1,109 @@
+// Tests of match/flir_from_scene.h: the FLIR offset told by the scene around the
+// object, against the simulator's truth.
+#include "match/flir_from_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "geometry/range_projection.h"
+#include "sim/simulate.h"
+#include "testing/sim_match_inputs.h"
+
+namespace mv {
+namespace {
+
+SimOptions frame(const char* vehicle, double range_m, double hours, std::uint64_t seed) {
+  SimOptions o;
+  o.seed = seed;
+  o.vehicles[0].builtin = vehicle;
+  o.range_m = range_m;
+  o.time_hours = hours;
+  o.heading_rad = 0.4 + 0.7 * static_cast<double>(seed);
+  return o;
+}
+
+// FLIR pixels at the object's depth -> the hypothesis' flir_dx, flir_dy (metres).
+MatchParams flir_moved_px(const Hypothesis& h, double du, double dv) {
+  const double z = h.platform_from_model0().translation.z();
+  const Pinhole& k = h.rig.sensor(*h.thermal).pinhole();
+  MatchParams p{};
+  p[kFlirDx] = du * z / k.su, p[kFlirDy] = dv * z / k.sv;
+  return p;
+}
+
+// Each point, placed by the true rig, lies where the LADAR measured: its range from
+// the LADAR equals the range image's at the LADAR pixel it projects to (5%, the
+// spread the points are allowed over a footprint, plus the range noise).
+TEST(FlirFromScene, PointsLieAtTheirLadarRange) {
+  const SimOptions so = frame("tank", 100, 12, 2);
+  const SimFrame f = simulate_frame(so);
+  const Model model = load_vehicle_models(so)[0];
+  const MatchInputs in = match_inputs_from_sim(f);
+  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  const std::vector<FlirScenePoint> pts = flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {});
+  ASSERT_GE(pts.size(), 200u);
+  const Rigid3 ladar_from_colour = truth.rig.sensor_from_world(*truth.range) * truth.rig.sensor_from_world(*truth.color).inverse();
+  const Pinhole& kl = truth.rig.sensor(*truth.range).pinhole();
+  int agree = 0, looked = 0;
+  for (const FlirScenePoint& p : pts) {
+    const Eigen::Vector3d x = ladar_from_colour * p.in_colour;
+    const std::optional<Eigen::Vector2d> px = project(kl, x);
+    ASSERT_TRUE(px);
+    const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+    if (u < 0 || v < 0 || u >= kl.width || v >= kl.height || !in.data.range->has_return(u, v)) continue;
+    ++looked;
+    agree += std::abs(in.data.range->at(u, v) - x.norm()) < 0.05 * x.norm() + 3 * 0.3048;
+    EXPECT_NEAR(p.normal.norm(), 1.0, 1e-6);  // from float gradients
+  }
+  EXPECT_GT(looked, static_cast<int>(pts.size()) * 8 / 10);
+  EXPECT_GT(agree, looked * 9 / 10) << agree << " of " << looked;
+}
+
+// The FLIR offset moved by (3, -2) px from the truth is moved back by the scene alone,
+// whatever the vehicle: the median miss below 0.5 px and every one below 1.2 px (on
+// the benchmark's frames the median miss is 0.35 px; a few frames in six dozen have a
+// second basin 5-8 px off along v, which the object's own edges then decide).
+TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
+  std::vector<double> misses;
+  int n = 0;
+  for (const char* vehicle : {"apc", "truck"})
+    for (const auto& [range, hours] : {std::pair{80.0, 8.0}, std::pair{120.0, 12.0}, std::pair{160.0, 16.0}}) {
+      SCOPED_TRACE(std::string(vehicle) + " " + std::to_string(range));
+      const SimOptions so = frame(vehicle, range, hours, 3 + n);
+      const SimFrame f = simulate_frame(so);
+      const Model model = load_vehicle_models(so)[0];
+      const MatchInputs in = match_inputs_from_sim(f);
+      const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+      const MatchParams moved = flir_moved_px(truth, 3, -2), box = flir_moved_px(truth, 8, 8);
+      const std::optional<FlirSceneEstimate> e = estimate_flir_offset_from_scene(
+          truth, moved, in.data, model.bbox_min(), model.bbox_max(), Eigen::Vector2d(box[kFlirDx], box[kFlirDy]), {});
+      ++n;
+      ASSERT_TRUE(e);
+      const double miss = (e->shift_px - Eigen::Vector2d(-3, 2)).norm();
+      std::printf("%s %.0f m: shift %.2f %.2f, miss %.2f px, sigma %.2f %.2f\n", vehicle, range, e->shift_px.x(), e->shift_px.y(),
+                  miss, e->sigma_px.x(), e->sigma_px.y());
+      misses.push_back(miss);
+      EXPECT_LT(miss, 1.2);
+      EXPECT_LT(e->error, e->error_at_p);
+    }
+  std::sort(misses.begin(), misses.end());
+  EXPECT_LT(0.5 * (misses[2] + misses[3]), 0.5);
+}
+
+// With no range data there is no depth, so no scene part.
+TEST(FlirFromScene, NoRangeDataNoPoints) {
+  const SimOptions so = frame("apc", 100, 12, 1);
+  const SimFrame f = simulate_frame(so);
+  const Model model = load_vehicle_models(so)[0];
+  MatchInputs in = match_inputs_from_sim(f);
+  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  in.data.range.reset();
+  EXPECT_TRUE(flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {}).empty());
+  EXPECT_DOUBLE_EQ(flir_scene_error({}, GradientImage{}, truth.rig.sensor(*truth.thermal).pinhole(), Rigid3{}), 1.0);
+}
+
+}  // namespace
+}  // namespace mv
