@@ -265,7 +265,7 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
     const MatchResult rt = match_frame(model, in, mt);
     // --diag-truth-only: only the search from the truth (the objective's bias), twice as fast.
     const MatchResult r = settings.diag_truth_only ? rt : match_frame(model, in, mo);
-    const FeaturePredictor pred(matched_model(model, r.start, mo));
+    const FeaturePredictor pred = matched_predictor(model, r.start, mo);
     const MatchError err(pred, r.start, in.data, mo.error);
     const ErrorTerms at_truth = err.evaluate_rig(*in.truth);
     {  // where the colour (FLIR) term is minimal around the truth, image px
@@ -333,7 +333,7 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
   mt.init = MatchInit::truth;
   const MatchResult rt = match_frame(model, in, mt);
   const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
-  const FeaturePredictor pred(matched_model(model, th, mt));
+  const FeaturePredictor pred = matched_predictor(model, th, mt);
   const MatchError err(pred, th, in.data, mt.error);
   {  // the coarse pass's objective (run_match.cc) at both
     MatchErrorOptions co = mt.error;
@@ -416,7 +416,7 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
-    const FeaturePredictor pred(matched_model(model, th, settings.base));
+    const FeaturePredictor pred = matched_predictor(model, th, settings.base);
     const MatchError err(pred, th, in.data, settings.base.error);
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& kc = th.rig.sensor(*th.color).pinhole();
@@ -464,7 +464,7 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
-    const FeaturePredictor pred(matched_model(bf.model, th, settings.base));
+    const FeaturePredictor pred = matched_predictor(bf.model, th, settings.base);
     const std::size_t ti = *th.thermal;
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(ti).pinhole();
@@ -542,7 +542,7 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
-    const FeaturePredictor pred(matched_model(model, th, settings.base));
+    const FeaturePredictor pred = matched_predictor(model, th, settings.base);
     const double z = th.platform_from_model0().translation.z();
     const Pinhole& k = th.rig.sensor(*th.thermal).pinhole();
     std::printf("frame %2d %-5s %3.0f m %02.0f h\n", i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours);

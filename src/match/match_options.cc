@@ -193,6 +193,8 @@ std::vector<MatchOptionField> make_fields() {
   f.push_back(real("reduction.coarse_median_edge_footprints",
                    [](MatchOptions& o) -> double& { return o.reduction.coarse_median_edge_footprints; }, 0, 1000,
                    "a model whose median edge is at least this many footprints long is matched as it is"));
+  f.push_back(boolean("reduction.range_from_full_model", [](MatchOptions& o) -> bool& { return o.range_from_full_model; },
+                      "range samples are cast against the model as given, edges predicted from the reduced one"));
   f.push_back(boolean("polish.enabled", [](MatchOptions& o) -> bool& { return o.polish; },
                       "finish with a Ceres least-squares polish"));
   // The match error.

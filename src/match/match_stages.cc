@@ -28,18 +28,18 @@ SearchOptions search_options(const Hypothesis& h, const MatchOptions& o) {
 
 }  // namespace
 
-MatchStages::MatchStages(const Model& model_, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start_,
+MatchStages::MatchStages(const FeaturePredictor& predictor_, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start_,
                          const std::atomic<bool>* cancel_)
     : in(inputs),
       o(options),
       start(start_),
       cancel(cancel_),
-      predictor(model_),
+      predictor(predictor_),
       error(predictor, start_, inputs.data, options.error),
       so(search_options(start_, options)),
-      centre_in_model(model_.bbox_min() + 0.5 * model_.size()),
-      model_min(model_.bbox_min()),
-      model_max(model_.bbox_min() + model_.size()),
+      centre_in_model(predictor_.model().bbox_min() + 0.5 * predictor_.model().size()),
+      model_min(predictor_.model().bbox_min()),
+      model_max(predictor_.model().bbox_min() + predictor_.model().size()),
       use_flir_region(options.flir_region_scan && error.uses_flir() && so.free[kFlirDx] && so.free[kFlirDy]) {
   if (o.coarse_blur_px > 0 && (error.uses_color() || error.uses_flir())) {
     MatchErrorOptions co = o.error;

@@ -43,7 +43,8 @@ namespace mv {
 class MatchStages {
  public:
   // Throws InputError(inputs.source, ...) as match_frame documents.
-  MatchStages(const Model& model, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start,
+  // `predictor`: the matched model's (matched_predictor, run_match.h); shared, not copied.
+  MatchStages(const FeaturePredictor& predictor, const MatchInputs& inputs, const MatchOptions& options, const Hypothesis& start,
               const std::atomic<bool>* cancel);
   MatchStages(const MatchStages&) = delete;
   MatchStages& operator=(const MatchStages&) = delete;

@@ -70,6 +70,12 @@ Model matched_model(const Model& model, const Hypothesis& start, const MatchOpti
   return reduce_model(model, r);
 }
 
+FeaturePredictor matched_predictor(const Model& model, const Hypothesis& start, const MatchOptions& options) {
+  Model reduced = matched_model(model, start, options);
+  if (options.range_from_full_model && reduced.faces.size() != model.faces.size()) return FeaturePredictor(reduced, model);
+  return FeaturePredictor(reduced);
+}
+
 MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOptions& o, const TraceSink& sink,
                         const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -96,7 +102,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   }
   if (!start.color && !start.thermal && !start.range) throw InputError(src, "sensors", "the rig has no sensor");
 
-  MatchStages stages(matched_model(model, start, o), in, o, start, cancel);
+  MatchStages stages(matched_predictor(model, start, o), in, o, start, cancel);
   const MatchError& error = stages.match_error();
   if (!error.uses_range() && !error.uses_color() && !error.uses_flir())
     throw InputError(src, "weights", "every sensor with data has weight 0");

@@ -66,6 +66,12 @@ struct MatchOptions {
   // start's depth: reduction.footprint_m is set from the start pose, the rest here.
   bool reduce_model = true;
   ReductionOptions reduction;
+  // Range samples from the model as given, edges from the reduced one: the
+  // simplification can open or shrink a part by more than a LADAR pixel (the G-class at
+  // 134 m: 6 data returns at the truth that the reduced model no longer explained, and
+  // the range term's minimum 7 degrees off in heading), while a ray cast costs about the
+  // same on either.
+  bool range_from_full_model = true;
   ConfidenceOptions confidence;  // the verdict's thresholds (match/confidence.h)
   // Coarse-to-fine: first a search on gradients blurred by coarse_blur_px (a wide
   // capture range for starts several pixels off) down to coarse_floor_factor x the
@@ -189,9 +195,13 @@ struct MatchResult {
 // The model match_frame predicts features from when it starts at `start`: `model`
 // reduced to one pixel of the finest optical sensor (colour, else FLIR, else LADAR) at
 // the start's depth (options.reduce_model, options.reduction; model/reduce.h), or
-// `model` itself. Diagnostics that examine the match error should build their
-// FeaturePredictor from this, so they look at the objective the search minimises.
+// `model` itself.
 Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options);
+// The predictor match_frame scores with: edges from matched_model, range samples from
+// `model` itself when options.range_from_full_model (and the model was reduced).
+// Diagnostics that examine the match error should use this, so they look at the
+// objective the search minimises.
+FeaturePredictor matched_predictor(const Model& model, const Hypothesis& start, const MatchOptions& options);
 
 // The core: match `model` against `inputs`. Throws InputError(inputs.source, key, ...)
 // for: no sensor with data, a range image with no returns at all, a start that needs

@@ -114,8 +114,21 @@ struct FeaturePredictor::Impl {
   }
 };
 
+// The model range samples are cast against: its bounding box (model frame) and its BVH.
+struct FeaturePredictor::Surface {
+  Eigen::Vector3d lo, hi;
+  bool empty;
+  RayScene scene;
+  Surface(const Model& m, RayDevice device)
+      : lo(m.bbox_min()), hi(m.bbox_max()), empty(m.vertices.empty()),
+        scene(std::vector<TriangleMesh>{mesh_from_model(m, Rigid3::identity(), 1)}, std::move(device)) {}
+};
+
 FeaturePredictor::FeaturePredictor(const Model& model, RayDevice device)
-    : impl_(std::make_shared<const Impl>(model, std::move(device))) {}
+    : impl_(std::make_shared<const Impl>(model, device)) {}
+
+FeaturePredictor::FeaturePredictor(const Model& model, const Model& surface_model, RayDevice device)
+    : impl_(std::make_shared<const Impl>(model, device)), surface_(std::make_shared<const Surface>(surface_model, device)) {}
 
 void FeaturePredictor::set_occluders(const RayScene* occluders_in_world) { occluders_ = occluders_in_world; }
 
@@ -335,7 +348,7 @@ void FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3&
   if (!(options.occluder_tolerance_m >= 0))
     throw InputError("<predict>", "occluder_tolerance_m", "must be >= 0");
   const Impl& im = *impl_;
-  const Model& model = im.model;
+  const RayScene& scene = surface_ ? surface_->scene : im.scene;
   PredictionWorkspace::Buffers& ws = *workspace.buffers_;
   const int w = range_sensor.width, h = range_sensor.height;
   out.width = w;
@@ -360,9 +373,9 @@ void FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3&
   // distortion, a point inside the box projects inside the convex hull of the
   // projected corners. Most of a LADAR frame is background, so this saves most rays.
   int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
-  if (model.vertices.empty()) return;
+  if (surface_ ? surface_->empty : im.model.vertices.empty()) return;
   if (range_sensor.distortion.is_zero()) {
-    const Eigen::Vector3d lo = model.bbox_min(), hi = model.bbox_max();
+    const Eigen::Vector3d lo = surface_ ? surface_->lo : im.model.bbox_min(), hi = surface_ ? surface_->hi : im.model.bbox_max();
     double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
     bool all_in_front = true;
     for (int i = 0; i < 8 && all_in_front; ++i) {
@@ -404,7 +417,7 @@ void FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3&
     }
   ws.hits.resize(ws.rays_model.size());
   out.rays_cast = ws.rays_model.size();
-  im.scene.intersect(ws.rays_model, ws.hits, CastMode::packet16);
+  scene.intersect(ws.rays_model, ws.hits, CastMode::packet16);
 
   if (occluders_) {
     // World-frame rays from the sensor centre to just short of each model hit.

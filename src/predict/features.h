@@ -143,6 +143,12 @@ class FeaturePredictor {
  public:
   // Copies `model`. Throws InputError as RayScene for a bad model mesh.
   explicit FeaturePredictor(const Model& model, RayDevice device = RayDevice());
+  // Edges from `model`, range samples (sample_surface) from `surface_model`: another
+  // model of the same object in the same model frame, e.g. the mesh as the user gave it
+  // beside its reduction to the sensor (model/reduce.h), whose simplification can open
+  // or shrink parts by more than a range pixel; a ray cast costs about the same on
+  // either (Embree's BVH). The samples' face and surface ids are surface_model's.
+  FeaturePredictor(const Model& model, const Model& surface_model, RayDevice device = RayDevice());
   // Optional extra occluders in the world frame (terrain, clutter), e.g. the simulator's
   // scene. Not owned; must outlive the predictor's use. nullptr = model only. The
   // occluder scene must not contain this model itself (its own faces would hide it).
@@ -171,6 +177,8 @@ class FeaturePredictor {
  private:
   struct Impl;
   std::shared_ptr<const Impl> impl_;
+  struct Surface;
+  std::shared_ptr<const Surface> surface_;  // sample_surface's model, when not impl_'s
   const RayScene* occluders_ = nullptr;  // not owned; see set_occluders
 };
 

@@ -426,6 +426,30 @@ TEST(FeaturePredictor, FaceOnSamplesHaveRayPlaneRangesAndCoverTheProjectedSquare
   }
 }
 
+// Edges from one model, range samples from another (the reduced and the given mesh):
+// a cube's edges with a box twice as wide in x behind its samples. The samples cover
+// the wide box's projection, counted by hand as above; the edges stay the cube's.
+TEST(FeaturePredictor, RangeSamplesComeFromTheSurfaceModel) {
+  const Model cube = unit_cube(), wide = boxes({{V3(-2, -1, -1), V3(2, 1, 1)}});
+  const FeaturePredictor both(cube, wide), cube_only(cube);
+  const Pinhole k = fort_carson::ladar();
+  const double depth = 40.0;
+  const Rigid3 range_from_world = look_at(V3(0, 0, -1 - depth), V3::Zero());
+  int expected = 0;
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u)
+      if (std::abs((u - k.tu) / k.su) < 2 / depth && std::abs((v - k.tv) / k.sv) < 1 / depth) ++expected;
+  EXPECT_EQ(static_cast<int>(both.sample_surface(k, range_from_world, Rigid3::identity()).samples.size()), expected);
+  EXPECT_EQ(cube_only.sample_surface(k, range_from_world, Rigid3::identity()).samples.size(), 22u * 20u);
+  EXPECT_GT(expected, 22 * 20 * 3 / 2);
+  const Pinhole c = camera();
+  const PredictedEdges a = both.predict_edges(c, range_from_world, Rigid3::identity());
+  const PredictedEdges b = cube_only.predict_edges(c, range_from_world, Rigid3::identity());
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) EXPECT_TRUE(a.edges[i].a_pixel.isApprox(b.edges[i].a_pixel));
+  EXPECT_EQ(both.model().faces.size(), cube.faces.size());
+}
+
 TEST(FeaturePredictor, SurfaceIdsNameTheBoxHit) {
   // Two boxes side by side, surfaces 0 (left, x < 0) and 1 (right, x > 0.5).
   const Model model = boxes({{V3(-2, -1, -1), V3(0, 1, 1)}, {V3(0.5, -1, -1), V3(2.5, 1, 1)}});
