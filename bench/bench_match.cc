@@ -523,6 +523,33 @@ int flir_background(const BenchSettings& settings, int frames, std::uint64_t see
       continue;
     }
     const Eigen::Vector2d miss = e->shift_px + moved_px;
+    if (const std::string& dir = settings.grid_png; !dir.empty()) {
+      // The FLIR image, 2x, with the scene points where the moved offset puts them (red)
+      // and where the estimate puts them (green).
+      const std::vector<FlirScenePoint> pts =
+          flir_scene_points(th, q, in.data, bf.model.bbox_min(), bf.model.bbox_min() + bf.model.size(), settings.base.error.flir_scene);
+      cv::Mat g8, big;
+      cv::normalize(in.data.thermal, g8, 0, 255, cv::NORM_MINMAX, CV_8U);  // the display window: the image's range
+      cv::cvtColor(g8, big, cv::COLOR_GRAY2BGR);
+      constexpr int kScale = 4;
+      cv::resize(big, big, {}, kScale, kScale, cv::INTER_NEAREST);
+      MatchParams est = q;
+      est[kFlirDx] = e->flir_dx, est[kFlirDy] = e->flir_dy;
+      double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+      for (const auto& [params, colour] : {std::pair{q, cv::Scalar(0, 0, 255)}, std::pair{est, cv::Scalar(0, 255, 0)}}) {
+        const Rig r = th.rig_at(params);
+        const Rigid3 fc = r.sensor_from_world(*th.thermal) * r.sensor_from_world(*th.color).inverse();
+        for (const FlirScenePoint& sp : pts)
+          if (const auto f = project(fk, fc * sp.in_colour)) {
+            cv::circle(big, cv::Point2d(kScale * (f->x() + 0.5), kScale * (f->y() + 0.5)), 1, colour, cv::FILLED);
+            x0 = std::min(x0, f->x()), y0 = std::min(y0, f->y()), x1 = std::max(x1, f->x()), y1 = std::max(y1, f->y());
+          }
+      }
+      const cv::Rect roi = cv::Rect(cv::Point(static_cast<int>(kScale * x0) - 16, static_cast<int>(kScale * y0) - 16),
+                                    cv::Point(static_cast<int>(kScale * x1) + 16, static_cast<int>(kScale * y1) + 16)) &
+                           cv::Rect(0, 0, big.cols, big.rows);
+      cv::imwrite(dir + "/flir_scene" + std::to_string(i) + ".png", big(roi));
+    }
     std::printf("frame %3d %-16s %3.0f m %02.0f h: shift %6.2f %6.2f miss %5.2f px sigma %.2f %.2f error %.3f at p %.3f median %.3f "
                 "features %4d %.0f ms\n",
                 i, vehicle_name(bf.options.vehicles[0]).c_str(), bf.options.range_m, bf.options.time_hours, e->shift_px.x(),
