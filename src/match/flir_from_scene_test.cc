@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/range_projection.h"
+#include "predict/features.h"
 #include "sim/simulate.h"
 #include "testing/sim_match_inputs.h"
 
@@ -91,6 +92,46 @@ TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
     }
   std::sort(misses.begin(), misses.end());
   EXPECT_LT(0.5 * (misses[2] + misses[3]), 0.5);
+}
+
+// In the match error: share 1 makes the FLIR term E_scene itself, computed here from
+// the points and the error's own FLIR gradient; share 0.5 blends it half and half with
+// the object's edges (share 0). A pose step that keeps the offsets keeps E_scene (the
+// cached value), and the values do not depend on the order of evaluation.
+TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
+  const SimOptions so = frame("truck", 110, 12, 4);
+  const SimFrame f = simulate_frame(so);
+  const Model model = load_vehicle_models(so)[0];
+  const MatchInputs in = match_inputs_from_sim(f);
+  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+  const FeaturePredictor pred(model);
+  MatchErrorOptions o;
+  o.weights = {0, 0, 1};
+  o.flir_scene.share = 1;
+  const MatchError scene_only(pred, truth, in.data, o);
+  o.flir_scene.share = 0;
+  const MatchError object_only(pred, truth, in.data, o);
+  o.flir_scene.share = 0.5;
+  const MatchError half(pred, truth, in.data, o);
+  const std::vector<FlirScenePoint> pts = flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {});
+  ASSERT_FALSE(pts.empty());
+  MatchParams p = flir_moved_px(truth, 1.5, -0.5);
+  p[kDx] = 0.1;
+  const Rig rig = truth.rig_at(p);
+  const double by_hand = flir_scene_error(pts, scene_only.flir_gradient(), rig.sensor(*truth.thermal).pinhole(),
+                                          rig.sensor_from_world(*truth.thermal) * rig.sensor_from_world(*truth.color).inverse());
+  EXPECT_NEAR(scene_only.evaluate(p).flir, by_hand, 1e-9);
+  EXPECT_NEAR(half.evaluate(p).flir, 0.5 * by_hand + 0.5 * object_only.evaluate(p).flir, 1e-9);
+  MatchParams q = p;
+  q[kDheading] = 0.02, q[kDz] = 0.5;  // the pose moves, the offsets stay: the same E_scene
+  EXPECT_EQ(scene_only.evaluate(q).flir, scene_only.evaluate(p).flir);
+  const MatchError again(pred, truth, in.data, [] {
+    MatchErrorOptions a;
+    a.weights = {0, 0, 1};
+    a.flir_scene.share = 1;
+    return a;
+  }());
+  EXPECT_EQ(again.evaluate(q).flir, scene_only.evaluate(q).flir);
 }
 
 // With no range data there is no depth, so no scene part.

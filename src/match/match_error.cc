@@ -1,6 +1,8 @@
 #include "match/match_error.h"
 
 #include <algorithm>
+#include <array>
+#include <mutex>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -209,6 +211,7 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
       else
         flir_scene_ = std::make_shared<const std::vector<FlirScenePoint>>(flir_scene_points(
             start_, MatchParams{}, data, predictor.model().bbox_min(), predictor.model().bbox_min() + predictor.model().size(), so));
+      scene_cache_ = std::make_shared<SceneErrorCache>();
     }
   }
   if (start_.range && data.range && w.range > 0) {
@@ -381,6 +384,34 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
   return weight_sum > 0 ? 1.0 - score / weight_sum : 1.0;
 }
 
+struct MatchError::SceneErrorCache {
+  using Key = std::array<double, 7>;
+  std::mutex mutex;
+  std::array<std::pair<Key, double>, 32> entries{};
+  std::size_t size = 0, next = 0;
+};
+
+double MatchError::scene_error(const Rig& rig) const {
+  // From the mountings alone (sensor/rig.h), so the same offsets give the same bits
+  // whatever the pose, and the cache compares keys exactly (no rounding: deterministic).
+  const Rigid3 flir_from_colour = rig.sensor_from_sensor(*start_.thermal, *start_.color);
+  const Eigen::Quaterniond& q = flir_from_colour.rotation;
+  const Eigen::Vector3d& t = flir_from_colour.translation;
+  const SceneErrorCache::Key key = {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()};
+  SceneErrorCache& c = *scene_cache_;
+  {
+    const std::lock_guard<std::mutex> lock(c.mutex);
+    for (std::size_t i = 0; i < c.size; ++i)
+      if (c.entries[i].first == key) return c.entries[i].second;
+  }
+  const double e = flir_scene_error(*flir_scene_, flir_grad_, rig.sensor(*start_.thermal).pinhole(), flir_from_colour);
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  c.entries[c.next] = {key, e};
+  c.next = (c.next + 1) % c.entries.size();
+  c.size = std::min(c.size + 1, c.entries.size());
+  return e;
+}
+
 ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const {
   ErrorTerms t;
   const MatchWeights& w = options_.weights;
@@ -400,9 +431,7 @@ ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const
                           options_.optical.flir_signed_share);
     if (flir_scene_ && !flir_scene_->empty()) {
       const double share = options_.flir_scene.share;
-      const Rigid3 flir_from_colour = rig.sensor_from_world(*start_.thermal) * rig.sensor_from_world(*start_.color).inverse();
-      t.flir = (1 - share) * t.flir +
-               share * flir_scene_error(*flir_scene_, flir_grad_, rig.sensor(*start_.thermal).pinhole(), flir_from_colour);
+      t.flir = (1 - share) * t.flir + share * scene_error(rig);
     }
     sum += w.flir * t.flir, wsum += w.flir;
   }

@@ -262,6 +262,11 @@ class MatchError {
   bool use_range_ = false, use_color_ = false, use_flir_ = false;
   // The FLIR term's scene part (options.flir_scene.share > 0), made at the start.
   std::shared_ptr<const std::vector<FlirScenePoint>> flir_scene_;
+  // E_scene depends on the rig's FLIR-from-colour transform only, which most of a local
+  // search's neighbours share (every pose step): the last few values, by transform.
+  struct SceneErrorCache;
+  std::shared_ptr<SceneErrorCache> scene_cache_;
+  double scene_error(const Rig& rig) const;
 };
 
 }  // namespace mv
