@@ -78,10 +78,13 @@ fi
 
 bash scripts/install-deps.sh --fuzz
 build=build-fuzz
+# -O1 with line tables only: libFuzzer's usual flags; full -g made the build a fifth
+# slower, and CI must finish within 90 minutes on a 2-core machine.
+opt=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG")
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
-  CC=clang CXX=clang++ cmake -S . -B "$build" -DMODELVIEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  CC=clang CXX=clang++ cmake -S . -B "$build" -DMODELVIEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "${opt[@]}" >/dev/null
 else
-  cmake -S . -B "$build" -DMODELVIEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake -S . -B "$build" -DMODELVIEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "${opt[@]}" >/dev/null
 fi
 targets=(--target fuzzers)  # every harness (fuzz/CMakeLists.txt)
 if [[ ${#only[@]} -gt 0 ]]; then
