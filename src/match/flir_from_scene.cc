@@ -85,13 +85,7 @@ std::vector<FlirScenePoint> flir_scene_points(const Hypothesis& h, const MatchPa
     const Eigen::Vector2d xy = pixel_to_normalized(kc, e.p + Eigen::Vector2d(window.x, window.y));
     pts.push_back({static_cast<double>(lo) * Eigen::Vector3d(xy.x(), xy.y(), 1.0), e.n});
   }
-  if (static_cast<int>(pts.size()) > o.max_features) {
-    // Even thinning: keeps the spatial spread and is deterministic.
-    std::vector<FlirScenePoint> thin;
-    const double stride = static_cast<double>(pts.size()) / o.max_features;
-    for (int i = 0; i < o.max_features; ++i) thin.push_back(pts[static_cast<std::size_t>(i * stride)]);
-    pts = std::move(thin);
-  }
+  thin_evenly(pts, o.max_features);
   if (static_cast<int>(pts.size()) < std::max(1, o.min_features)) return {};
   return pts;
 }

@@ -16,7 +16,7 @@
 namespace mv {
 namespace {
 
-SimOptions frame(const char* vehicle, double range_m, double hours, std::uint64_t seed) {
+SimOptions frame_options(const char* vehicle, double range_m, double hours, std::uint64_t seed) {
   SimOptions o;
   o.seed = seed;
   o.vehicles[0].builtin = vehicle;
@@ -25,6 +25,26 @@ SimOptions frame(const char* vehicle, double range_m, double hours, std::uint64_
   o.heading_rad = 0.4 + 0.7 * static_cast<double>(seed);
   return o;
 }
+
+// A simulated frame of one built-in vehicle with the matcher's view of it.
+struct SceneFrame {
+  SimOptions options;
+  SimFrame sim;
+  Model model;
+  MatchInputs inputs;
+  Hypothesis truth;  // at the true rig
+
+  SceneFrame(const char* vehicle, double range_m, double hours, std::uint64_t seed)
+      : options(frame_options(vehicle, range_m, hours, seed)),
+        sim(simulate_frame(options)),
+        model(load_vehicle_models(options)[0]),
+        inputs(match_inputs_from_sim(sim)),
+        truth(Hypothesis::from_rig(*inputs.truth, inputs.world_from_model)) {}
+
+  std::vector<FlirScenePoint> points() const {
+    return flir_scene_points(truth, {}, inputs.data, model.bbox_min(), model.bbox_max(), {});
+  }
+};
 
 // FLIR pixels at the object's depth -> the hypothesis' flir_dx, flir_dy (metres).
 MatchParams flir_moved_px(const Hypothesis& h, double du, double dv) {
@@ -39,12 +59,10 @@ MatchParams flir_moved_px(const Hypothesis& h, double du, double dv) {
 // the LADAR equals the range image's at the LADAR pixel it projects to (5%, the
 // spread the points are allowed over a footprint, plus the range noise).
 TEST(FlirFromScene, PointsLieAtTheirLadarRange) {
-  const SimOptions so = frame("tank", 100, 12, 2);
-  const SimFrame f = simulate_frame(so);
-  const Model model = load_vehicle_models(so)[0];
-  const MatchInputs in = match_inputs_from_sim(f);
-  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-  const std::vector<FlirScenePoint> pts = flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {});
+  const SceneFrame f("tank", 100, 12, 2);
+  const Hypothesis& truth = f.truth;
+  const MatchInputs& in = f.inputs;
+  const std::vector<FlirScenePoint> pts = f.points();
   ASSERT_GE(pts.size(), 200u);
   const Rigid3 ladar_from_colour = truth.rig.sensor_from_world(*truth.range) * truth.rig.sensor_from_world(*truth.color).inverse();
   const Pinhole& kl = truth.rig.sensor(*truth.range).pinhole();
@@ -73,14 +91,10 @@ TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
   for (const char* vehicle : {"apc", "truck"})
     for (const auto& [range, hours] : {std::pair{80.0, 8.0}, std::pair{120.0, 12.0}, std::pair{160.0, 16.0}}) {
       SCOPED_TRACE(std::string(vehicle) + " " + std::to_string(range));
-      const SimOptions so = frame(vehicle, range, hours, 3 + n);
-      const SimFrame f = simulate_frame(so);
-      const Model model = load_vehicle_models(so)[0];
-      const MatchInputs in = match_inputs_from_sim(f);
-      const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-      const MatchParams moved = flir_moved_px(truth, 3, -2), box = flir_moved_px(truth, 8, 8);
+      const SceneFrame f(vehicle, range, hours, 3 + n);
+      const MatchParams moved = flir_moved_px(f.truth, 3, -2), box = flir_moved_px(f.truth, 8, 8);
       const std::optional<FlirSceneEstimate> e = estimate_flir_offset_from_scene(
-          truth, moved, in.data, model.bbox_min(), model.bbox_max(), Eigen::Vector2d(box[kFlirDx], box[kFlirDy]), {});
+          f.truth, moved, f.inputs.data, f.model.bbox_min(), f.model.bbox_max(), Eigen::Vector2d(box[kFlirDx], box[kFlirDy]), {});
       ++n;
       ASSERT_TRUE(e);
       const double miss = (e->shift_px - Eigen::Vector2d(-3, 2)).norm();
@@ -99,12 +113,10 @@ TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
 // the object's edges (share 0). A pose step that keeps the offsets keeps E_scene (the
 // cached value), and the values do not depend on the order of evaluation.
 TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
-  const SimOptions so = frame("truck", 110, 12, 4);
-  const SimFrame f = simulate_frame(so);
-  const Model model = load_vehicle_models(so)[0];
-  const MatchInputs in = match_inputs_from_sim(f);
-  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-  const FeaturePredictor pred(model);
+  const SceneFrame f("truck", 110, 12, 4);
+  const Hypothesis& truth = f.truth;
+  const MatchInputs& in = f.inputs;
+  const FeaturePredictor pred(f.model);
   MatchErrorOptions o;
   o.weights = {0, 0, 1};
   o.flir_scene.share = 1;
@@ -113,7 +125,7 @@ TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
   const MatchError object_only(pred, truth, in.data, o);
   o.flir_scene.share = 0.5;
   const MatchError half(pred, truth, in.data, o);
-  const std::vector<FlirScenePoint> pts = flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {});
+  const std::vector<FlirScenePoint> pts = f.points();
   ASSERT_FALSE(pts.empty());
   MatchParams p = flir_moved_px(truth, 1.5, -0.5);
   p[kDx] = 0.1;
@@ -136,14 +148,10 @@ TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
 
 // With no range data there is no depth, so no scene part.
 TEST(FlirFromScene, NoRangeDataNoPoints) {
-  const SimOptions so = frame("apc", 100, 12, 1);
-  const SimFrame f = simulate_frame(so);
-  const Model model = load_vehicle_models(so)[0];
-  MatchInputs in = match_inputs_from_sim(f);
-  const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
-  in.data.range.reset();
-  EXPECT_TRUE(flir_scene_points(truth, {}, in.data, model.bbox_min(), model.bbox_max(), {}).empty());
-  EXPECT_DOUBLE_EQ(flir_scene_error({}, GradientImage{}, truth.rig.sensor(*truth.thermal).pinhole(), Rigid3{}), 1.0);
+  SceneFrame f("apc", 100, 12, 1);
+  f.inputs.data.range.reset();
+  EXPECT_TRUE(f.points().empty());
+  EXPECT_DOUBLE_EQ(flir_scene_error({}, GradientImage{}, f.truth.rig.sensor(*f.truth.thermal).pinhole(), Rigid3{}), 1.0);
 }
 
 }  // namespace

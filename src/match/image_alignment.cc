@@ -46,13 +46,7 @@ std::vector<EdgeFeature> edge_features(const GradientImage& g, double quantile, 
       const double t = den < 0 ? std::clamp(0.5 * (mm - mp) / den, -0.5, 0.5) : 0.0;
       fs.push_back({p + t * n, n});
     }
-  if (max_features > 0 && static_cast<int>(fs.size()) > max_features) {
-    // Even thinning: keeps the spatial spread and is deterministic.
-    std::vector<EdgeFeature> thin;
-    const double stride = static_cast<double>(fs.size()) / max_features;
-    for (int i = 0; i < max_features; ++i) thin.push_back(fs[static_cast<std::size_t>(i * stride)]);
-    fs = std::move(thin);
-  }
+  thin_evenly(fs, max_features);
   return fs;
 }
 

@@ -47,6 +47,19 @@ struct EdgeFeature {
   Eigen::Vector2d p, n;
 };
 
+// `v` evenly thinned to at most max_count elements (0: all kept), in order: element
+// floor(i * size / max_count) for i < max_count. Keeps the spatial spread of features
+// listed in image order, and is deterministic.
+template <class T>
+void thin_evenly(std::vector<T>& v, int max_count) {
+  if (max_count <= 0 || static_cast<int>(v.size()) <= max_count) return;
+  std::vector<T> thin;
+  thin.reserve(static_cast<std::size_t>(max_count));
+  const double stride = static_cast<double>(v.size()) / max_count;
+  for (int i = 0; i < max_count; ++i) thin.push_back(v[static_cast<std::size_t>(i * stride)]);
+  v = std::move(thin);
+}
+
 // The reference features of align_images, from the pixels of `window` (clipped to the
 // image less a 1-pixel border): |g| at or above its `quantile` over the window, a
 // maximum along n, located across the edge by a parabola; evenly thinned to at most

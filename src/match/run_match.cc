@@ -61,18 +61,28 @@ MatchParams sample_perturbation(const Hypothesis& h, const PerturbationRanges& r
   return p;
 }
 
-Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options) {
+namespace {
+
+// matched_model with the reduction's report (report->reduced false: the model as given).
+Model matched_model_reported(const Model& model, const Hypothesis& start, const MatchOptions& options, ReductionReport* report) {
   const std::optional<std::size_t> sensor = start.color ? start.color : start.thermal ? start.thermal : start.range;
   if (!options.reduce_model || !sensor) return model;
   const Pinhole& k = start.rig.sensor(*sensor).pinhole();
   ReductionOptions r = options.reduction;
   r.footprint_m = pixel_footprint_m(start.depth_m(), k.su, k.sv);
-  return reduce_model(model, r);
+  return reduce_model(model, r, report);
+}
+
+}  // namespace
+
+Model matched_model(const Model& model, const Hypothesis& start, const MatchOptions& options) {
+  return matched_model_reported(model, start, options, nullptr);
 }
 
 FeaturePredictor matched_predictor(const Model& model, const Hypothesis& start, const MatchOptions& options) {
-  Model reduced = matched_model(model, start, options);
-  if (options.range_from_full_model && reduced.faces.size() != model.faces.size()) return FeaturePredictor(reduced, model);
+  ReductionReport report;
+  Model reduced = matched_model_reported(model, start, options, &report);
+  if (options.range_from_full_model && report.reduced) return FeaturePredictor(reduced, model);
   return FeaturePredictor(reduced);
 }
 
