@@ -9,6 +9,7 @@
 #include "geometry/error.h"
 #include "geometry/pinhole.h"
 #include "match/flir_from_scene.h"
+#include "match/ladar_from_scene.h"
 
 namespace mv {
 
@@ -178,6 +179,11 @@ bool same_scene_points(const FlirSceneOptions& a, const FlirSceneOptions& b) {
   return a.window_boxes == b.window_boxes && a.feature_quantile == b.feature_quantile && a.max_features == b.max_features &&
          a.max_depth_spread == b.max_depth_spread && a.blur_px == b.blur_px && a.min_features == b.min_features;
 }
+bool same_scene_points(const LadarSceneOptions& a, const LadarSceneOptions& b) {
+  return a.window_boxes == b.window_boxes && a.min_jump_m == b.min_jump_m && a.min_jump_fraction == b.min_jump_fraction &&
+         a.jump_ratio == b.jump_ratio && a.max_features == b.max_features && a.blur_px == b.blur_px &&
+         a.min_features == b.min_features;
+}
 }  // namespace
 
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
@@ -221,6 +227,25 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
       throw InputError("<match>", "range", "range image size differs from the range sensor's");
     range_ = data.range;
     use_range_ = true;
+    const LadarSceneOptions& so = options_.ladar_scene;
+    if (so.share > 0 && start_.color && !data.color.empty()) {
+      if (gradients_from && gradients_from->ladar_scene_ && same_scene_points(gradients_from->options_.ladar_scene, so) &&
+          gradients_from->options_.range.footprint_samples == options_.range.footprint_samples) {
+        ladar_scene_ = gradients_from->ladar_scene_;
+        ladar_scene_grad_ = gradients_from->ladar_scene_grad_;
+      } else {
+        ladar_scene_ = std::make_shared<const std::vector<LadarScenePoint>>(
+            ladar_scene_points(start_, MatchParams{}, data, predictor.model().bbox_min(),
+                               predictor.model().bbox_min() + predictor.model().size(), so, options_.range.footprint_samples));
+        if (!ladar_scene_->empty()) {
+          OpticalTermOptions go;
+          go.gradient_upsample = 1;
+          go.blur_px = so.blur_px;
+          ladar_scene_grad_ = std::make_shared<const GradientImage>(make_gradient_image(data.color, go));
+        }
+      }
+      ladar_scene_cache_ = std::make_shared<SceneErrorCache>();
+    }
   }
 }
 
@@ -391,25 +416,44 @@ struct MatchError::SceneErrorCache {
   std::size_t size = 0, next = 0;
 };
 
-double MatchError::scene_error(const Rig& rig) const {
-  // From the mountings alone (sensor/rig.h), so the same offsets give the same bits
-  // whatever the pose, and the cache compares keys exactly (no rounding: deterministic).
-  const Rigid3 flir_from_colour = rig.sensor_from_sensor(*start_.thermal, *start_.color);
-  const Eigen::Quaterniond& q = flir_from_colour.rotation;
-  const Eigen::Vector3d& t = flir_from_colour.translation;
-  const SceneErrorCache::Key key = {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()};
-  SceneErrorCache& c = *scene_cache_;
+namespace {
+
+// The cached value of a scene part for the sensor-to-sensor transform `key_from` (one
+// computed by `compute` when not cached). The transform comes from the mountings alone
+// (sensor/rig.h), so the same offsets give the same bits whatever the pose, and the
+// cache compares keys exactly (no rounding: deterministic).
+template <class Cache, class Compute>
+double cached_scene_error(Cache& c, const Rigid3& key_from, const Compute& compute) {
+  const Eigen::Quaterniond& q = key_from.rotation;
+  const Eigen::Vector3d& t = key_from.translation;
+  const typename Cache::Key key = {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()};
   {
     const std::lock_guard<std::mutex> lock(c.mutex);
     for (std::size_t i = 0; i < c.size; ++i)
       if (c.entries[i].first == key) return c.entries[i].second;
   }
-  const double e = flir_scene_error(*flir_scene_, flir_grad_, rig.sensor(*start_.thermal).pinhole(), flir_from_colour);
+  const double e = compute();
   const std::lock_guard<std::mutex> lock(c.mutex);
   c.entries[c.next] = {key, e};
   c.next = (c.next + 1) % c.entries.size();
   c.size = std::min(c.size + 1, c.entries.size());
   return e;
+}
+
+}  // namespace
+
+double MatchError::scene_error(const Rig& rig) const {
+  const Rigid3 flir_from_colour = rig.sensor_from_sensor(*start_.thermal, *start_.color);
+  return cached_scene_error(*scene_cache_, flir_from_colour, [&] {
+    return flir_scene_error(*flir_scene_, flir_grad_, rig.sensor(*start_.thermal).pinhole(), flir_from_colour);
+  });
+}
+
+double MatchError::ladar_scene_error_at(const Rig& rig) const {
+  const Rigid3 colour_from_ladar = rig.sensor_from_sensor(*start_.color, *start_.range);
+  return cached_scene_error(*ladar_scene_cache_, colour_from_ladar, [&] {
+    return ladar_scene_error(*ladar_scene_, *ladar_scene_grad_, rig.sensor(*start_.color).pinhole(), colour_from_ladar);
+  });
 }
 
 ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const {
@@ -418,6 +462,10 @@ ErrorTerms MatchError::evaluate_rig(const Rig& rig, MatchDetails* details) const
   double sum = 0, wsum = 0;
   if (use_range_) {
     t.range = range_term(rig, t, details ? &details->range : nullptr);
+    if (ladar_scene_ && !ladar_scene_->empty()) {
+      const double share = options_.ladar_scene.share;
+      t.range = (1 - share) * t.range + share * ladar_scene_error_at(rig);
+    }
     sum += w.range * t.range, wsum += w.range;
   }
   if (use_color_) {

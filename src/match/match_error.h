@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "match/flir_scene_options.h"
+#include "match/ladar_scene_options.h"
 #include "match/hypothesis.h"
 #include "predict/features.h"
 #include "sensor/range_image.h"
@@ -146,6 +147,7 @@ struct MatchErrorOptions {
   OpticalTermOptions optical;
   EdgePredictionOptions edges;
   FlirSceneOptions flir_scene;  // the FLIR term's scene part (match/flir_from_scene.h)
+  LadarSceneOptions ladar_scene;  // the range term's scene part (match/ladar_from_scene.h)
 };
 
 // One frame of sensor data. Empty images / no range image = that sensor has no data.
@@ -217,7 +219,8 @@ struct MatchDetails {
 
 // Scores hypotheses of one model against one frame. The predictor is referenced, not
 // owned: it must outlive this object. evaluate() is const and thread-safe.
-struct FlirScenePoint;  // match/flir_from_scene.h
+struct FlirScenePoint;   // match/flir_from_scene.h
+struct LadarScenePoint;  // match/ladar_from_scene.h
 
 class MatchError {
  public:
@@ -267,6 +270,12 @@ class MatchError {
   struct SceneErrorCache;
   std::shared_ptr<SceneErrorCache> scene_cache_;
   double scene_error(const Rig& rig) const;
+  // The range term's scene part (options.ladar_scene.share > 0): its points, the colour
+  // gradient they are scored on, and its values by the rig's colour-from-LADAR transform.
+  std::shared_ptr<const std::vector<LadarScenePoint>> ladar_scene_;
+  std::shared_ptr<const GradientImage> ladar_scene_grad_;
+  std::shared_ptr<SceneErrorCache> ladar_scene_cache_;
+  double ladar_scene_error_at(const Rig& rig) const;
 };
 
 }  // namespace mv

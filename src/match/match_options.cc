@@ -233,6 +233,23 @@ std::vector<MatchOptionField> make_fields() {
                    "blur of the colour gradient the scene points are found on, pixels"));
   f.push_back(integer<int>("error.flir_scene.min_features", [](MatchOptions& o) -> int& { return o.error.flir_scene.min_features; }, 1,
                            1e6, "fewer scene points with a depth than this: the FLIR term is the object's alone"));
+  // The range term's scene part (match/ladar_from_scene.h).
+  f.push_back(real("error.ladar_scene.share", [](MatchOptions& o) -> double& { return o.error.ladar_scene.share; }, 0, 1,
+                   "share of the range term given to the LADAR's depth edges around the object scored in the colour image; 0: the object's fit only"));
+  f.push_back(real("error.ladar_scene.window_boxes", [](MatchOptions& o) -> double& { return o.error.ladar_scene.window_boxes; }, 0, 100,
+                   "the scene window reaches this many object boxes beyond the object's LADAR box on each side"));
+  f.push_back(real("error.ladar_scene.min_jump_m", [](MatchOptions& o) -> double& { return o.error.ladar_scene.min_jump_m; }, 0, 1000,
+                   "a depth edge: neighbouring LADAR ranges differ by at least this, metres"));
+  f.push_back(real("error.ladar_scene.min_jump_fraction", [](MatchOptions& o) -> double& { return o.error.ladar_scene.min_jump_fraction; },
+                   0, 10, "and by at least this fraction of the nearer range"));
+  f.push_back(real("error.ladar_scene.jump_ratio", [](MatchOptions& o) -> double& { return o.error.ladar_scene.jump_ratio; }, 0, 1000,
+                   "and by at least this many times the nearer pixel's step from its other neighbour"));
+  f.push_back(integer<int>("error.ladar_scene.max_features", [](MatchOptions& o) -> int& { return o.error.ladar_scene.max_features; }, 1,
+                           1e6, "at most this many depth-edge points (evenly thinned)"));
+  f.push_back(real("error.ladar_scene.blur_px", [](MatchOptions& o) -> double& { return o.error.ladar_scene.blur_px; }, 0.3, 50,
+                   "blur of the colour gradient the depth-edge points are scored on, pixels"));
+  f.push_back(integer<int>("error.ladar_scene.min_features", [](MatchOptions& o) -> int& { return o.error.ladar_scene.min_features; }, 1,
+                           1e6, "fewer depth-edge points than this: the range term is the object's fit alone"));
   f.push_back(boolean("error.range.ground_plane", [](MatchOptions& o) -> bool& { return o.error.range.ground_plane; },
                       "footprint rays also hit the ground plane the object rests on"));
   f.push_back(real("error.optical.blur_px", [](MatchOptions& o) -> double& { return o.error.optical.blur_px; }, 0, 20,

@@ -412,7 +412,9 @@ TEST(MatchError, RangeTermKeepsRisingBehindTheData) {
 TEST(MatchError, RangeTermClassifiesOmissionAndUnexplainedPixels) {
   const Frame& f = apc_frame();
   const FeaturePredictor pred(f.model);
-  const MatchError err(pred, truth_hypothesis(f), f.inputs.data);
+  MatchErrorOptions object_only;
+  object_only.ladar_scene.share = 0;  // the object's fit alone: the mean of its pixels' costs
+  const MatchError err(pred, truth_hypothesis(f), f.inputs.data, object_only);
   MatchParams p{};
   p[kDx] = 1.5;  // model 1.5 m right: its right part sees through, the data's left part is unexplained
   MatchDetails d;
