@@ -38,4 +38,30 @@ inline SimScene scene_from_sim(const SimFrame& f, const Model& model) {
   return s;
 }
 
+// A simulated frame of one built-in vehicle with the matcher's view of it: `vehicle`
+// at range_m (metres), time_hours, heading 0.4 + 0.7 seed rad, the simulator's `seed`.
+struct SimMatchFrame {
+  SimOptions options;
+  SimFrame sim;
+  Model model;
+  MatchInputs inputs;
+  Hypothesis truth;  // at the true rig
+
+  static SimOptions options_for(const char* vehicle, double range_m, double time_hours, std::uint64_t seed) {
+    SimOptions o;
+    o.seed = seed;
+    o.vehicles[0].builtin = vehicle;
+    o.range_m = range_m;
+    o.time_hours = time_hours;
+    o.heading_rad = 0.4 + 0.7 * static_cast<double>(seed);
+    return o;
+  }
+  SimMatchFrame(const char* vehicle, double range_m, double time_hours, std::uint64_t seed)
+      : options(options_for(vehicle, range_m, time_hours, seed)),
+        sim(simulate_frame(options)),
+        model(load_vehicle_models(options)[0]),
+        inputs(match_inputs_from_sim(sim)),
+        truth(Hypothesis::from_rig(*inputs.truth, inputs.world_from_model)) {}
+};
+
 }  // namespace mv

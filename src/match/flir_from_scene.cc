@@ -8,27 +8,11 @@
 #include "geometry/pinhole.h"
 #include "geometry/range_projection.h"
 #include "match/image_alignment.h"
+#include "match/scene_window.h"
 
 namespace mv {
 
 namespace {
-
-// The colour window: the object's bounding box in the colour image grown by
-// `boxes` of its size on each side, clipped to the image; empty if not in view.
-cv::Rect colour_window(const Pinhole& k, const Rigid3& colour_from_model, const Eigen::Vector3d& lo,
-                       const Eigen::Vector3d& hi, double boxes) {
-  double u0 = 1e18, v0 = 1e18, u1 = -1e18, v1 = -1e18;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d x((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
-    const std::optional<Eigen::Vector2d> px = project(k, colour_from_model * x);
-    if (!px) return {};
-    u0 = std::min(u0, px->x()), v0 = std::min(v0, px->y()), u1 = std::max(u1, px->x()), v1 = std::max(v1, px->y());
-  }
-  const double w = u1 - u0, h = v1 - v0;
-  const cv::Rect r(cv::Point(static_cast<int>(std::floor(u0 - boxes * w)), static_cast<int>(std::floor(v0 - boxes * h))),
-                   cv::Point(static_cast<int>(std::ceil(u1 + boxes * w)) + 1, static_cast<int>(std::ceil(v1 + boxes * h)) + 1));
-  return r & cv::Rect(0, 0, k.width, k.height);
-}
 
 // Nearest and farthest LADAR depth (metres along the colour axis) over each pixel of
 // `window`: every return back-projected into the colour camera and splatted over its
@@ -68,7 +52,7 @@ std::vector<FlirScenePoint> flir_scene_points(const Hypothesis& h, const MatchPa
   if (data.range->width != kl.width || data.range->height != kl.height || data.color.cols != kc.width || data.color.rows != kc.height)
     return {};
   const Rigid3 colour_from_world = rig.sensor_from_world(*h.color);
-  const cv::Rect window = colour_window(kc, colour_from_world * h.world_from_model, model_min, model_max, o.window_boxes);
+  const cv::Rect window = object_box_window(kc, colour_from_world * h.world_from_model, model_min, model_max, o.window_boxes);
   if (window.width < 8 || window.height < 8) return {};
   cv::Mat zmin, zmax;
   depth_bounds(*data.range, kl, kc, colour_from_world * rig.sensor_from_world(*h.range).inverse(), window, zmin, zmax);

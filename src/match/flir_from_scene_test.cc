@@ -16,35 +16,9 @@
 namespace mv {
 namespace {
 
-SimOptions frame_options(const char* vehicle, double range_m, double hours, std::uint64_t seed) {
-  SimOptions o;
-  o.seed = seed;
-  o.vehicles[0].builtin = vehicle;
-  o.range_m = range_m;
-  o.time_hours = hours;
-  o.heading_rad = 0.4 + 0.7 * static_cast<double>(seed);
-  return o;
+std::vector<FlirScenePoint> scene_points(const SimMatchFrame& f) {
+  return flir_scene_points(f.truth, {}, f.inputs.data, f.model.bbox_min(), f.model.bbox_max(), {});
 }
-
-// A simulated frame of one built-in vehicle with the matcher's view of it.
-struct SceneFrame {
-  SimOptions options;
-  SimFrame sim;
-  Model model;
-  MatchInputs inputs;
-  Hypothesis truth;  // at the true rig
-
-  SceneFrame(const char* vehicle, double range_m, double hours, std::uint64_t seed)
-      : options(frame_options(vehicle, range_m, hours, seed)),
-        sim(simulate_frame(options)),
-        model(load_vehicle_models(options)[0]),
-        inputs(match_inputs_from_sim(sim)),
-        truth(Hypothesis::from_rig(*inputs.truth, inputs.world_from_model)) {}
-
-  std::vector<FlirScenePoint> points() const {
-    return flir_scene_points(truth, {}, inputs.data, model.bbox_min(), model.bbox_max(), {});
-  }
-};
 
 // FLIR pixels at the object's depth -> the hypothesis' flir_dx, flir_dy (metres).
 MatchParams flir_moved_px(const Hypothesis& h, double du, double dv) {
@@ -59,10 +33,10 @@ MatchParams flir_moved_px(const Hypothesis& h, double du, double dv) {
 // the LADAR equals the range image's at the LADAR pixel it projects to (5%, the
 // spread the points are allowed over a footprint, plus the range noise).
 TEST(FlirFromScene, PointsLieAtTheirLadarRange) {
-  const SceneFrame f("tank", 100, 12, 2);
+  const SimMatchFrame f("tank", 100, 12, 2);
   const Hypothesis& truth = f.truth;
   const MatchInputs& in = f.inputs;
-  const std::vector<FlirScenePoint> pts = f.points();
+  const std::vector<FlirScenePoint> pts = scene_points(f);
   ASSERT_GE(pts.size(), 200u);
   const Rigid3 ladar_from_colour = truth.rig.sensor_from_world(*truth.range) * truth.rig.sensor_from_world(*truth.color).inverse();
   const Pinhole& kl = truth.rig.sensor(*truth.range).pinhole();
@@ -91,7 +65,7 @@ TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
   for (const char* vehicle : {"apc", "truck"})
     for (const auto& [range, hours] : {std::pair{80.0, 8.0}, std::pair{120.0, 12.0}, std::pair{160.0, 16.0}}) {
       SCOPED_TRACE(std::string(vehicle) + " " + std::to_string(range));
-      const SceneFrame f(vehicle, range, hours, 3 + n);
+      const SimMatchFrame f(vehicle, range, hours, 3 + n);
       const MatchParams moved = flir_moved_px(f.truth, 3, -2), box = flir_moved_px(f.truth, 8, 8);
       const std::optional<FlirSceneEstimate> e = estimate_flir_offset_from_scene(
           f.truth, moved, f.inputs.data, f.model.bbox_min(), f.model.bbox_max(), Eigen::Vector2d(box[kFlirDx], box[kFlirDy]), {});
@@ -113,7 +87,7 @@ TEST(FlirFromScene, TheSceneMovesAMovedFlirOffsetBack) {
 // the object's edges (share 0). A pose step that keeps the offsets keeps E_scene (the
 // cached value), and the values do not depend on the order of evaluation.
 TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
-  const SceneFrame f("truck", 110, 12, 4);
+  const SimMatchFrame f("truck", 110, 12, 4);
   const Hypothesis& truth = f.truth;
   const MatchInputs& in = f.inputs;
   const FeaturePredictor pred(f.model);
@@ -125,7 +99,7 @@ TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
   const MatchError object_only(pred, truth, in.data, o);
   o.flir_scene.share = 0.5;
   const MatchError half(pred, truth, in.data, o);
-  const std::vector<FlirScenePoint> pts = f.points();
+  const std::vector<FlirScenePoint> pts = scene_points(f);
   ASSERT_FALSE(pts.empty());
   MatchParams p = flir_moved_px(truth, 1.5, -0.5);
   p[kDx] = 0.1;
@@ -148,9 +122,9 @@ TEST(FlirFromScene, TheFlirTermBlendsTheSceneByItsShare) {
 
 // With no range data there is no depth, so no scene part.
 TEST(FlirFromScene, NoRangeDataNoPoints) {
-  SceneFrame f("apc", 100, 12, 1);
+  SimMatchFrame f("apc", 100, 12, 1);
   f.inputs.data.range.reset();
-  EXPECT_TRUE(f.points().empty());
+  EXPECT_TRUE(scene_points(f).empty());
   EXPECT_DOUBLE_EQ(flir_scene_error({}, GradientImage{}, f.truth.rig.sensor(*f.truth.thermal).pinhole(), Rigid3{}), 1.0);
 }
 

@@ -9,29 +9,9 @@
 #include "geometry/pinhole.h"
 #include "geometry/range_projection.h"
 #include "match/image_alignment.h"
+#include "match/scene_window.h"
 
 namespace mv {
-
-namespace {
-
-// The LADAR window: the object's bounding box in the LADAR image grown by `boxes` of
-// its size on each side, clipped to the image; empty if not in view.
-cv::Rect ladar_window(const Pinhole& k, const Rigid3& ladar_from_model, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                      double boxes) {
-  double u0 = 1e18, v0 = 1e18, u1 = -1e18, v1 = -1e18;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d x((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
-    const std::optional<Eigen::Vector2d> px = project(k, ladar_from_model * x);
-    if (!px) return {};
-    u0 = std::min(u0, px->x()), v0 = std::min(v0, px->y()), u1 = std::max(u1, px->x()), v1 = std::max(v1, px->y());
-  }
-  const double w = u1 - u0, h = v1 - v0;
-  const cv::Rect r(cv::Point(static_cast<int>(std::floor(u0 - boxes * w)), static_cast<int>(std::floor(v0 - boxes * h))),
-                   cv::Point(static_cast<int>(std::ceil(u1 + boxes * w)) + 1, static_cast<int>(std::ceil(v1 + boxes * h)) + 1));
-  return r & cv::Rect(0, 0, k.width, k.height);
-}
-
-}  // namespace
 
 std::vector<LadarScenePoint> ladar_scene_points(const Hypothesis& h, const MatchParams& p, const MatchData& data,
                                                 const Eigen::Vector3d& model_min, const Eigen::Vector3d& model_max,
@@ -42,7 +22,7 @@ std::vector<LadarScenePoint> ladar_scene_points(const Hypothesis& h, const Match
   const RangeImage& range = *data.range;
   if (range.width != kl.width || range.height != kl.height || data.color.cols != kc.width || data.color.rows != kc.height) return {};
   const Rigid3 ladar_from_world = rig.sensor_from_world(*h.range);
-  const cv::Rect window = ladar_window(kl, ladar_from_world * h.world_from_model, model_min, model_max, o.window_boxes);
+  const cv::Rect window = object_box_window(kl, ladar_from_world * h.world_from_model, model_min, model_max, o.window_boxes);
   if (window.width < 2 || window.height < 2) return {};
   const Rigid3 colour_from_ladar = rig.sensor_from_world(*h.color) * ladar_from_world.inverse();
   const auto at = [&](int u, int v) {

@@ -16,48 +16,24 @@
 namespace mv {
 namespace {
 
-SimOptions frame_options(const char* vehicle, double range_m, double hours, std::uint64_t seed) {
-  SimOptions o;
-  o.seed = seed;
-  o.vehicles[0].builtin = vehicle;
-  o.range_m = range_m;
-  o.time_hours = hours;
-  o.heading_rad = 0.4 + 0.7 * static_cast<double>(seed);
-  return o;
+std::vector<LadarScenePoint> scene_points(const SimMatchFrame& f) {
+  return ladar_scene_points(f.truth, {}, f.inputs.data, f.model.bbox_min(), f.model.bbox_max(), {}, RangeTermOptions{}.footprint_samples);
 }
 
-// A simulated frame of one built-in vehicle with the matcher's view of it.
-struct SceneFrame {
-  SimOptions options;
-  SimFrame sim;
-  Model model;
-  MatchInputs inputs;
-  Hypothesis truth;  // at the true rig
+// LADAR pixels at the object's depth -> the hypothesis' ladar_dx, ladar_dy (metres).
+MatchParams ladar_moved_px(const Hypothesis& h, double du, double dv) {
+  const double z = h.platform_from_model0().translation.z();
+  const Pinhole& k = h.rig.sensor(*h.range).pinhole();
+  MatchParams p{};
+  p[kLadarDx] = du * z / k.su, p[kLadarDy] = dv * z / k.sv;
+  return p;
+}
 
-  SceneFrame(const char* vehicle, double range_m, double hours, std::uint64_t seed)
-      : options(frame_options(vehicle, range_m, hours, seed)),
-        sim(simulate_frame(options)),
-        model(load_vehicle_models(options)[0]),
-        inputs(match_inputs_from_sim(sim)),
-        truth(Hypothesis::from_rig(*inputs.truth, inputs.world_from_model)) {}
-
-  std::vector<LadarScenePoint> points() const {
-    return ladar_scene_points(truth, {}, inputs.data, model.bbox_min(), model.bbox_max(), {}, RangeTermOptions{}.footprint_samples);
-  }
-  // LADAR pixels at the object's depth -> the hypothesis' ladar_dx, ladar_dy (metres).
-  MatchParams ladar_moved_px(double du, double dv) const {
-    const double z = truth.platform_from_model0().translation.z();
-    const Pinhole& k = truth.rig.sensor(*truth.range).pinhole();
-    MatchParams p{};
-    p[kLadarDx] = du * z / k.su, p[kLadarDy] = dv * z / k.sv;
-    return p;
-  }
-  // E_scene of the points with the LADAR offset moved by p, on the colour gradient g.
-  double error_at(const std::vector<LadarScenePoint>& pts, const GradientImage& g, const MatchParams& p) const {
-    const Rig rig = truth.rig_at(p);
-    return ladar_scene_error(pts, g, rig.sensor(*truth.color).pinhole(), rig.sensor_from_sensor(*truth.color, *truth.range));
-  }
-};
+// E_scene of the points with the offsets moved by p, on the colour gradient g.
+double error_at(const Hypothesis& h, const std::vector<LadarScenePoint>& pts, const GradientImage& g, const MatchParams& p) {
+  const Rig rig = h.rig_at(p);
+  return ladar_scene_error(pts, g, rig.sensor(*h.color).pinhole(), rig.sensor_from_sensor(*h.color, *h.range));
+}
 
 GradientImage scene_gradient(const cv::Mat& colour) {
   OpticalTermOptions go;
@@ -70,8 +46,8 @@ GradientImage scene_gradient(const cv::Mat& colour) {
 // the point's range (noise, 1 ft), and a 4-neighbour of that pixel is at least
 // min_jump_m farther.
 TEST(LadarFromScene, PointsAreDepthEdgesOfTheRangeImage) {
-  const SceneFrame f("tank", 90, 12, 2);
-  const std::vector<LadarScenePoint> pts = f.points();
+  const SimMatchFrame f("tank", 90, 12, 2);
+  const std::vector<LadarScenePoint> pts = scene_points(f);
   ASSERT_GE(pts.size(), 30u);
   const RangeImage& r = *f.inputs.data.range;
   const Pinhole& kl = f.truth.rig.sensor(*f.truth.range).pinhole();
@@ -103,22 +79,22 @@ TEST(LadarFromScene, TheSceneAloneIsLowestNearTheTrueLadarOffset) {
   for (const char* vehicle : {"apc", "truck"})
     for (const auto& [range, hours] : {std::pair{80.0, 8.0}, std::pair{120.0, 12.0}, std::pair{160.0, 16.0}}) {
       SCOPED_TRACE(std::string(vehicle) + " " + std::to_string(range));
-      const SceneFrame f(vehicle, range, hours, 3 + n++);
-      const std::vector<LadarScenePoint> pts = f.points();
+      const SimMatchFrame f(vehicle, range, hours, 3 + n++);
+      const std::vector<LadarScenePoint> pts = scene_points(f);
       ASSERT_FALSE(pts.empty());
       const GradientImage g = scene_gradient(f.inputs.data.color);
       double best = 2;
       Eigen::Vector2d at(9, 9);
       for (int a = -12; a <= 12; ++a)
         for (int b = -12; b <= 12; ++b) {
-          const double e = f.error_at(pts, g, f.ladar_moved_px(0.25 * a, 0.25 * b));
+          const double e = error_at(f.truth, pts, g, ladar_moved_px(f.truth, 0.25 * a, 0.25 * b));
           if (e < best) best = e, at = Eigen::Vector2d(0.25 * a, 0.25 * b);
         }
       std::printf("%s %.0f m: %zu points, minimum at (%+.2f, %+.2f) px: %.3f (truth %.3f, 2 px off %.3f)\n", vehicle, range,
-                  pts.size(), at.x(), at.y(), best, f.error_at(pts, g, {}), f.error_at(pts, g, f.ladar_moved_px(2, 0)));
+                  pts.size(), at.x(), at.y(), best, error_at(f.truth, pts, g, {}), error_at(f.truth, pts, g, ladar_moved_px(f.truth, 2, 0)));
       misses.push_back(at.norm());
       EXPECT_LT(at.norm(), 0.6);
-      EXPECT_GT(f.error_at(pts, g, f.ladar_moved_px(2, 0)), best + 0.02);
+      EXPECT_GT(error_at(f.truth, pts, g, ladar_moved_px(f.truth, 2, 0)), best + 0.02);
     }
   std::sort(misses.begin(), misses.end());
   EXPECT_LT(0.5 * (misses[2] + misses[3]), 0.35);
@@ -128,7 +104,7 @@ TEST(LadarFromScene, TheSceneAloneIsLowestNearTheTrueLadarOffset) {
 // the points on their own gradient; share 0.5 blends it half and half with the
 // object's fit (range_term). A pose step that keeps the offsets keeps E_scene.
 TEST(LadarFromScene, TheRangeTermBlendsTheSceneByItsShare) {
-  const SceneFrame f("truck", 110, 12, 4);
+  const SimMatchFrame f("truck", 110, 12, 4);
   const FeaturePredictor pred(f.model);
   MatchErrorOptions o;
   o.weights = {1, 0, 0};
@@ -136,11 +112,11 @@ TEST(LadarFromScene, TheRangeTermBlendsTheSceneByItsShare) {
   const MatchError scene_only(pred, f.truth, f.inputs.data, o);
   o.ladar_scene.share = 0.5;
   const MatchError half(pred, f.truth, f.inputs.data, o);
-  const std::vector<LadarScenePoint> pts = f.points();
+  const std::vector<LadarScenePoint> pts = scene_points(f);
   ASSERT_FALSE(pts.empty());
-  MatchParams p = f.ladar_moved_px(0.7, -0.4);
+  MatchParams p = ladar_moved_px(f.truth, 0.7, -0.4);
   p[kDx] = 0.1;
-  const double by_hand = f.error_at(pts, scene_gradient(f.inputs.data.color), p);
+  const double by_hand = error_at(f.truth, pts, scene_gradient(f.inputs.data.color), p);
   EXPECT_NEAR(scene_only.evaluate(p).range, by_hand, 1e-12);
   ErrorTerms counts;
   const double object = half.range_term(f.truth.rig_at(p), counts, nullptr);
@@ -148,15 +124,15 @@ TEST(LadarFromScene, TheRangeTermBlendsTheSceneByItsShare) {
   MatchParams q = p;
   q[kDheading] = 0.02, q[kDz] = 0.5;  // the pose moves, the offsets stay: the same E_scene
   EXPECT_EQ(scene_only.evaluate(q).range, scene_only.evaluate(p).range);
-  EXPECT_NE(scene_only.evaluate(f.ladar_moved_px(1, 0)).range, scene_only.evaluate(p).range);
+  EXPECT_NE(scene_only.evaluate(ladar_moved_px(f.truth, 1, 0)).range, scene_only.evaluate(p).range);
 }
 
 // Without a colour image there is nothing to score the edges on: no scene part.
 TEST(LadarFromScene, NoColourNoPoints) {
-  SceneFrame f("apc", 100, 12, 1);
-  ASSERT_FALSE(f.points().empty());
+  SimMatchFrame f("apc", 100, 12, 1);
+  ASSERT_FALSE(scene_points(f).empty());
   f.inputs.data.color = cv::Mat();
-  EXPECT_TRUE(f.points().empty());
+  EXPECT_TRUE(scene_points(f).empty());
   EXPECT_DOUBLE_EQ(ladar_scene_error({}, GradientImage{}, f.truth.rig.sensor(*f.truth.color).pinhole(), Rigid3{}), 1.0);
 }
 
