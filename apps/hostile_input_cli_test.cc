@@ -24,14 +24,16 @@ void expect_clear_error(const Result& r, const std::string& needle) {
 }
 
 // A simulated frame to point hostile traces and outputs at.
+// Made once per test process; removed when the process exits.
 const TempDir& frame_dir() {
-  static TempDir* dir = [] {
-    auto* d = new TempDir;
-    const Result r = run(*d, "simulate --out F --seed 1");
+  static const TempDir dir;
+  static const bool made = [] {
+    const Result r = run(dir, "simulate --out F --seed 1");
     EXPECT_EQ(r.status, 0) << r.err;
-    return d;
+    return true;
   }();
-  return *dir;
+  (void)made;
+  return dir;
 }
 
 std::string scene_text(const TempDir& dir) { return slurp(dir.file("F/scene.yaml")); }

@@ -20,13 +20,21 @@
 
 namespace mv::viewer::testing {
 
-// scene.yaml of a simulated frame (default SimOptions: APC at 100 m, heading 30 deg).
+// scene.yaml of a simulated frame (default SimOptions: APC at 100 m, heading 30 deg),
+// made once per test process in a folder removed when the process exits.
 inline const std::string& simulated_scene() {
+  struct FrameFolder {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("mv_viewer_test_frame_" + std::to_string(::getpid()));
+    ~FrameFolder() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const FrameFolder folder;
   static const std::string path = [] {
-    const auto dir = std::filesystem::temp_directory_path() / ("mv_viewer_test_frame_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    write_frame_directory(simulate_frame(SimOptions{}, "<test>"), dir.string());
-    return (dir / "scene.yaml").string();
+    std::filesystem::remove_all(folder.dir);
+    write_frame_directory(simulate_frame(SimOptions{}, "<test>"), folder.dir.string());
+    return (folder.dir / "scene.yaml").string();
   }();
   return path;
 }
