@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "sim/frame_directory.h"
 #include "sim/simulate.h"
@@ -39,8 +40,23 @@ inline const std::string& simulated_scene() {
   return path;
 }
 
+// A file name in the temporary folder for this test process; the file is removed when
+// the process exits.
 inline std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("mv_viewer_" + std::to_string(::getpid()) + "_" + name)).string();
+  struct Removed {
+    std::vector<std::string> paths;
+    ~Removed() {
+      for (const std::string& p : paths) {
+        std::error_code ec;
+        std::filesystem::remove(p, ec);
+      }
+    }
+  };
+  static Removed removed;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("mv_viewer_" + std::to_string(::getpid()) + "_" + name)).string();
+  removed.paths.push_back(path);
+  return path;
 }
 
 // Starts an Xvfb on a display number it picks itself (-displayfd: the server takes the
