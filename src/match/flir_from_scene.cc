@@ -76,22 +76,7 @@ std::vector<FlirScenePoint> flir_scene_points(const Hypothesis& h, const MatchPa
 
 double flir_scene_error(const std::vector<FlirScenePoint>& pts, const GradientImage& g, const Pinhole& kf,
                         const Rigid3& flir_from_colour, double* standard_error) {
-  if (pts.empty()) return 1.0;
-  double sum = 0, sum2 = 0;
-  const double inv = 1.0 / g.saturation;
-  const Eigen::Matrix3d r = flir_from_colour.rotation_matrix();
-  const Eigen::Vector3d t = flir_from_colour.translation;
-  for (const FlirScenePoint& s : pts) {
-    const std::optional<Eigen::Vector2d> fp = project(kf, r * s.in_colour + t);
-    if (!fp) continue;
-    const Eigen::Vector2d& f = *fp;
-    if (f.x() < 1 || f.y() < 1 || f.x() > kf.width - 2 || f.y() > kf.height - 2) continue;
-    const double v = std::tanh(std::abs(sample_gradient(g, f).dot(s.normal)) * inv);
-    sum += v, sum2 += v * v;
-  }
-  const double n = static_cast<double>(pts.size()), mean = sum / n;
-  if (standard_error) *standard_error = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
-  return 1.0 - mean;
+  return edge_points_error(pts, &FlirScenePoint::in_colour, g, kf, flir_from_colour, standard_error);
 }
 
 std::optional<FlirSceneEstimate> estimate_flir_offset_from_scene(const Hypothesis& h, const MatchParams& p, const MatchData& data,

@@ -60,23 +60,7 @@ std::vector<LadarScenePoint> ladar_scene_points(const Hypothesis& h, const Match
 
 double ladar_scene_error(const std::vector<LadarScenePoint>& pts, const GradientImage& g, const Pinhole& kc,
                          const Rigid3& colour_from_ladar, double* standard_error) {
-  if (standard_error) *standard_error = 0;
-  if (pts.empty() || g.empty()) return 1.0;
-  const Eigen::Matrix3d r = colour_from_ladar.rotation_matrix();
-  const Eigen::Vector3d& t = colour_from_ladar.translation;
-  const double inv = 1.0 / std::max(1e-9, g.saturation);
-  double sum = 0, sum2 = 0;
-  for (const LadarScenePoint& s : pts) {
-    const std::optional<Eigen::Vector2d> cp = project(kc, r * s.in_ladar + t);
-    if (!cp) continue;
-    const Eigen::Vector2d& c = *cp;
-    if (c.x() < 1 || c.y() < 1 || c.x() > kc.width - 2 || c.y() > kc.height - 2) continue;
-    const double v = std::tanh(std::abs(sample_gradient(g, c).dot(s.normal)) * inv);
-    sum += v, sum2 += v * v;
-  }
-  const double n = static_cast<double>(pts.size()), mean = sum / n;
-  if (standard_error) *standard_error = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
-  return 1.0 - mean;
+  return edge_points_error(pts, &LadarScenePoint::in_ladar, g, kc, colour_from_ladar, standard_error);
 }
 
 }  // namespace mv

@@ -48,7 +48,7 @@ MatchStages::MatchStages(const FeaturePredictor& predictor_, const MatchInputs& 
     co.optical.flir_polarity = o.coarse_flir_polarity;
     // At a blur of pixels the bilinear peak's pixel-centre bias does not matter.
     co.optical.gradient_upsample = 1;
-    coarse.emplace(predictor, start, in.data, co);
+    coarse.emplace(predictor, start, in.data, co, &error);  // shares the scene parts; its gradients are its own (other blur)
   }
 }
 
@@ -192,7 +192,7 @@ SearchResult MatchStages::range_stage() {
   if (!(o.range_stage && error.uses_range() && (error.uses_color() || error.uses_flir()))) return SearchResult{};
   MatchErrorOptions ro = o.error;
   ro.weights = {1, 0, 0};
-  const MatchError range_only(predictor, start, in.data, ro);
+  const MatchError range_only(predictor, start, in.data, ro, &error);
   SearchOptions rs = so;
   rs.polish = false;
   rs.free = MatchParamMask{};
@@ -385,7 +385,7 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
   if (so.free[kLadarDx] && so.free[kLadarDy] && error.uses_range()) {
     MatchErrorOptions ro = o.error;
     ro.weights = {1, 0, 0};
-    const MatchError range_only(predictor, start, in.data, ro);
+    const MatchError range_only(predictor, start, in.data, ro, &error);
     scan(range_only, kLadarDx, kLadarDy, 2 * fs[kLadarDx], 2 * fs[kLadarDy], fs[kLadarDx] / 2, fs[kLadarDy] / 2);
   }
   if (p == rs.params) {
