@@ -186,9 +186,43 @@ bool same_scene_points(const LadarSceneOptions& a, const LadarSceneOptions& b) {
 }
 }  // namespace
 
+// Lent, not bound to a thread: a thread waiting inside the cast's parallel loop may
+// start another evaluation, which then takes a workspace of its own.
+struct MatchError::RangeWorkspacePool {
+  struct Workspace {
+    PredictionWorkspace prediction;
+    SampledSurface surface;
+  };
+  class Lease {
+   public:
+    explicit Lease(RangeWorkspacePool& pool) : pool_(pool) {
+      const std::lock_guard<std::mutex> lock(pool_.mutex);
+      if (pool_.idle.empty()) {
+        workspace_ = std::make_unique<Workspace>();
+      } else {
+        workspace_ = std::move(pool_.idle.back());
+        pool_.idle.pop_back();
+      }
+    }
+    ~Lease() {
+      const std::lock_guard<std::mutex> lock(pool_.mutex);
+      pool_.idle.push_back(std::move(workspace_));
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Workspace& get() const { return *workspace_; }
+
+   private:
+    RangeWorkspacePool& pool_;
+    std::unique_ptr<Workspace> workspace_;
+  };
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Workspace>> idle;
+};
+
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
                        MatchErrorOptions options, const MatchError* gradients_from)
-    : predictor_(&predictor), start_(std::move(start)), options_(options) {
+    : predictor_(&predictor), start_(std::move(start)), options_(options), range_workspaces_(std::make_shared<RangeWorkspacePool>()) {
   const MatchWeights& w = options_.weights;
   if (start_.color && !data.color.empty() && w.color > 0) {
     check_size(data.color, start_.rig.sensor(*start_.color).pinhole(), "color");
@@ -253,8 +287,13 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   const RangeTermOptions& o = options_.range;
   const Pinhole& k = rig.sensor(*start_.range).pinhole();
   const int n = std::max(1, o.footprint_samples);
-  const SampledSurface s =
-      predictor_->sample_surface(footprint_pinhole(k, n), rig.sensor_from_world(*start_.range), start_.world_from_model);
+  // A workspace kept across evaluations: it holds the footprint rays of the whole LADAR
+  // image (n^2 per pixel), which depend on the sensor alone. Made anew per call they
+  // took 40% of an evaluation.
+  const RangeWorkspacePool::Lease lease(*range_workspaces_);
+  SampledSurface& s = lease.get().surface;
+  predictor_->sample_surface(footprint_pinhole(k, n), rig.sensor_from_world(*start_.range), start_.world_from_model, {},
+                             lease.get().prediction, s);
   const int w = k.width, h = k.height;
   // Nearest model range per LADAR pixel over its footprint (first pulse).
   std::vector<float> model(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
@@ -289,13 +328,15 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
     const Eigen::Vector3d sz = mdl.size();
     const double near2 = std::pow(1.5 * std::hypot(sz.x(), sz.z()), 2);
     const Pinhole fine = footprint_pinhole(k, n);
+    const bool undistorted = fine.distortion.is_zero();  // then the ray is pixel_to_ray's, inline
     for (int v = vmin; v <= vmax; ++v)
       for (int u = umin; u <= umax; ++u) {
         float& m = model[static_cast<std::size_t>(v) * w + u];
         if (!std::isfinite(m)) continue;
         for (int a = 0; a < n; ++a)
           for (int b = 0; b < n; ++b) {
-            const Eigen::Vector3d d = pixel_to_ray(fine, Eigen::Vector2d(u * n + b, v * n + a));
+            const Eigen::Vector3d d = undistorted ? Eigen::Vector3d((u * n + b - fine.tu) / fine.su, (v * n + a - fine.tv) / fine.sv, 1.0).normalized()
+                                                  : pixel_to_ray(fine, Eigen::Vector2d(u * n + b, v * n + a));
             const double nd = normal.dot(d);
             if (std::abs(nd) < 1e-12) continue;
             const double t = plane / nd;

@@ -276,6 +276,11 @@ class MatchError {
   std::shared_ptr<const GradientImage> ladar_scene_grad_;
   std::shared_ptr<SceneErrorCache> ladar_scene_cache_;
   double ladar_scene_error_at(const Rig& rig) const;
+  // Prediction workspaces for the range term, kept across evaluations (they hold the
+  // footprint rays of the whole LADAR image, which depend on the sensor alone); lent per
+  // call, since evaluations run on many threads at once.
+  struct RangeWorkspacePool;
+  std::shared_ptr<RangeWorkspacePool> range_workspaces_;
 };
 
 }  // namespace mv
