@@ -128,6 +128,9 @@ struct Outcome {
   std::string model;  // the frame's vehicle (vehicle_name)
   MatchVerdict verdict = MatchVerdict::matched;
   std::string flagged;  // the confidence's ambiguous parameters, comma-separated
+  ErrorTerms terms;     // the match error at the result
+  std::string reason;   // the verdict's reason (MatchConfidence::reason)
+  double ladar_moved_px = 0, flir_moved_px = 0;  // the offsets' move from the start, pixels at the start's depth
   double range_m = 0; // the frame's range
 };
 
@@ -729,6 +732,18 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
         o.success = success(o.e, variants[v].judges_flir, variants[v].judges_ladar);
         o.verdict = r.confidence.verdict;
         for (const std::string& a : r.confidence.ambiguous_in) o.flagged += (o.flagged.empty() ? "" : ",") + a;
+        o.terms = r.search.terms;
+        o.reason = r.confidence.reason;
+        {
+          const double z = r.start.depth_m();
+          const auto moved = [&](std::optional<std::size_t> sensor, int ix, int iy) {
+            if (!sensor) return 0.0;
+            const Pinhole& k = r.start.rig.sensor(*sensor).pinhole();
+            return std::hypot(r.search.params[ix] * k.su / z, r.search.params[iy] * k.sv / z);
+          };
+          o.ladar_moved_px = moved(r.start.range, kLadarDx, kLadarDy);
+          o.flir_moved_px = moved(r.start.thermal, kFlirDx, kFlirDy);
+        }
       }
       o.model = vehicle_name(so.vehicles[0]);
       o.range_m = so.range_m;
@@ -741,10 +756,12 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
     }
     std::fprintf(stderr,
                  "frame %2d %-5s %3.0f m %02.0f:00  full: pos %.3f m hdg %.2f deg tilt %.2f deg flir %.2f px ladar %.2f px %s %.2f s  "
-                 "%s%s%s\n",
+                 "%s%s%s  E %.3f r %.3f c %.3f f %.3f px %d moved l %.2f f %.2f  (%s)\n",
                  i, vehicle_name(so.vehicles[0]).c_str(), so.range_m, so.time_hours, full.e.position_m, full.e.heading_deg,
                  full.e.tilt_deg, full.e.flir_px, full.e.ladar_px, full.success ? "ok" : "FAIL", full.seconds,
-                 to_string(full.verdict), full.flagged.empty() ? "" : ": ", full.flagged.c_str());
+                 to_string(full.verdict), full.flagged.empty() ? "" : ": ", full.flagged.c_str(), full.terms.total, full.terms.range, full.terms.color,
+                 full.terms.flir, full.terms.range_pixels, full.ladar_moved_px,
+                 full.flir_moved_px, full.reason.c_str());
   }
   if (settings.frames_from == "users")
     std::printf("\nCoregistration accuracy: %d simulated frames (the shared meshes and the built-ins; headings 0-360°; 60-200 m; "

@@ -26,6 +26,8 @@ void ConfidenceOptions::validate() const {
   positive("max_range_term", max_range_term), positive("rival_margin", rival_margin);
   positive("position_m", position_m), positive("heading_deg", heading_deg), positive("tilt_deg", tilt_deg);
   positive("flir_px", flir_px), positive("ladar_px", ladar_px);
+  positive("ladar_calibration_px", ladar_calibration_px), positive("flir_calibration_px", flir_calibration_px);
+  if (min_range_pixels < 0) throw InputError("<confidence>", "min_range_pixels", "must be >= 0");
 }
 
 namespace {
@@ -84,23 +86,27 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
     c.reason = b;
     return c;
   }
+  // Each doubt names its parameters and says why; the reason lists the sources in order.
+  std::vector<std::string> flat_names, rival_names, reasons;
+  const auto doubt = [&](const char* name, std::vector<std::string>* group) {
+    if (group && std::find(group->begin(), group->end(), name) == group->end()) group->push_back(name);
+    if (std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), name) == c.ambiguous_in.end()) c.ambiguous_in.push_back(name);
+  };
   // Flat directions: a sigma beyond the success rule's tolerance.
   const auto flat = [&](const char* name, double s, double tol) {
-    if (s > tol) c.ambiguous_in.push_back(name);
+    if (s > tol) doubt(name, &flat_names);
   };
   flat("position", hypot3(c.sigma, kDx, kDy, kDz), o.position_m);
   flat("heading", std::isnan(c.sigma[kDheading]) ? 0 : c.sigma[kDheading], o.heading_deg);
   flat("tilt", hypot3(c.sigma, kDpitch, kDroll), o.tilt_deg);
   flat("flir_offset", hypot3(c.sigma, kFlirDx, kFlirDy), o.flir_px);
   flat("ladar_offset", hypot3(c.sigma, kLadarDx, kLadarDy), o.ladar_px);
-  const std::size_t flat_count = c.ambiguous_in.size();
   // Rival basins: nearly as good, but elsewhere.
   for (const RivalBasin& r : rivals) {
     if (r.total > e0 + o.rival_margin) continue;
     const PoseErrors d = pose_errors(at_best, h.rig_at(r.params));
     const auto differs = [&](const char* name, double v, double tol) {
-      if (v > tol && std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), name) == c.ambiguous_in.end())
-        c.ambiguous_in.push_back(name);
+      if (v > tol) doubt(name, &rival_names);
     };
     differs("position", d.position_m, o.position_m);
     differs("heading", d.heading_deg, o.heading_deg);
@@ -108,14 +114,37 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
     differs("flir_offset", d.flir_px, o.flir_px);
     differs("ladar_offset", d.ladar_px, o.ladar_px);
   }
+  const auto joined = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const std::string& n : v) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
+  if (!flat_names.empty()) reasons.push_back("the error is flat in: " + joined(flat_names));
+  if (!rival_names.empty()) reasons.push_back("another basin nearly as good in: " + joined(rival_names));
+  // Thin evidence: too few range pixels to tell a minimum from the objective's bias.
+  if (range_used && best.terms.range_pixels < o.min_range_pixels) {
+    doubt("position", nullptr), doubt("heading", nullptr);
+    reasons.push_back(std::to_string(best.terms.range_pixels) + " LADAR pixels on the model (at least " +
+                      std::to_string(o.min_range_pixels) + ")");
+  }
+  // An offset far from the rig's calibration: the minimum traded it for the pose.
+  const auto offset_moved = [&](int ix, int iy, double allowed, const char* name) {
+    if (!free[ix] && !free[iy]) return;
+    const double moved = std::hypot(best.params[ix] * display_scale(h, ix, depth), best.params[iy] * display_scale(h, iy, depth));
+    if (!(moved > allowed)) return;
+    doubt(name, nullptr);
+    char b[160];
+    std::snprintf(b, sizeof b, "%s moved %.2f px from the rig's calibration (at most %.2f)", name, moved, allowed);
+    reasons.push_back(b);
+  };
+  offset_moved(kLadarDx, kLadarDy, o.ladar_calibration_px, "ladar_offset");
+  offset_moved(kFlirDx, kFlirDy, o.flir_calibration_px, "flir_offset");
   if (c.ambiguous_in.empty()) {
     c.reason = "one basin, curved in every parameter";
     return c;
   }
   c.verdict = MatchVerdict::ambiguous;
-  std::string names;
-  for (const std::string& n : c.ambiguous_in) names += (names.empty() ? "" : ", ") + n;
-  c.reason = (flat_count == c.ambiguous_in.size() ? "the error is flat in: " : "another basin nearly as good, or flat, in: ") + names;
+  for (const std::string& r : reasons) c.reason += (c.reason.empty() ? "" : "; ") + r;
   return c;
 }
 

@@ -15,8 +15,14 @@
 //   ambiguous: a rival (another basin the search found: a restart's end or the other
 //              fine candidate) lies within rival_margin of the best total but differs
 //              beyond the tolerances, or a sigma exceeds its tolerance (the error is
-//              flat there); `ambiguous_in` names the parameters;
+//              flat there), or the evidence is too thin to trust a minimum (fewer than
+//              min_range_pixels LADAR pixels on the model: "position", "heading"), or a
+//              sensor offset moved farther from the rig's calibration than that
+//              calibration's stated uncertainty (ladar_calibration_px,
+//              flir_calibration_px: the minimum then trades the offset for the pose);
+//              `ambiguous_in` names the parameters;
 //   matched:   otherwise.
+// The thresholds of the last two were chosen on the benchmark (docs/matching.md).
 #pragma once
 
 #include <string>
@@ -37,6 +43,10 @@ struct ConfidenceOptions {
   double max_total = 0.6;        // above: no match
   double max_range_term = 0.7;   // above (when range is used): no match
   double rival_margin = 0.003;   // a rival this close to the best total is a rival basin
+  int min_range_pixels = 60;     // fewer LADAR pixels with a model range (when range is used): ambiguous
+  // How far each sensor offset may lie from the rig's calibration (the start), pixels
+  // at the object's depth in that sensor: a move beyond is doubted.
+  double ladar_calibration_px = 1.0, flir_calibration_px = 6.0;
   // Tolerances (the benchmark's success rule).
   double position_m = 0.25, heading_deg = 2.0, tilt_deg = 1.0, flir_px = 1.0, ladar_px = 0.5;
   void validate() const;  // throws InputError("<confidence>", key, ...) for non-positive values

@@ -156,6 +156,35 @@ std::vector<MatchOptionField> make_fields() {
                    "width of the band around the silhouette the region contrast compares with, FLIR pixels"));
   f.push_back(real("offset_scan.flir_region_scale", [](MatchOptions& o) -> double& { return o.flir_region_scale; }, 0.001, 1e6,
                    "grey levels of region contrast worth one unit of FLIR term"));
+  f.push_back(boolean("calibration_return.enabled", [](MatchOptions& o) -> bool& { return o.calibration_return; },
+                      "after the offset scan, slide the object so the LADAR offset returns to the rig's calibration, and search again from there"));
+  // The result's confidence and verdict (match/confidence.h).
+  f.push_back(real("confidence.noise_total", [](MatchOptions& o) -> double& { return o.confidence.noise_total; }, 1e-6, 1,
+                   "the match error's noise level: a sigma is the move that raises the error by this"));
+  f.push_back(real("confidence.probe_floors", [](MatchOptions& o) -> double& { return o.confidence.probe_floors; }, 0.01, 1000,
+                   "the curvature probes' step, in the search's floor steps"));
+  f.push_back(real("confidence.max_total", [](MatchOptions& o) -> double& { return o.confidence.max_total; }, 1e-6, 1,
+                   "a total error above this: no match"));
+  f.push_back(real("confidence.max_range_term", [](MatchOptions& o) -> double& { return o.confidence.max_range_term; }, 1e-6, 1,
+                   "a range term above this (range used): no match"));
+  f.push_back(real("confidence.rival_margin", [](MatchOptions& o) -> double& { return o.confidence.rival_margin; }, 1e-6, 1,
+                   "another basin within this of the best total is a rival"));
+  f.push_back(integer<int>("confidence.min_range_pixels", [](MatchOptions& o) -> int& { return o.confidence.min_range_pixels; }, 0, 1e6,
+                           "fewer LADAR pixels on the model than this (range used): ambiguous in position and heading"));
+  f.push_back(real("confidence.ladar_calibration_px", [](MatchOptions& o) -> double& { return o.confidence.ladar_calibration_px; }, 1e-6, 1000,
+                   "the LADAR offset moved farther than this from the rig's (the start's), LADAR pixels: ambiguous"));
+  f.push_back(real("confidence.flir_calibration_px", [](MatchOptions& o) -> double& { return o.confidence.flir_calibration_px; }, 1e-6, 1000,
+                   "the FLIR offset moved farther than this from the rig's (the start's), FLIR pixels: ambiguous"));
+  f.push_back(real("confidence.position_m", [](MatchOptions& o) -> double& { return o.confidence.position_m; }, 1e-6, 100,
+                   "tolerance of a sigma or a rival's distance in position, metres"));
+  f.push_back(real("confidence.heading_deg", [](MatchOptions& o) -> double& { return o.confidence.heading_deg; }, 1e-6, 180,
+                   "the same in heading, degrees"));
+  f.push_back(real("confidence.tilt_deg", [](MatchOptions& o) -> double& { return o.confidence.tilt_deg; }, 1e-6, 90,
+                   "the same in tilt (pitch and roll), degrees"));
+  f.push_back(real("confidence.flir_px", [](MatchOptions& o) -> double& { return o.confidence.flir_px; }, 1e-6, 1000,
+                   "the same in the FLIR offset, FLIR pixels"));
+  f.push_back(real("confidence.ladar_px", [](MatchOptions& o) -> double& { return o.confidence.ladar_px; }, 1e-6, 1000,
+                   "the same in the LADAR offset, LADAR pixels"));
   // Ground contact (match/ground_contact.h), after the range stage.
   f.push_back(boolean("ground.enabled", [](MatchOptions& o) -> bool& { return o.ground.enabled; },
                       "after the range stage, rest the model on the ground fitted to the range returns around it"));

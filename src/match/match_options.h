@@ -11,6 +11,7 @@
 //   fine.*                              the sharp search
 //   offset_scan.*                       the FLIR / LADAR offset scans after the search
 //   polish.enabled                      the Ceres least-squares polish
+//   confidence.*                        the result's verdict (match/confidence.h)
 //   error.weights.*, error.range.*, error.optical.*, error.edges.*   the match error
 // This header knows no file format: values arrive as text and are parsed strictly.
 #pragma once

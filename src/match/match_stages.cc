@@ -388,6 +388,13 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
     const MatchError range_only(predictor, start, in.data, ro, &error);
     scan(range_only, kLadarDx, kLadarDy, 2 * fs[kLadarDx], 2 * fs[kLadarDy], fs[kLadarDx] / 2, fs[kLadarDy] / 2);
   }
+  rerun_from(rs, p, evals, "offset scan", trace);
+}
+
+// The fine search re-run from p (which a scan moved from rs.params, costing `evals`),
+// kept if the whole match error (with the region score) improves on rs. Its start line
+// becomes a `label` line in the trace (the trace has one start per pass it shows).
+void MatchStages::rerun_from(SearchResult& rs, const MatchParams& p, int evals, const char* label, const TraceSink& trace) {
   if (p == rs.params) {
     rs.evaluations += evals;
     return;
@@ -395,19 +402,15 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
   SearchOptions fine = so;
   for (int i = 0; i < kMatchParamCount; ++i)
     fine.initial_steps[i] = std::max(so.floor_steps[i], so.initial_steps[i] * o.fine_start_factor * 0.5);
-  // The re-run's steps reach the trace only if it is kept; its start line becomes an
-  // "offset scan" line (the trace has one start per pass it shows).
   std::vector<TraceStep> steps;
   TraceSink collect;
   if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
   SearchResult rf = local_search(error, fine, collect, cancel, p);
-  // Kept only if the whole match error (with the region score) improves on the
-  // search's result.
   if (total_with_region(rf.params, rf.terms.total) < total_with_region(rs.params, rs.terms.total)) {
-    // The scan moved the offsets by a jump the local search did not make: its first
+    // The scan moved the parameters by a jump the local search did not make: its first
     // line (the scanned point) is shown as such, and the re-run's steps follow.
     for (TraceStep t : steps) {
-      if (t.phase == "start") t.phase = "offset scan";
+      if (t.phase == "start") t.phase = label;
       trace(t);
     }
     rf.evaluations += rs.evaluations + evals;
@@ -418,6 +421,30 @@ void MatchStages::offset_scan(SearchResult& rs, const TraceSink& trace) {
   } else {
     rs.evaluations += evals + rf.evaluations;
   }
+}
+
+// Calibration return: the object slid across the line of sight by the LADAR offset's
+// move (all of it, and half), so the LADAR offset returns toward the rig's calibration
+// while the LADAR and FLIR images of the object stay as they are; the fine search re-run
+// from the better of the two, kept if it ends lower. This undoes the object and the
+// LADAR offset slid together onto background edges, a move no single-parameter step
+// of the local search can reverse.
+void MatchStages::calibration_return(SearchResult& rs, const TraceSink& trace) {
+  if (!o.calibration_return || rs.cancelled || !so.free[kDx] || !so.free[kDy] || !so.free[kLadarDx] || !so.free[kLadarDy]) return;
+  std::vector<MatchParams> cand;
+  for (double f : {1.0, 0.5}) {
+    MatchParams q = rs.params;
+    const double ex = f * rs.params[kLadarDx], ey = f * rs.params[kLadarDy];
+    q[kDx] += ex, q[kDy] += ey;
+    q[kLadarDx] -= ex, q[kLadarDy] -= ey;
+    if (so.free[kFlirDx]) q[kFlirDx] -= ex;
+    if (so.free[kFlirDy]) q[kFlirDy] -= ey;
+    cand.push_back(q);
+  }
+  std::vector<double> tot(cand.size());
+  for (std::size_t j = 0; j < cand.size(); ++j) tot[j] = error.evaluate(cand[j]).total;
+  const std::size_t best = tot[1] < tot[0] ? 1 : 0;
+  rerun_from(rs, cand[best], static_cast<int>(cand.size()), "calibration return", trace);
 }
 
 SearchResult MatchStages::search_headings(const TraceSink& sink, const ErrorTerms& at_start) {

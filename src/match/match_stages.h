@@ -18,6 +18,10 @@
 //   5. offset scan       offset_scan.*      the FLIR offset over its box and the LADAR
 //                                           offset over +-1 px, the pose held; the fine
 //                                           search re-run from there, kept if better
+//   5b. calibration      calibration_return.*  the object slid so the LADAR offset goes
+//       return                              back to the rig's calibration (the start's),
+//                                           the sensors' images of it held; re-run, kept
+//                                           if better
 //   6. polish            polish.enabled     Ceres least squares (in local_search)
 // init headings instead runs stages 3-4 from every start heading (search_headings).
 //
@@ -95,6 +99,10 @@ class MatchStages {
   // search continues from there.
   // This catches an offset left in a wrong local minimum of a weak term (the FLIR's).
   void offset_scan(SearchResult& rs, const TraceSink& trace);
+  // Calibration return (calibration_return.enabled): the object slid so the LADAR offset
+  // returns toward the rig's calibration, the sensors' images of the object held; the
+  // fine search re-run from there, kept if better.
+  void calibration_return(SearchResult& rs, const TraceSink& trace);
   // init headings: stages 3-4 from every start heading; the lowest error wins and only
   // its trace reaches `sink`.
   SearchResult search_headings(const TraceSink& sink, const ErrorTerms& at_start);
@@ -105,6 +113,7 @@ class MatchStages {
   const SearchOptions& local_search_options() const { return so; }
 
  private:
+  void rerun_from(SearchResult& rs, const MatchParams& p, int evals, const char* label, const TraceSink& trace);
   static Score total_of(const MatchError& e) {
     return [&e](const MatchParams& q) { return e.evaluate(q).total; };
   }

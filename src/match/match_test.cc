@@ -14,6 +14,7 @@
 #include "match/hypothesis.h"
 #include "match/image_alignment.h"
 #include "match/match_error.h"
+#include "match/match_stages.h"
 #include "match/run_match.h"
 #include "match/search.h"
 #include "match/silhouette_region.h"
@@ -698,6 +699,43 @@ TEST(MatchJob, CancellingEndsTheRunEarlyWithACancelledResult) {
   EXPECT_TRUE(r.search.cancelled);
 }
 
+// ---------------------------------------------------------------- stages
+
+// The search's trap on detailed meshes: the object slid across the line of sight with
+// the LADAR and FLIR offsets compensating, so those images are as at the truth and only
+// the colour image (and the scene parts) disagree. The rig's calibration (the start)
+// is itself 0.4 LADAR px off the truth. The calibration return must bring the result
+// back within the success rule; without it the result stays where it was.
+TEST(MatchStages, CalibrationReturnUndoesTheObjectAndTheLadarOffsetSlidTogether) {
+  const Frame& f = apc_frame();
+  const Hypothesis truth = truth_hypothesis(f);
+  const Pinhole& kl = truth.rig.sensor(*truth.range).pinhole();
+  const double z = truth.depth_m();
+  MatchParams calibration_error{};
+  calibration_error[kLadarDx] = 0.4 * z / kl.su;
+  const Hypothesis start = truth.moved_to(calibration_error);
+  const double slide_m = 1.5 * z / kl.su;  // 1.5 LADAR pixels, metres
+  for (bool enabled : {true, false}) {
+    MatchOptions o;
+    o.calibration_return = enabled;
+    MatchStages stages(matched_predictor(f.model, start, o), f.inputs, o, start, nullptr);
+    SearchResult slid;
+    slid.params[kDx] = slide_m, slid.params[kLadarDx] = -slide_m, slid.params[kFlirDx] = -slide_m;
+    slid.terms = stages.match_error().evaluate(slid.params);
+    const MatchParams before = slid.params;
+    stages.calibration_return(slid, {});
+    const PoseErrors e = pose_errors(truth, start.rig_at(slid.params));
+    if (enabled) {
+      EXPECT_LT(e.position_m, 0.25) << "the object should be back on its colour edges";
+      EXPECT_LT(e.ladar_px, 0.5);
+      EXPECT_LT(slid.terms.total, stages.match_error().evaluate(before).total);
+    } else {
+      EXPECT_EQ(slid.params, before);
+      EXPECT_NEAR(e.position_m, slide_m, 1e-9);
+    }
+  }
+}
+
 // ---------------------------------------------------------------- confidence
 
 // The search started at the truth of the APC frame, and its match error.
@@ -772,6 +810,40 @@ TEST(Confidence, TheModelFiveMetresOffItsDataIsNoMatch) {
   ASSERT_GT(off.terms.range, 0.7) << "the model five metres off should leave the LADAR data unexplained";
   const MatchConfidence c = assess_match(a.error, off, a.search.free, a.search.floor_steps, {});
   EXPECT_EQ(c.verdict, MatchVerdict::no_match) << c.reason;
+}
+
+TEST(Confidence, TooFewLadarPixelsOnTheModelMakeItAmbiguousInPositionAndHeading) {
+  const AtTruth& a = at_truth();
+  const int pixels = a.result.terms.range_pixels;
+  ASSERT_GT(pixels, 0);
+  ConfidenceOptions o;
+  o.min_range_pixels = pixels;  // exactly enough
+  EXPECT_EQ(assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {}, o).verdict, MatchVerdict::matched);
+  o.min_range_pixels = pixels + 1;  // one short
+  const MatchConfidence c = assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {}, o);
+  EXPECT_EQ(c.verdict, MatchVerdict::ambiguous);
+  EXPECT_EQ(c.ambiguous_in, (std::vector<std::string>{"position", "heading"})) << c.reason;
+  EXPECT_NE(c.reason.find(std::to_string(pixels) + " LADAR pixels on the model"), std::string::npos) << c.reason;
+}
+
+TEST(Confidence, AnOffsetMovedBeyondTheRigsCalibrationIsDoubtedWithItsMove) {
+  const AtTruth& a = at_truth();
+  const Hypothesis& h = a.error.hypothesis();
+  const Pinhole& k = h.rig.sensor(*h.range).pinhole();
+  const double z = h.moved_to(a.result.params).depth_m();
+  // The result's LADAR offset moved 2 px (3-4-5: 1.2 px across, 1.6 px down) from the
+  // start, the rig's calibration; 1 px is allowed by default.
+  SearchResult moved = a.result;
+  moved.params[kLadarDx] = 1.2 * z / k.su, moved.params[kLadarDy] = 1.6 * z / k.sv;
+  moved.terms = a.error.evaluate(moved.params);
+  const MatchConfidence c = assess_match(a.error, moved, a.search.free, a.search.floor_steps, {});
+  EXPECT_EQ(c.verdict, MatchVerdict::ambiguous);
+  EXPECT_NE(std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "ladar_offset"), c.ambiguous_in.end()) << c.reason;
+  EXPECT_NE(c.reason.find("ladar_offset moved 2.00 px from the rig's calibration (at most 1.00)"), std::string::npos) << c.reason;
+  // Allowed 2.1 px, the same move is no calibration doubt.
+  ConfidenceOptions o;
+  o.ladar_calibration_px = 2.1;
+  EXPECT_EQ(assess_match(a.error, moved, a.search.free, a.search.floor_steps, {}, o).reason.find("moved"), std::string::npos);
 }
 
 // ---------------------------------------------------------------- trace

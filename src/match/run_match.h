@@ -164,6 +164,10 @@ struct MatchOptions {
   double colour_scan_px = 6.0;
   double colour_scan_step_px = 0.5;
   double colour_scan_blur_px = 0.7;
+  // Stage 5b (match_stages.h): after the offset scan, the object slid so the LADAR
+  // offset returns to the rig's calibration (all and half the way), the fine search
+  // re-run from there and kept if better.
+  bool calibration_return = true;
   // After the range stage (needs range data): the ground around the object fitted from
   // the range returns and the model rested on it, its up axis the ground's normal;
   // with ground.hold_tilt the later stages hold pitch and roll (match/ground_contact.h).
