@@ -27,6 +27,7 @@ void ConfidenceOptions::validate() const {
   positive("position_m", position_m), positive("heading_deg", heading_deg), positive("tilt_deg", tilt_deg);
   positive("flir_px", flir_px), positive("ladar_px", ladar_px);
   positive("ladar_calibration_px", ladar_calibration_px), positive("flir_calibration_px", flir_calibration_px);
+  positive("doubt_range_term", doubt_range_term);
   if (min_range_pixels < 0) throw InputError("<confidence>", "min_range_pixels", "must be >= 0");
 }
 
@@ -126,6 +127,15 @@ MatchConfidence assess_match(const MatchError& error, const SearchResult& best, 
     doubt("position", nullptr), doubt("heading", nullptr);
     reasons.push_back(std::to_string(best.terms.range_pixels) + " LADAR pixels on the model (at least " +
                       std::to_string(o.min_range_pixels) + ")");
+  }
+  // A poor fit to the range data: on benchmark seeds 1 and 2 no result within the
+  // success rule had a range term above 0.28.
+  if (range_used && best.terms.range > o.doubt_range_term) {
+    doubt("position", nullptr);
+    char b[128];
+    std::snprintf(b, sizeof b, "the model explains the range data poorly: range term %.3f (at most %.3f)", best.terms.range,
+                  o.doubt_range_term);
+    reasons.push_back(b);
   }
   // An offset far from the rig's calibration: the minimum traded it for the pose.
   const auto offset_moved = [&](int ix, int iy, double allowed, const char* name) {

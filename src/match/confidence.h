@@ -16,7 +16,9 @@
 //              fine candidate) lies within rival_margin of the best total but differs
 //              beyond the tolerances, or a sigma exceeds its tolerance (the error is
 //              flat there), or the evidence is too thin to trust a minimum (fewer than
-//              min_range_pixels LADAR pixels on the model: "position", "heading"), or a
+//              min_range_pixels LADAR pixels on the model: "position", "heading"), or
+//              the model explains the range data poorly (range term > doubt_range_term:
+//              "position"), or a
 //              sensor offset moved farther from the rig's calibration than that
 //              calibration's stated uncertainty (ladar_calibration_px,
 //              flir_calibration_px: the minimum then trades the offset for the pose);
@@ -44,6 +46,7 @@ struct ConfidenceOptions {
   double max_range_term = 0.7;   // above (when range is used): no match
   double rival_margin = 0.003;   // a rival this close to the best total is a rival basin
   int min_range_pixels = 60;     // fewer LADAR pixels with a model range (when range is used): ambiguous
+  double doubt_range_term = 0.3;  // a range term above this (but not above max_range_term): ambiguous in position
   // How far each sensor offset may lie from the rig's calibration (the start), pixels
   // at the object's depth in that sensor: a move beyond is doubted.
   double ladar_calibration_px = 1.0, flir_calibration_px = 6.0;

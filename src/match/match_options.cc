@@ -171,6 +171,8 @@ std::vector<MatchOptionField> make_fields() {
                    "another basin within this of the best total is a rival"));
   f.push_back(integer<int>("confidence.min_range_pixels", [](MatchOptions& o) -> int& { return o.confidence.min_range_pixels; }, 0, 1e6,
                            "fewer LADAR pixels on the model than this (range used): ambiguous in position and heading"));
+  f.push_back(real("confidence.doubt_range_term", [](MatchOptions& o) -> double& { return o.confidence.doubt_range_term; }, 1e-6, 1,
+                   "a range term above this (range used, but not above max_range_term): ambiguous in position"));
   f.push_back(real("confidence.ladar_calibration_px", [](MatchOptions& o) -> double& { return o.confidence.ladar_calibration_px; }, 1e-6, 1000,
                    "the LADAR offset moved farther than this from the rig's (the start's), LADAR pixels: ambiguous"));
   f.push_back(real("confidence.flir_calibration_px", [](MatchOptions& o) -> double& { return o.confidence.flir_calibration_px; }, 1e-6, 1000,

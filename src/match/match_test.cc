@@ -826,6 +826,20 @@ TEST(Confidence, TooFewLadarPixelsOnTheModelMakeItAmbiguousInPositionAndHeading)
   EXPECT_NE(c.reason.find(std::to_string(pixels) + " LADAR pixels on the model"), std::string::npos) << c.reason;
 }
 
+TEST(Confidence, ARangeTermAboveTheDoubtLevelMakesItAmbiguousInPosition) {
+  const AtTruth& a = at_truth();
+  const double range = a.result.terms.range;
+  ASSERT_GT(range, 0.01);
+  ConfidenceOptions o;
+  o.doubt_range_term = range + 0.001;
+  EXPECT_EQ(assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {}, o).verdict, MatchVerdict::matched);
+  o.doubt_range_term = range - 0.001;
+  const MatchConfidence c = assess_match(a.error, a.result, a.search.free, a.search.floor_steps, {}, o);
+  EXPECT_EQ(c.verdict, MatchVerdict::ambiguous);
+  EXPECT_EQ(c.ambiguous_in, std::vector<std::string>{"position"}) << c.reason;
+  EXPECT_NE(c.reason.find("explains the range data poorly"), std::string::npos) << c.reason;
+}
+
 TEST(Confidence, AnOffsetMovedBeyondTheRigsCalibrationIsDoubtedWithItsMove) {
   const AtTruth& a = at_truth();
   const Hypothesis& h = a.error.hypothesis();
