@@ -654,7 +654,11 @@ struct ViewerApp::Impl {
       if (ImGui::SmallButton("dismiss")) model.clear_error();
     }
     ImGui::TextWrapped("%s", model.has_scene() ? model.label().c_str() : "no scene");
-    if (!model.status().empty()) ImGui::TextDisabled("%s", model.status().c_str());
+    if (!model.status().empty()) {  // wrapped: the verdict's reason runs to several clauses
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("%s", model.status().c_str());
+      ImGui::PopStyleColor();
+    }
     ImGui::Text("frame %.1f ms", frame_ms);
 
     if (ImGui::CollapsingHeader("Scene and files", ImGuiTreeNodeFlags_DefaultOpen)) {
