@@ -222,7 +222,7 @@ struct MatchError::RangeWorkspacePool {
 
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
                        MatchErrorOptions options, const MatchError* gradients_from)
-    : predictor_(&predictor), start_(std::move(start)), options_(options), range_workspaces_(std::make_shared<RangeWorkspacePool>()) {
+    : predictor_(&predictor), start_(std::move(start)), options_(options), range_workspaces_(gradients_from ? gradients_from->range_workspaces_ : std::make_shared<RangeWorkspacePool>()) {
   const MatchWeights& w = options_.weights;
   if (start_.color && !data.color.empty() && w.color > 0) {
     check_size(data.color, start_.rig.sensor(*start_.color).pinhole(), "color");

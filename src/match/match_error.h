@@ -278,7 +278,9 @@ class MatchError {
   double ladar_scene_error_at(const Rig& rig) const;
   // Prediction workspaces for the range term, kept across evaluations (they hold the
   // footprint rays of the whole LADAR image, which depend on the sensor alone); lent per
-  // call, since evaluations run on many threads at once.
+  // call, since evaluations run on many threads at once. A match error made with
+  // gradients_from shares that one's pool (the same sensor), so a frame's family of
+  // match errors holds one set.
   struct RangeWorkspacePool;
   std::shared_ptr<RangeWorkspacePool> range_workspaces_;
 };
