@@ -232,6 +232,17 @@ bool MatchStages::ground_contact(MatchParams& p) {
   return true;
 }
 
+// p with the object moved (ex, ey) metres across the line of sight and the free FLIR
+// and LADAR offsets moved back as much: those sensors' images of the object unchanged.
+MatchParams MatchStages::slid(MatchParams p, double ex, double ey) const {
+  p[kDx] += ex, p[kDy] += ey;
+  if (so.free[kFlirDx]) p[kFlirDx] -= ex;
+  if (so.free[kFlirDy]) p[kFlirDy] -= ey;
+  if (so.free[kLadarDx]) p[kLadarDx] -= ex;
+  if (so.free[kLadarDy]) p[kLadarDy] -= ey;
+  return p;
+}
+
 // Stage 2 (colour_scan.*), from `base` (moved to the best candidate); returns the
 // evaluations made.
 int MatchStages::colour_scan(MatchParams& base) {
@@ -256,13 +267,7 @@ int MatchStages::colour_scan(MatchParams& base) {
   std::vector<MatchParams> cand;
   for (int a = -n; a <= n; ++a)
     for (int b = -n; b <= n; ++b) {
-      MatchParams q = base;
-      const double ex = a * o.colour_scan_step_px * z / kc.su, ey = b * o.colour_scan_step_px * z / kc.sv;
-      q[kDx] += ex, q[kDy] += ey;
-      if (so.free[kFlirDx]) q[kFlirDx] -= ex;
-      if (so.free[kFlirDy]) q[kFlirDy] -= ey;
-      if (so.free[kLadarDx]) q[kLadarDx] -= ex;
-      if (so.free[kLadarDy]) q[kLadarDy] -= ey;
+      const MatchParams q = slid(base, a * o.colour_scan_step_px * z / kc.su, b * o.colour_scan_step_px * z / kc.sv);
       bool inside = true;
       for (int k = 0; k < kMatchParamCount; ++k)
         if (so.limits[k] > 0 && std::abs(q[k]) > so.limits[k]) inside = false;
@@ -432,15 +437,7 @@ void MatchStages::rerun_from(SearchResult& rs, const MatchParams& p, int evals, 
 void MatchStages::calibration_return(SearchResult& rs, const TraceSink& trace) {
   if (!o.calibration_return || rs.cancelled || !so.free[kDx] || !so.free[kDy] || !so.free[kLadarDx] || !so.free[kLadarDy]) return;
   std::vector<MatchParams> cand;
-  for (double f : {1.0, 0.5}) {
-    MatchParams q = rs.params;
-    const double ex = f * rs.params[kLadarDx], ey = f * rs.params[kLadarDy];
-    q[kDx] += ex, q[kDy] += ey;
-    q[kLadarDx] -= ex, q[kLadarDy] -= ey;
-    if (so.free[kFlirDx]) q[kFlirDx] -= ex;
-    if (so.free[kFlirDy]) q[kFlirDy] -= ey;
-    cand.push_back(q);
-  }
+  for (double f : {1.0, 0.5}) cand.push_back(slid(rs.params, f * rs.params[kLadarDx], f * rs.params[kLadarDy]));
   std::vector<double> tot(cand.size());
   for (std::size_t j = 0; j < cand.size(); ++j) tot[j] = error.evaluate(cand[j]).total;
   const std::size_t best = tot[1] < tot[0] ? 1 : 0;

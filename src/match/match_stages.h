@@ -113,6 +113,7 @@ class MatchStages {
   const SearchOptions& local_search_options() const { return so; }
 
  private:
+  MatchParams slid(MatchParams p, double ex, double ey) const;
   void rerun_from(SearchResult& rs, const MatchParams& p, int evals, const char* label, const TraceSink& trace);
   static Score total_of(const MatchError& e) {
     return [&e](const MatchParams& q) { return e.evaluate(q).total; };
