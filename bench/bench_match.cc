@@ -36,10 +36,12 @@
 #include "geometry/error.h"
 #include "geometry/range_projection.h"
 #include "match/flir_from_scene.h"
+#include "match/match_stages.h"
 #include "match/silhouette_region.h"
 #include "testing/shared_meshes.h"
 #include "testing/sim_match_inputs.h"
 #include "model/builtin.h"
+#include "raycast/ray_scene.h"
 
 #ifdef MV_HAVE_OPEN3D
 #include <open3d/Open3D.h>
@@ -364,6 +366,7 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
         case RangeMatchKind::omission: c = 'o'; break;
         case RangeMatchKind::occluded: c = 'c'; break;
         case RangeMatchKind::unexplained: c = 'u'; break;
+        case RangeMatchKind::ground: c = 'g'; break;
       }
       g[static_cast<std::size_t>(p.v * r.width + p.u)] = c;
       u0 = std::min(u0, p.u), u1 = std::max(u1, p.u);
@@ -838,6 +841,130 @@ void BM_MatchErrorEvaluation(benchmark::State& state) {
   state.counters["evaluations/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_MatchErrorEvaluation)->Unit(benchmark::kMicrosecond);
+
+// What users bring: a shared mesh at 100 m (heading 30 degrees, noon, seed 3), matched
+// as `modelview match` does (the model reduced to the sensors, range samples from the
+// mesh as given: matched_predictor), its fine match error at the truth's rig.
+// Arg: 0 HMMWV (15k triangles), 1 MAN 5t truck, 2 M113.
+struct UsersSpeedFixture {
+  bool present = false;
+  SimFrame frame;
+  Model model;
+  MatchInputs inputs;
+  MatchOptions options;
+  Hypothesis start;
+  std::unique_ptr<FeaturePredictor> predictor;
+  std::unique_ptr<MatchStages> stages;
+  explicit UsersSpeedFixture(const std::string& name) {
+    for (const testing_meshes::SharedMesh& m : testing_meshes::shared_vehicle_meshes(MODELVIEW_SHARED_DIR)) {
+      if (m.name != name) continue;
+      SimOptions o;
+      o.seed = 3;
+      o.vehicles[0].model_path = m.path;
+      o.vehicles[0].import = m.import;
+      frame = simulate_frame(o);
+      model = load_vehicle_models(o)[0];
+      inputs = match_inputs_from_sim(frame);
+      start = Hypothesis::from_rig(inputs.rig, inputs.world_from_model);
+      predictor = std::make_unique<FeaturePredictor>(matched_predictor(model, start, options));
+      stages = std::make_unique<MatchStages>(*predictor, inputs, options, start, nullptr);
+      present = true;
+    }
+  }
+};
+const UsersSpeedFixture& users_fixture(int i) {
+  static const char* names[3] = {"hmmwv", "man", "m113"};
+  static std::map<int, std::unique_ptr<UsersSpeedFixture>> fixtures;
+  std::unique_ptr<UsersSpeedFixture>& f = fixtures[i];
+  if (!f) f = std::make_unique<UsersSpeedFixture>(names[i]);
+  return *f;
+}
+
+// The rays one evaluation of the fixture's match error casts: the LADAR footprint
+// rays over the model's window (sample_surface) and the visibility rays of the colour
+// and FLIR edge predictions.
+struct RaysPerEvaluation {
+  std::size_t ladar = 0, color = 0, flir = 0;
+  std::size_t total() const { return ladar + color + flir; }
+};
+RaysPerEvaluation rays_per_evaluation(const UsersSpeedFixture& f) {
+  const Hypothesis& h = f.start;
+  const MatchErrorOptions& eo = f.options.error;
+  RaysPerEvaluation r;
+  const Pinhole fine = footprint_pinhole(h.rig.sensor(*h.range).pinhole(), eo.range.footprint_samples);
+  r.ladar = f.predictor->sample_surface(fine, h.rig.sensor_from_world(*h.range), h.world_from_model).rays_cast;
+  r.color = f.predictor->predict_edges(h.rig.sensor(*h.color).pinhole(), h.rig.sensor_from_world(*h.color), h.world_from_model, eo.edges).rays_cast;
+  r.flir = f.predictor->predict_edges(h.rig.sensor(*h.thermal).pinhole(), h.rig.sensor_from_world(*h.thermal), h.world_from_model, eo.edges).rays_cast;
+  return r;
+}
+
+// One evaluation of the fine match error on a user's mesh, one core (issue 12's target:
+// 5,000 per second), with the rays it casts.
+void BM_MatchErrorEvaluationUsers(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const UsersSpeedFixture& f = users_fixture(static_cast<int>(state.range(0)));
+  if (!f.present) {
+    state.SkipWithError("the shared meshes are absent");
+    return;
+  }
+  const MatchError& err = f.stages->match_error();
+  MatchParams p{};
+  int i = 0;
+  for (auto _ : state) {
+    p[kDx] = 0.01 * (i++ % 7);  // a different pose each time, as in a search
+    benchmark::DoNotOptimize(err.evaluate(p).total);
+  }
+  const RaysPerEvaluation r = rays_per_evaluation(f);
+  state.SetLabel(f.model.name);
+  state.counters["evaluations/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays/eval"] = static_cast<double>(r.total());
+  state.counters["ladar rays"] = static_cast<double>(r.ladar);
+  state.counters["visibility rays"] = static_cast<double>(r.color + r.flir);
+}
+BENCHMARK(BM_MatchErrorEvaluationUsers)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The baseline for the evaluation's speed: Embree alone casting as many rays as one
+// evaluation does, on one core, against the mesh as given (the range samples' model):
+// the LADAR footprint rays of the model's window, cycled to the evaluation's ray count
+// (visibility rays are shadow queries, cheaper than these closest-hit casts, so the
+// ratio evaluation / Embree is if anything an underestimate of our own overhead's share).
+void BM_EmbreeSameRaysUsers(benchmark::State& state) {
+  tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
+  const UsersSpeedFixture& f = users_fixture(static_cast<int>(state.range(0)));
+  if (!f.present) {
+    state.SkipWithError("the shared meshes are absent");
+    return;
+  }
+  const Hypothesis& h = f.start;
+  const int n = f.options.error.range.footprint_samples;
+  const Pinhole fine = footprint_pinhole(h.rig.sensor(*h.range).pinhole(), n);
+  const Rigid3 sensor_from_model = h.rig.sensor_from_world(*h.range) * h.world_from_model;
+  const Rigid3 model_from_sensor = sensor_from_model.inverse();
+  const SampledSurface s = f.predictor->sample_surface(fine, h.rig.sensor_from_world(*h.range), h.world_from_model);
+  int u0 = fine.width, u1 = -1, v0 = fine.height, v1 = -1;
+  for (const SurfaceSample& ss : s.samples) u0 = std::min(u0, ss.u), u1 = std::max(u1, ss.u), v0 = std::min(v0, ss.v), v1 = std::max(v1, ss.v);
+  std::vector<Ray> window;
+  for (int v = std::max(0, v0 - 2); v <= std::min(fine.height - 1, v1 + 2); ++v)
+    for (int u = std::max(0, u0 - 2); u <= std::min(fine.width - 1, u1 + 2); ++u) {
+      Ray r;
+      r.origin = model_from_sensor.translation;
+      r.direction = model_from_sensor.rotate(pixel_to_ray(fine, Eigen::Vector2d(u, v)));
+      window.push_back(r);
+    }
+  const std::size_t count = rays_per_evaluation(f).total();
+  std::vector<Ray> rays;
+  for (std::size_t i = 0; i < count; ++i) rays.push_back(window[i % window.size()]);
+  const RayScene scene({mesh_from_model(f.model, Rigid3(), 1)});
+  std::vector<std::optional<Hit>> hits(rays.size());
+  for (auto _ : state) {
+    scene.intersect_packet(rays, hits);
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetLabel(f.model.name);
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations() * rays.size()), benchmark::Counter::kIsRate);
+  state.counters["evaluations' rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EmbreeSameRaysUsers)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Making the gradient images of one frame (colour 720x480 and FLIR 256x256) at the
 // fine pass's blur, on one core: x1 (the image's grid) and x4 over the whole images

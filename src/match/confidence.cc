@@ -27,7 +27,7 @@ void ConfidenceOptions::validate() const {
   positive("position_m", position_m), positive("heading_deg", heading_deg), positive("tilt_deg", tilt_deg);
   positive("flir_px", flir_px), positive("ladar_px", ladar_px);
   positive("ladar_calibration_px", ladar_calibration_px), positive("flir_calibration_px", flir_calibration_px);
-  positive("doubt_range_term", doubt_range_term);
+  positive("doubt_range_term", doubt_range_term), positive("local_ground_m", local_ground_m);
   if (min_range_pixels < 0) throw InputError("<confidence>", "min_range_pixels", "must be >= 0");
 }
 
@@ -172,12 +172,22 @@ void add_ground_tilt(MatchConfidence& c, const GroundPlane& g, std::array<bool, 
   c.sigma[kDpitch] = axis_sigma(0);
   c.sigma[kDroll] = axis_sigma(1);
   if (c.verdict == MatchVerdict::no_match) return;
-  const bool doubted = !taken[0] || !taken[1] || std::max(sa, sc) > o.tilt_deg;
+  const bool along_far = taken[0] && g.annulus_along_m > o.local_ground_m;
+  const bool across_far = taken[1] && g.annulus_across_m > o.local_ground_m;
+  const bool doubted = !taken[0] || !taken[1] || std::max(sa, sc) > o.tilt_deg || along_far || across_far;
   if (!doubted || std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "tilt") != c.ambiguous_in.end()) return;
   c.ambiguous_in.push_back("tilt");
-  const std::string why = !taken[0] ? "the ground fit did not measure the slope along the line of sight"
-                          : !taken[1] ? "the ground fit did not measure the slope across the line of sight"
-                                      : "the ground fit's slope is uncertain";
+  std::string why;
+  if (!taken[0] || !taken[1]) {
+    why = std::string("the ground fit did not measure the slope ") + (!taken[0] ? "along" : "across") + " the line of sight";
+  } else if (std::max(sa, sc) > o.tilt_deg) {
+    why = "the ground fit's slope is uncertain";
+  } else {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the slope %s the line of sight was measured only on ground out to %.0f m from the object",
+                  along_far ? "along" : "across", along_far ? g.annulus_along_m : g.annulus_across_m);
+    why = buf;
+  }
   if (c.verdict == MatchVerdict::matched) {
     c.verdict = MatchVerdict::ambiguous;
     c.reason = "tilt: " + why;

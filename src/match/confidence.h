@@ -12,8 +12,8 @@
 // Verdict.
 //   no match:  the total error exceeds max_total, or the model explains almost nothing
 //              in the range data (range term > max_range_term);
-//   ambiguous: a rival (another basin the search found: a restart's end or the other
-//              fine candidate) lies within rival_margin of the best total but differs
+//   ambiguous: a rival (another basin the search found: a restart's end, the other
+//              fine candidate, the loser of each re-run of stages 5-5c) lies within rival_margin of the best total but differs
 //              beyond the tolerances, or a sigma exceeds its tolerance (the error is
 //              flat there), or the evidence is too thin to trust a minimum (fewer than
 //              min_range_pixels LADAR pixels on the model: "position", "heading"), or
@@ -50,6 +50,10 @@ struct ConfidenceOptions {
   // How far each sensor offset may lie from the rig's calibration (the start), pixels
   // at the object's depth in that sensor: a move beyond is doubted.
   double ladar_calibration_px = 1.0, flir_calibration_px = 6.0;
+  // A tilt component the ground fit measured only farther than this beyond the model's
+  // footprint (GroundContactOptions' wider annuli, metres) is doubted: a regional slope,
+  // which the patch under the vehicle may not share.
+  double local_ground_m = 12.0;
   // Tolerances (the benchmark's success rule).
   double position_m = 0.25, heading_deg = 2.0, tilt_deg = 1.0, flir_px = 1.0, ladar_px = 0.5;
   void validate() const;  // throws InputError("<confidence>", key, ...) for non-positive values

@@ -154,6 +154,19 @@ TEST(GroundContact, TheHeldTiltTakesTheGroundsSigmasAndIsDoubtedWhereUnmeasured)
   EXPECT_NE(unmeasured.reason.find("along the line of sight"), std::string::npos) << unmeasured.reason;
   EXPECT_TRUE(std::isinf(unmeasured.sigma[kDpitch]));
   EXPECT_NEAR(unmeasured.sigma[kDroll], 0.1, 1e-12);
+  // Both measured, but the slope along the line of sight only by the 24 m annulus (a
+  // regional slope): doubted; at 12 m it would not be.
+  g.annulus_along_m = 24, g.annulus_across_m = 12;
+  MatchConfidence regional;
+  add_ground_tilt(regional, g, {true, true});
+  EXPECT_EQ(regional.verdict, MatchVerdict::ambiguous);
+  EXPECT_EQ(regional.ambiguous_in, std::vector<std::string>{"tilt"});
+  EXPECT_NE(regional.reason.find("along the line of sight was measured only on ground out to 24 m"), std::string::npos)
+      << regional.reason;
+  g.annulus_along_m = 12;
+  MatchConfidence local;
+  add_ground_tilt(local, g, {true, true});
+  EXPECT_EQ(local.verdict, MatchVerdict::matched) << local.reason;
   // No match stays no match.
   MatchConfidence none;
   none.verdict = MatchVerdict::no_match;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <mutex>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -13,12 +14,27 @@
 
 namespace mv {
 
+// The range sensor's pinhole sampled n times finer: sub-pixel (n u + k, n v + l) looks
+// along the ray of pixel (u + (k + 0.5)/n - 0.5, v + (l + 0.5)/n - 0.5), the footprint
+// pattern of the simulated first-pulse LADAR.
+Pinhole footprint_pinhole(const Pinhole& k, int n) {
+  Pinhole s = k;
+  s.su = k.su * n;
+  s.sv = k.sv * n;
+  s.tu = k.tu * n + 0.5 * (n - 1);
+  s.tv = k.tv * n + 0.5 * (n - 1);
+  s.width = k.width * n;
+  s.height = k.height * n;
+  return s;
+}
+
 const char* to_string(RangeMatchKind k) {
   switch (k) {
     case RangeMatchKind::fit: return "fit";
     case RangeMatchKind::omission: return "omission";
     case RangeMatchKind::occluded: return "occluded";
     case RangeMatchKind::unexplained: return "unexplained";
+    case RangeMatchKind::ground: return "ground";
   }
   return "?";
 }
@@ -123,20 +139,6 @@ void check_size(const cv::Mat& image, const Pinhole& k, const std::string& what)
     throw InputError("<match>", what,
                      "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                          " but the sensor is " + std::to_string(k.width) + "x" + std::to_string(k.height));
-}
-
-// The range sensor's pinhole sampled n times finer: sub-pixel (n u + k, n v + l) looks
-// along the ray of pixel (u + (k + 0.5)/n - 0.5, v + (l + 0.5)/n - 0.5), the footprint
-// pattern of the simulated first-pulse LADAR.
-Pinhole footprint_pinhole(const Pinhole& k, int n) {
-  Pinhole s = k;
-  s.su = k.su * n;
-  s.sv = k.sv * n;
-  s.tu = k.tu * n + 0.5 * (n - 1);
-  s.tv = k.tv * n + 0.5 * (n - 1);
-  s.width = k.width * n;
-  s.height = k.height * n;
-  return s;
 }
 
 }  // namespace
@@ -311,6 +313,17 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   counts.range_pixels = 0;
   counts.range_unexplained = 0;
   if (umax < 0) return 1.0;
+  // The ground the object rests on (below), in the sensor frame: n . x = plane.
+  const Rigid3 sensor_from_model = rig.sensor_from_world(*start_.range) * start_.world_from_model;
+  const Eigen::Vector3d normal = sensor_from_model.rotate(Eigen::Vector3d::UnitY());
+  const Eigen::Vector3d centre = sensor_from_model * Eigen::Vector3d(0, predictor_->model().bbox_min().y(), 0);
+  const double plane = normal.dot(centre);
+  const Pinhole fine = footprint_pinhole(k, n);
+  const bool undistorted = fine.distortion.is_zero();  // then the ray is pixel_to_ray's, inline
+  const auto footprint_ray = [&](int u, int v, int a, int b) {
+    return undistorted ? Eigen::Vector3d((u * n + b - fine.tu) / fine.su, (v * n + a - fine.tv) / fine.sv, 1.0).normalized()
+                       : pixel_to_ray(fine, Eigen::Vector2d(u * n + b, v * n + a));
+  };
   if (o.ground_plane) {
     // The ground the object rests on: the plane y = bbox_min.y of the model frame (its
     // lowest point; the frame moves with the hypothesis, so pitch and roll tilt it). A
@@ -319,24 +332,16 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
     // it the object's bottom LADAR row scored "data in front" (cost >= occluded_cost)
     // at the truth, and the search rolled and slid the object by ~1.5 LADAR px to shed
     // that row.
-    const Model& mdl = predictor_->model();
-    const Rigid3 sensor_from_model = rig.sensor_from_world(*start_.range) * start_.world_from_model;
-    const Eigen::Vector3d normal = sensor_from_model.rotate(Eigen::Vector3d::UnitY());
-    const Eigen::Vector3d centre = sensor_from_model * Eigen::Vector3d(0, mdl.bbox_min().y(), 0);
-    const double plane = normal.dot(centre);  // n . x = plane on the ground, sensor frame
     // Only ground near the object (its footprint radius x 3) stands in for the terrain.
-    const Eigen::Vector3d sz = mdl.size();
+    const Eigen::Vector3d sz = predictor_->model().size();
     const double near2 = std::pow(1.5 * std::hypot(sz.x(), sz.z()), 2);
-    const Pinhole fine = footprint_pinhole(k, n);
-    const bool undistorted = fine.distortion.is_zero();  // then the ray is pixel_to_ray's, inline
     for (int v = vmin; v <= vmax; ++v)
       for (int u = umin; u <= umax; ++u) {
         float& m = model[static_cast<std::size_t>(v) * w + u];
         if (!std::isfinite(m)) continue;
         for (int a = 0; a < n; ++a)
           for (int b = 0; b < n; ++b) {
-            const Eigen::Vector3d d = undistorted ? Eigen::Vector3d((u * n + b - fine.tu) / fine.su, (v * n + a - fine.tv) / fine.sv, 1.0).normalized()
-                                                  : pixel_to_ray(fine, Eigen::Vector2d(u * n + b, v * n + a));
+            const Eigen::Vector3d d = footprint_ray(u, v, a, b);
             const double nd = normal.dot(d);
             if (std::abs(nd) < 1e-12) continue;
             const double t = plane / nd;
@@ -346,6 +351,18 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
           }
       }
   }
+  // Is the return at range d, in front of the model's hit at range m, the ground the
+  // object stands on (RangeTermOptions::ground_band_m)?
+  std::function<bool(int, int, double, double)> ground_band;
+  if (o.ground_plane && o.ground_band_m > 0)
+    ground_band = [&](int u, int v, double m, double d) {
+      const double centre_height = normal.dot(footprint_ray(u, v, n / 2, n / 2)) * m - plane;
+      if (centre_height > o.ground_band_object_m) return false;
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+          if (std::abs(normal.dot(footprint_ray(u, v, a, b)) * d - plane) <= o.ground_band_m) return true;
+      return false;
+    };
   const double tau2 = o.tau_m * o.tau_m;
   const std::vector<float>& data = range_->range_m;
   double cost = 0;
@@ -373,6 +390,7 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
           } else {
             kind = (r > o.tau_m) ? RangeMatchKind::omission : RangeMatchKind::fit;
           }
+          if (kind == RangeMatchKind::occluded && c > o.ground_band_cost && ground_band && ground_band(u, v, m, d)) c = o.ground_band_cost, kind = RangeMatchKind::ground;
         }
         cost += c;
         if (details) details->push_back({u, v, m, d, kind, c});

@@ -70,6 +70,12 @@ struct MatchWeights {
   double range = 4, color = 1, flir = 1;
 };
 
+// The range sensor's pinhole k sampled n times finer: sub-pixel (n u + a, n v + b)
+// looks along the ray of pixel (u + (a + 0.5)/n - 0.5, v + (b + 0.5)/n - 0.5), the
+// footprint pattern of the simulated first-pulse LADAR (n x n rays per pixel; the
+// range term casts these).
+Pinhole footprint_pinhole(const Pinhole& k, int n);
+
 struct RangeTermOptions {
   double tau_m = 1.0;            // scale of the robust residual, metres (about 3 sigma of a 1 ft LADAR)
   double occluded_cost = 0.5;    // cap of the cost where the data is in front of the model
@@ -86,6 +92,18 @@ struct RangeTermOptions {
   // model frame's y = bbox_min.y, near the object), the nearest hit kept: at the
   // object's lower edge the first return is the ground in front of it.
   bool ground_plane = true;
+  // A return in front of the model (by more than tau_m) is the ground the object stands
+  // on, not an occluder, where
+  // one of the pixel's footprint rays at the data's range lies within ground_band_m of
+  // that plane (in height) and the model's own hit there is within ground_band_object_m
+  // of its lowest point: it then costs ground_band_cost. Why: far off, a LADAR row
+  // grazes the ground at under 1 degree, so terrain 10 cm above the plane meets the
+  // bottom row's rays metres in front of the object; at the truth that row read "data in
+  // front" (0.5 each, a third of the range term at 150-200 m) and the search moved the
+  // object to shed it. 0 = off (needs ground_plane).
+  double ground_band_m = 0.25;
+  double ground_band_object_m = 1.0;
+  double ground_band_cost = 0.0;
 };
 
 struct OpticalTermOptions {
@@ -203,7 +221,7 @@ struct MatchedEdge {
                                      // +-match_search_px of each sample, pixels
   double score = 0;                  // mean tanh(|g.n| / g_sat) over its samples, [0, 1]
 };
-enum class RangeMatchKind { fit, omission, occluded, unexplained };
+enum class RangeMatchKind { fit, omission, occluded, unexplained, ground };
 const char* to_string(RangeMatchKind k);
 struct MatchedRangePixel {
   int u = 0, v = 0;

@@ -158,6 +158,8 @@ std::vector<MatchOptionField> make_fields() {
                    "grey levels of region contrast worth one unit of FLIR term"));
   f.push_back(boolean("calibration_return.enabled", [](MatchOptions& o) -> bool& { return o.calibration_return; },
                       "after the offset scan, slide the object so the LADAR offset returns to the rig's calibration, and search again from there"));
+  f.push_back(real("heading_return.deg", [](MatchOptions& o) -> double& { return o.heading_return_deg; }, 0, 45,
+                   "after the calibration return, search again from the result turned by this much either way, degrees (0 = off)"));
   // The result's confidence and verdict (match/confidence.h).
   f.push_back(real("confidence.noise_total", [](MatchOptions& o) -> double& { return o.confidence.noise_total; }, 1e-6, 1,
                    "the match error's noise level: a sigma is the move that raises the error by this"));
@@ -177,6 +179,8 @@ std::vector<MatchOptionField> make_fields() {
                    "the LADAR offset moved farther than this from the rig's (the start's), LADAR pixels: ambiguous"));
   f.push_back(real("confidence.flir_calibration_px", [](MatchOptions& o) -> double& { return o.confidence.flir_calibration_px; }, 1e-6, 1000,
                    "the FLIR offset moved farther than this from the rig's (the start's), FLIR pixels: ambiguous"));
+  f.push_back(real("confidence.local_ground_m", [](MatchOptions& o) -> double& { return o.confidence.local_ground_m; }, 1e-6, 1000,
+                   "a tilt component the ground fit measured only farther than this beyond the model's footprint is doubted, metres"));
   f.push_back(real("confidence.position_m", [](MatchOptions& o) -> double& { return o.confidence.position_m; }, 1e-6, 100,
                    "tolerance of a sigma or a rival's distance in position, metres"));
   f.push_back(real("confidence.heading_deg", [](MatchOptions& o) -> double& { return o.confidence.heading_deg; }, 1e-6, 180,
@@ -283,6 +287,12 @@ std::vector<MatchOptionField> make_fields() {
                            1e6, "fewer depth-edge points than this: the range term is the object's fit alone"));
   f.push_back(boolean("error.range.ground_plane", [](MatchOptions& o) -> bool& { return o.error.range.ground_plane; },
                       "footprint rays also hit the ground plane the object rests on"));
+  f.push_back(real("error.range.ground_band_m", [](MatchOptions& o) -> double& { return o.error.range.ground_band_m; }, 0, 10,
+                   "a return in front of the model within this height of its ground plane is that ground, metres (0 = off)"));
+  f.push_back(real("error.range.ground_band_object_m", [](MatchOptions& o) -> double& { return o.error.range.ground_band_object_m; }, 0,
+                   100, "only where the model's hit is within this height of its lowest point, metres"));
+  f.push_back(real("error.range.ground_band_cost", [](MatchOptions& o) -> double& { return o.error.range.ground_band_cost; }, 0, 10,
+                   "cost of a return in front of the model that is its ground"));
   f.push_back(real("error.optical.blur_px", [](MatchOptions& o) -> double& { return o.error.optical.blur_px; }, 0, 20,
                    "Gaussian sigma before the gradient, pixels"));
   f.push_back(integer<int>("error.optical.gradient_upsample", [](MatchOptions& o) -> int& { return o.error.optical.gradient_upsample; },

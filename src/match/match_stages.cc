@@ -411,7 +411,10 @@ void MatchStages::rerun_from(SearchResult& rs, const MatchParams& p, int evals, 
   TraceSink collect;
   if (trace) collect = [&steps](const TraceStep& t) { steps.push_back(t); };
   SearchResult rf = local_search(error, fine, collect, cancel, p);
-  if (total_with_region(rf.params, rf.terms.total) < total_with_region(rs.params, rs.terms.total)) {
+  const bool better = total_with_region(rf.params, rf.terms.total) < total_with_region(rs.params, rs.terms.total);
+  // The loser is another basin (for the verdict: match/confidence.h).
+  if (!rf.cancelled) rivals_.push_back(better ? RivalBasin{rs.params, rs.terms.total} : RivalBasin{rf.params, rf.terms.total});
+  if (better) {
     // The scan moved the parameters by a jump the local search did not make: its first
     // line (the scanned point) is shown as such, and the re-run's steps follow.
     for (TraceStep t : steps) {
@@ -442,6 +445,22 @@ void MatchStages::calibration_return(SearchResult& rs, const TraceSink& trace) {
   for (std::size_t j = 0; j < cand.size(); ++j) tot[j] = error.evaluate(cand[j]).total;
   const std::size_t best = tot[1] < tot[0] ? 1 : 0;
   rerun_from(rs, cand[best], static_cast<int>(cand.size()), "calibration return", trace);
+}
+
+// Heading return: the fine search re-run from the result turned either way. On detailed
+// meshes the error has basins 2-3 degrees apart in heading (the range term's 0.3 m
+// noise and the optical terms barely tell them apart side-on), and which one a search
+// from 15 degrees off ends in depends on its path: a search from the truth and one
+// from the start ended in neighbouring basins on 1 in 10 frames.
+void MatchStages::heading_return(SearchResult& rs, const TraceSink& trace) {
+  if (o.heading_return_deg <= 0 || rs.cancelled || !so.free[kDheading]) return;
+  const double turn = o.heading_return_deg * std::numbers::pi / 180;
+  for (double sign : {1.0, -1.0}) {
+    if (cancel && cancel->load()) return;
+    MatchParams p = rs.params;
+    p[kDheading] += sign * turn;
+    rerun_from(rs, p, 0, "heading return", trace);
+  }
 }
 
 SearchResult MatchStages::search_headings(const TraceSink& sink, const ErrorTerms& at_start) {

@@ -22,6 +22,8 @@
 //       return                              back to the rig's calibration (the start's),
 //                                           the sensors' images of it held; re-run, kept
 //                                           if better
+//   5c. heading return   heading_return.deg the fine search re-run from the result turned
+//                                           by +-2.5 degrees, each kept if it ends lower
 //   6. polish            polish.enabled     Ceres least squares (in local_search)
 // init headings instead runs stages 3-4 from every start heading (search_headings).
 //
@@ -103,6 +105,9 @@ class MatchStages {
   // returns toward the rig's calibration, the sensors' images of the object held; the
   // fine search re-run from there, kept if better.
   void calibration_return(SearchResult& rs, const TraceSink& trace);
+  // Heading return (heading_return.deg): the fine search re-run from the result turned
+  // by +-heading_return_deg, each kept if it ends lower.
+  void heading_return(SearchResult& rs, const TraceSink& trace);
   // init headings: stages 3-4 from every start heading; the lowest error wins and only
   // its trace reaches `sink`.
   SearchResult search_headings(const TraceSink& sink, const ErrorTerms& at_start);

@@ -18,6 +18,7 @@
 #include "match/run_match.h"
 #include "match/search.h"
 #include "match/silhouette_region.h"
+#include "testing/shared_meshes.h"
 #include "testing/sim_match_inputs.h"
 #include "match/trace.h"
 #include "model/builtin.h"
@@ -474,6 +475,62 @@ TEST(MatchError, RangePredictionIncludesTheGroundInFrontOfTheLowerEdge) {
   EXPECT_LE(with_plane.occluded, no_plane.occluded / 3);
 }
 
+// Far off, the LADAR's bottom row grazes the ground at under a degree, so terrain a
+// few centimetres above the plane the model rests on returns metres in front of the
+// object. Those returns are the ground (RangeTermOptions::ground_band_m): checked
+// against the simulator's own first-return labels, not against the matcher. The
+// shared chassis meshes rest on their lowest point, so the terrain beside it rises
+// above that plane (the built-ins' running gear spans the patch: none there).
+TEST(MatchError, ReturnsInFrontOfTheLowerEdgeAtGroundHeightAreTheGround) {
+  const std::vector<testing_meshes::SharedMesh> meshes = testing_meshes::shared_vehicle_meshes(MODELVIEW_SHARED_DIR);
+  if (meshes.empty()) GTEST_SKIP() << "no shared vehicle meshes";
+  int ground_pixels = 0, frames = 0;
+  for (const testing_meshes::SharedMesh& mesh : meshes) {
+    if (mesh.name != "sedan" && mesh.name != "van" && mesh.name != "gclass") continue;
+    for (int i = 0; i < 2; ++i) {
+      SimOptions base;
+      base.seed = 5;
+      SimOptions o = dataset_frame_options(base, i);  // terrain, bearing and heading vary per frame
+      o.vehicles[0].model_path = mesh.path;
+      o.vehicles[0].import = mesh.import;
+      o.range_m = 170;
+      const SimFrame sim = simulate_frame(o);
+      const Model model = load_vehicle_models(o)[0];
+      const MatchInputs in = match_inputs_from_sim(sim);
+      const FeaturePredictor pred(model);
+      const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
+      MatchErrorOptions with, without;
+      with.ladar_scene.share = without.ladar_scene.share = 0;  // the object's fit alone
+      without.range.ground_band_m = 0;
+      MatchDetails dw, dn;
+      const double e_with = MatchError(pred, truth, in.data, with).evaluate(MatchParams{}, &dw).range;
+      const double e_without = MatchError(pred, truth, in.data, without).evaluate(MatchParams{}, &dn).range;
+      ASSERT_EQ(dw.range.size(), dn.range.size());
+      int here = 0;
+      for (std::size_t j = 0; j < dw.range.size(); ++j) {
+        if (dw.range[j].kind != RangeMatchKind::ground) {
+          EXPECT_EQ(dw.range[j].kind, dn.range[j].kind);
+          continue;
+        }
+        ++here;
+        const int u = dw.range[j].u, v = dw.range[j].v;
+        EXPECT_EQ(dn.range[j].kind, RangeMatchKind::occluded) << u << "," << v;
+        // The simulator's noise-free first return there is not the vehicle (object id 1).
+        EXPECT_NE(sim.range.mask.at<std::uint8_t>(v, u), 1) << mesh.name << " frame " << i << " pixel " << u << "," << v;
+        EXPECT_DOUBLE_EQ(dw.range[j].cost, 0.0);
+      }
+      ground_pixels += here;
+      ++frames;
+      // Each such pixel cost 0.5-0.75 without the band (occluded), nothing with it.
+      const double n = static_cast<double>(dw.range.size());
+      EXPECT_LE(e_without - e_with, 0.75 * here / n + 1e-12);
+      EXPECT_GE(e_without - e_with, 0.5 * here / n - 1e-12);
+    }
+  }
+  if (frames == 0) GTEST_SKIP() << "none of the sedan, van, G-class meshes";
+  EXPECT_GE(ground_pixels, 5) << "over " << frames << " frames";
+}
+
 // ---------------------------------------------------------------- search
 
 TEST(Search, StartingAtTheTruthStaysWithinNoise) {
@@ -732,6 +789,33 @@ TEST(MatchStages, CalibrationReturnUndoesTheObjectAndTheLadarOffsetSlidTogether)
     } else {
       EXPECT_EQ(slid.params, before);
       EXPECT_NEAR(e.position_m, slide_m, 1e-9);
+    }
+  }
+}
+
+// A result left 2.5 degrees off in heading (the rest at the truth), as a search from 15
+// degrees off leaves one in a neighbouring basin: the heading return searches again from
+// it turned either way and keeps what ends lower, and reports the loser as a rival.
+TEST(MatchStages, HeadingReturnSearchesAgainFromTheResultTurnedEitherWay) {
+  const Frame& f = apc_frame();
+  const Hypothesis truth = truth_hypothesis(f);
+  for (double turn_deg : {2.5, 0.0}) {
+    MatchOptions o;
+    o.heading_return_deg = turn_deg;
+    MatchStages stages(matched_predictor(f.model, truth, o), f.inputs, o, truth, nullptr);
+    SearchResult off;
+    off.params[kDheading] = 2.5 * kDeg;
+    off.terms = stages.match_error().evaluate(off.params);
+    const MatchParams before = off.params;
+    stages.heading_return(off, {});
+    const PoseErrors e = pose_errors(truth, truth.rig_at(off.params));
+    if (turn_deg > 0) {
+      EXPECT_LT(e.heading_deg, 1.0);
+      EXPECT_LT(off.terms.total, stages.match_error().evaluate(before).total);
+      EXPECT_EQ(stages.rivals().size(), 2u);  // one per turn
+    } else {
+      EXPECT_EQ(off.params, before);
+      EXPECT_TRUE(stages.rivals().empty());
     }
   }
 }

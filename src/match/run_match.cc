@@ -127,6 +127,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     r.search = stages.search_with_restarts(sink);
     stages.offset_scan(r.search, sink);
     stages.calibration_return(r.search, sink);
+    stages.heading_return(r.search, sink);
   } else {
     r.search = stages.search_headings(sink, at_start);
   }

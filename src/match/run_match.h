@@ -168,6 +168,9 @@ struct MatchOptions {
   // offset returns to the rig's calibration (all and half the way), the fine search
   // re-run from there and kept if better.
   bool calibration_return = true;
+  // Stage 5c (match_stages.h): the fine search re-run from the result turned by
+  // +-heading_return_deg, each kept if it ends lower; 0 = off.
+  double heading_return_deg = 2.5;
   // After the range stage (needs range data): the ground around the object fitted from
   // the range returns and the model rested on it, its up axis the ground's normal;
   // with ground.hold_tilt the later stages hold pitch and roll (match/ground_contact.h).

@@ -64,7 +64,8 @@ std::vector<MatchedEdge> edges_from(const json& a) {
 }
 
 RangeMatchKind range_kind_from(const std::string& s) {
-  for (RangeMatchKind k : {RangeMatchKind::fit, RangeMatchKind::omission, RangeMatchKind::occluded, RangeMatchKind::unexplained})
+  for (RangeMatchKind k : {RangeMatchKind::fit, RangeMatchKind::omission, RangeMatchKind::occluded, RangeMatchKind::unexplained,
+                           RangeMatchKind::ground})
     if (s == to_string(k)) return k;
   throw std::invalid_argument("unknown range match kind '" + s + "'");
 }
