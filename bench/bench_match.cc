@@ -957,7 +957,7 @@ void BM_EmbreeSameRaysUsers(benchmark::State& state) {
   const RayScene scene({mesh_from_model(f.model, Rigid3(), 1)});
   std::vector<std::optional<Hit>> hits(rays.size());
   for (auto _ : state) {
-    scene.intersect_packet(rays, hits);
+    scene.intersect(rays, hits);  // 16-ray packets over consecutive rays (one core here)
     benchmark::DoNotOptimize(hits.data());
   }
   state.SetLabel(f.model.name);
