@@ -100,8 +100,10 @@ struct RangeTermOptions {
   // grazes the ground at under 1 degree, so terrain 10 cm above the plane meets the
   // bottom row's rays metres in front of the object; at the truth that row read "data in
   // front" (0.5 each, a third of the range term at 150-200 m) and the search moved the
-  // object to shed it. 0 = off (needs ground_plane).
-  double ground_band_m = 0.25;
+  // object to shed it. 0 = off (needs ground_plane). Off by default: with it on, held-out
+  // users seeds 3 and 7 gave 215 and 66 frames against 215 and 68 without, and "matched"
+  // was right less often (docs/matching.md); 0.25 m is the value measured.
+  double ground_band_m = 0.0;
   double ground_band_object_m = 1.0;
   double ground_band_cost = 0.0;
 };

@@ -501,6 +501,7 @@ TEST(MatchError, ReturnsInFrontOfTheLowerEdgeAtGroundHeightAreTheGround) {
       const Hypothesis truth = Hypothesis::from_rig(*in.truth, in.world_from_model);
       MatchErrorOptions with, without;
       with.ladar_scene.share = without.ladar_scene.share = 0;  // the object's fit alone
+      with.range.ground_band_m = 0.25;  // off by default
       without.range.ground_band_m = 0;
       MatchDetails dw, dn;
       const double e_with = MatchError(pred, truth, in.data, with).evaluate(MatchParams{}, &dw).range;
