@@ -13,7 +13,8 @@
 //   no match:  the total error exceeds max_total, or the model explains almost nothing
 //              in the range data (range term > max_range_term);
 //   ambiguous: a rival (another basin the search found: a restart's end, the other
-//              fine candidate, the loser of each re-run of stages 5-5c) lies within rival_margin of the best total but differs
+//              fine candidate, the loser of each re-run of stages 5-5c) lies within
+//              rival_margin of the best total but differs
 //              beyond the tolerances, or a sigma exceeds its tolerance (the error is
 //              flat there), or the evidence is too thin to trust a minimum (fewer than
 //              min_range_pixels LADAR pixels on the model: "position", "heading"), or

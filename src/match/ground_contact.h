@@ -39,11 +39,9 @@ struct GroundContactOptions {
   // are measured; each component is taken from the smallest annulus that measures it.
   // Far off one LADAR row covers 10-64 m of ground (mast 2.5 m at 100-200 m), so the
   // slope along the line of sight needs rows 12 m out. Default: 12 m, then 24 and 36 m
-  // for a component 12 m did not measure (beyond ~150 m the slope along the line of
-  // sight; users benchmark seeds 1-2: 16 of 96 frames more than 1 degree off in tilt
-  // with 12 m alone, 9 with 36 m, 8 with 60 m). Growing from 4 m (the ground nearest the wheels first) did worse on the built-in
-  // benchmark (seed 1: 51 of 60 within the tilt rule against 56): at 120-150 m the
-  // small annuli's few returns gave confident slopes 2-4 degrees off. The choice
+  // for a component 12 m did not measure (beyond ~150 m, the slope along the line of
+  // sight). Starting nearer (4 or 8 m) did worse: at 120-150 m the small annuli's few
+  // returns gave confident slopes 2-4 degrees off (docs/matching.md has both). The choice
   // assumes the ground is one plane within about 15 m of the vehicle; where it is not,
   // the fit's chi-square inflates its sigmas and the component is not taken.
   double annulus_step_m = 12.0;

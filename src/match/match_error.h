@@ -93,16 +93,14 @@ struct RangeTermOptions {
   // object's lower edge the first return is the ground in front of it.
   bool ground_plane = true;
   // A return in front of the model (by more than tau_m) is the ground the object stands
-  // on, not an occluder, where
-  // one of the pixel's footprint rays at the data's range lies within ground_band_m of
-  // that plane (in height) and the model's own hit there is within ground_band_object_m
-  // of its lowest point: it then costs ground_band_cost. Why: far off, a LADAR row
+  // on, not an occluder, where one of the pixel's footprint rays at the data's range
+  // lies within ground_band_m of that plane (in height) and the model's own hit there
+  // is within ground_band_object_m of its lowest point: it then costs ground_band_cost. Why: far off, a LADAR row
   // grazes the ground at under 1 degree, so terrain 10 cm above the plane meets the
   // bottom row's rays metres in front of the object; at the truth that row read "data in
   // front" (0.5 each, a third of the range term at 150-200 m) and the search moved the
-  // object to shed it. 0 = off (needs ground_plane). Off by default: with it on, held-out
-  // users seeds 3 and 7 gave 215 and 66 frames against 215 and 68 without, and "matched"
-  // was right less often (docs/matching.md); 0.25 m is the value measured.
+  // object to shed it. 0 = off (needs ground_plane). Off by default: on the benchmark it
+  // gained nothing (docs/matching.md, session 14); 0.25 m is the value measured there.
   double ground_band_m = 0.0;
   double ground_band_object_m = 1.0;
   double ground_band_cost = 0.0;

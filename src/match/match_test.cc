@@ -966,14 +966,16 @@ TEST(Trace, EveryAcceptedStepIsALineThatRoundTripsAndReplays) {
   const std::vector<TraceStep> steps = load_trace(path);
   // One "start" line per pass shown (the coarse and the fine pass, or the fine pass
   // alone when the candidate from the range stage wins), the first line of each kept
-  // re-run ("offset scan", "calibration return": the point it jumped to), one line per
-  // accepted move, and nothing else.
+  // re-run ("offset scan", "calibration return", "heading return": the point it jumped
+  // to), one line per accepted move, and nothing else.
   const auto starts = std::count_if(steps.begin(), steps.end(), [](const TraceStep& t) { return t.phase == "start"; });
   const auto jumps = std::count_if(steps.begin(), steps.end(),
-                                   [](const TraceStep& t) { return t.phase == "offset scan" || t.phase == "calibration return"; });
+                                   [](const TraceStep& t) {
+                                     return t.phase == "offset scan" || t.phase == "calibration return" || t.phase == "heading return";
+                                   });
   EXPECT_GE(starts, 1);
   EXPECT_LE(starts, 2);
-  EXPECT_LE(jumps, 2);
+  EXPECT_LE(jumps, 4);  // offset scan, calibration return, a heading return each way
   ASSERT_EQ(static_cast<int>(steps.size()), static_cast<int>(starts + jumps) + r.search.accepted_steps);
   EXPECT_EQ(steps.front().phase, "start");
   EXPECT_FALSE(steps.back().matched.color.empty());
