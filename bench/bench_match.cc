@@ -880,6 +880,15 @@ const UsersSpeedFixture& users_fixture(int i) {
   return *f;
 }
 
+// The benchmark's fixture (its Arg), or null with the benchmark skipped when the
+// shared meshes are absent.
+const UsersSpeedFixture* users_fixture_or_skip(benchmark::State& state) {
+  const UsersSpeedFixture& f = users_fixture(static_cast<int>(state.range(0)));
+  if (f.present) return &f;
+  state.SkipWithError("the shared meshes are absent");
+  return nullptr;
+}
+
 // The rays one evaluation of the fixture's match error casts: the LADAR footprint
 // rays over the model's window (sample_surface) and the visibility rays of the colour
 // and FLIR edge predictions.
@@ -891,7 +900,7 @@ RaysPerEvaluation rays_per_evaluation(const UsersSpeedFixture& f) {
   const Hypothesis& h = f.start;
   const MatchErrorOptions& eo = f.options.error;
   RaysPerEvaluation r;
-  const Pinhole fine = footprint_pinhole(h.rig.sensor(*h.range).pinhole(), eo.range.footprint_samples);
+  const Pinhole fine = finer_pinhole(h.rig.sensor(*h.range).pinhole(), eo.range.footprint_samples);
   r.ladar = f.predictor->sample_surface(fine, h.rig.sensor_from_world(*h.range), h.world_from_model).rays_cast;
   r.color = f.predictor->predict_edges(h.rig.sensor(*h.color).pinhole(), h.rig.sensor_from_world(*h.color), h.world_from_model, eo.edges).rays_cast;
   r.flir = f.predictor->predict_edges(h.rig.sensor(*h.thermal).pinhole(), h.rig.sensor_from_world(*h.thermal), h.world_from_model, eo.edges).rays_cast;
@@ -902,11 +911,9 @@ RaysPerEvaluation rays_per_evaluation(const UsersSpeedFixture& f) {
 // 5,000 per second), with the rays it casts.
 void BM_MatchErrorEvaluationUsers(benchmark::State& state) {
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
-  const UsersSpeedFixture& f = users_fixture(static_cast<int>(state.range(0)));
-  if (!f.present) {
-    state.SkipWithError("the shared meshes are absent");
-    return;
-  }
+  const UsersSpeedFixture* fp = users_fixture_or_skip(state);
+  if (!fp) return;
+  const UsersSpeedFixture& f = *fp;
   const MatchError& err = f.stages->match_error();
   MatchParams p{};
   int i = 0;
@@ -930,14 +937,12 @@ BENCHMARK(BM_MatchErrorEvaluationUsers)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark:
 // ratio evaluation / Embree is if anything an underestimate of our own overhead's share).
 void BM_EmbreeSameRaysUsers(benchmark::State& state) {
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
-  const UsersSpeedFixture& f = users_fixture(static_cast<int>(state.range(0)));
-  if (!f.present) {
-    state.SkipWithError("the shared meshes are absent");
-    return;
-  }
+  const UsersSpeedFixture* fp = users_fixture_or_skip(state);
+  if (!fp) return;
+  const UsersSpeedFixture& f = *fp;
   const Hypothesis& h = f.start;
   const int n = f.options.error.range.footprint_samples;
-  const Pinhole fine = footprint_pinhole(h.rig.sensor(*h.range).pinhole(), n);
+  const Pinhole fine = finer_pinhole(h.rig.sensor(*h.range).pinhole(), n);
   const Rigid3 sensor_from_model = h.rig.sensor_from_world(*h.range) * h.world_from_model;
   const Rigid3 model_from_sensor = sensor_from_model.inverse();
   const SampledSurface s = f.predictor->sample_surface(fine, h.rig.sensor_from_world(*h.range), h.world_from_model);

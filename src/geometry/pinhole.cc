@@ -90,4 +90,15 @@ Eigen::Vector3d pixel_to_ray(const Pinhole& k, const Eigen::Vector2d& pixel) {
 double horizontal_fov(const Pinhole& k) { return 2.0 * std::atan(0.5 * k.width / k.su); }
 double vertical_fov(const Pinhole& k) { return 2.0 * std::atan(0.5 * k.height / k.sv); }
 
+Pinhole finer_pinhole(const Pinhole& k, int n) {
+  Pinhole s = k;
+  s.su = k.su * n;
+  s.sv = k.sv * n;
+  s.tu = k.tu * n + 0.5 * (n - 1);
+  s.tv = k.tv * n + 0.5 * (n - 1);
+  s.width = k.width * n;
+  s.height = k.height * n;
+  return s;
+}
+
 }  // namespace mv

@@ -66,4 +66,10 @@ double horizontal_fov(const Pinhole& k);
 // Full field of view down the image, radians: 2 atan((height/2) / sv).
 double vertical_fov(const Pinhole& k);
 
+// k sampled n times finer (n >= 1): sub-pixel (n u + a, n v + b) looks along the ray of
+// k's pixel (u + (a + 0.5)/n - 0.5, v + (b + 0.5)/n - 0.5), so each pixel's footprint is
+// covered by n x n evenly spaced rays (the simulated first-pulse LADAR's pattern).
+// The distortion, in normalised coordinates, is k's.
+Pinhole finer_pinhole(const Pinhole& k, int n);
+
 }  // namespace mv

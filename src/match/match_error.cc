@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <mutex>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -13,20 +12,6 @@
 #include "match/ladar_from_scene.h"
 
 namespace mv {
-
-// The range sensor's pinhole sampled n times finer: sub-pixel (n u + k, n v + l) looks
-// along the ray of pixel (u + (k + 0.5)/n - 0.5, v + (l + 0.5)/n - 0.5), the footprint
-// pattern of the simulated first-pulse LADAR.
-Pinhole footprint_pinhole(const Pinhole& k, int n) {
-  Pinhole s = k;
-  s.su = k.su * n;
-  s.sv = k.sv * n;
-  s.tu = k.tu * n + 0.5 * (n - 1);
-  s.tv = k.tv * n + 0.5 * (n - 1);
-  s.width = k.width * n;
-  s.height = k.height * n;
-  return s;
-}
 
 const char* to_string(RangeMatchKind k) {
   switch (k) {
@@ -289,12 +274,13 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   const RangeTermOptions& o = options_.range;
   const Pinhole& k = rig.sensor(*start_.range).pinhole();
   const int n = std::max(1, o.footprint_samples);
+  const Pinhole fine = finer_pinhole(k, n);  // n x n footprint rays per LADAR pixel
   // A workspace kept across evaluations: it holds the footprint rays of the whole LADAR
   // image (n^2 per pixel), which depend on the sensor alone. Made anew per call they
   // took 40% of an evaluation.
   const RangeWorkspacePool::Lease lease(*range_workspaces_);
   SampledSurface& s = lease.get().surface;
-  predictor_->sample_surface(footprint_pinhole(k, n), rig.sensor_from_world(*start_.range), start_.world_from_model, {},
+  predictor_->sample_surface(fine, rig.sensor_from_world(*start_.range), start_.world_from_model, {},
                              lease.get().prediction, s);
   const int w = k.width, h = k.height;
   // Nearest model range per LADAR pixel over its footprint (first pulse).
@@ -318,7 +304,6 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   const Eigen::Vector3d normal = sensor_from_model.rotate(Eigen::Vector3d::UnitY());
   const Eigen::Vector3d centre = sensor_from_model * Eigen::Vector3d(0, predictor_->model().bbox_min().y(), 0);
   const double plane = normal.dot(centre);
-  const Pinhole fine = footprint_pinhole(k, n);
   const bool undistorted = fine.distortion.is_zero();  // then the ray is pixel_to_ray's, inline
   const auto footprint_ray = [&](int u, int v, int a, int b) {
     return undistorted ? Eigen::Vector3d((u * n + b - fine.tu) / fine.su, (v * n + a - fine.tv) / fine.sv, 1.0).normalized()
@@ -353,16 +338,15 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   }
   // Is the return at range d, in front of the model's hit at range m, the ground the
   // object stands on (RangeTermOptions::ground_band_m)?
-  std::function<bool(int, int, double, double)> ground_band;
-  if (o.ground_plane && o.ground_band_m > 0)
-    ground_band = [&](int u, int v, double m, double d) {
-      const double centre_height = normal.dot(footprint_ray(u, v, n / 2, n / 2)) * m - plane;
-      if (centre_height > o.ground_band_object_m) return false;
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b)
-          if (std::abs(normal.dot(footprint_ray(u, v, a, b)) * d - plane) <= o.ground_band_m) return true;
-      return false;
-    };
+  const bool use_ground_band = o.ground_plane && o.ground_band_m > 0;
+  const auto on_ground = [&](int u, int v, double m, double d) {
+    const double centre_height = normal.dot(footprint_ray(u, v, n / 2, n / 2)) * m - plane;
+    if (centre_height > o.ground_band_object_m) return false;
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        if (std::abs(normal.dot(footprint_ray(u, v, a, b)) * d - plane) <= o.ground_band_m) return true;
+    return false;
+  };
   const double tau2 = o.tau_m * o.tau_m;
   const std::vector<float>& data = range_->range_m;
   double cost = 0;
@@ -390,7 +374,8 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
           } else {
             kind = (r > o.tau_m) ? RangeMatchKind::omission : RangeMatchKind::fit;
           }
-          if (kind == RangeMatchKind::occluded && c > o.ground_band_cost && ground_band && ground_band(u, v, m, d)) c = o.ground_band_cost, kind = RangeMatchKind::ground;
+          if (use_ground_band && kind == RangeMatchKind::occluded && c > o.ground_band_cost && on_ground(u, v, m, d))
+            c = o.ground_band_cost, kind = RangeMatchKind::ground;
         }
         cost += c;
         if (details) details->push_back({u, v, m, d, kind, c});

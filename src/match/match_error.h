@@ -70,12 +70,6 @@ struct MatchWeights {
   double range = 4, color = 1, flir = 1;
 };
 
-// The range sensor's pinhole k sampled n times finer: sub-pixel (n u + a, n v + b)
-// looks along the ray of pixel (u + (a + 0.5)/n - 0.5, v + (b + 0.5)/n - 0.5), the
-// footprint pattern of the simulated first-pulse LADAR (n x n rays per pixel; the
-// range term casts these).
-Pinhole footprint_pinhole(const Pinhole& k, int n);
-
 struct RangeTermOptions {
   double tau_m = 1.0;            // scale of the robust residual, metres (about 3 sigma of a 1 ft LADAR)
   double occluded_cost = 0.5;    // cap of the cost where the data is in front of the model
@@ -95,11 +89,11 @@ struct RangeTermOptions {
   // A return in front of the model (by more than tau_m) is the ground the object stands
   // on, not an occluder, where one of the pixel's footprint rays at the data's range
   // lies within ground_band_m of that plane (in height) and the model's own hit there
-  // is within ground_band_object_m of its lowest point: it then costs ground_band_cost. Why: far off, a LADAR row
-  // grazes the ground at under 1 degree, so terrain 10 cm above the plane meets the
-  // bottom row's rays metres in front of the object; at the truth that row read "data in
-  // front" (0.5 each, a third of the range term at 150-200 m) and the search moved the
-  // object to shed it. 0 = off (needs ground_plane). Off by default: on the benchmark it
+  // is within ground_band_object_m of its lowest point: it then costs ground_band_cost.
+  // Why: far off, a LADAR row grazes the ground at under 1 degree, so terrain 10 cm
+  // above the plane meets the bottom row's rays metres in front of the object; at the
+  // truth that row read "data in front" (0.5 each) and the search moved the object to
+  // shed it. 0 = off (needs ground_plane). Off by default: on the benchmark it
   // gained nothing (docs/matching.md, session 14); 0.25 m is the value measured there.
   double ground_band_m = 0.0;
   double ground_band_object_m = 1.0;

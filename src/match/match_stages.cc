@@ -450,8 +450,7 @@ void MatchStages::calibration_return(SearchResult& rs, const TraceSink& trace) {
 // Heading return: the fine search re-run from the result turned either way. On detailed
 // meshes the error has basins 2-3 degrees apart in heading (the range term's 0.3 m
 // noise and the optical terms barely tell them apart side-on), and which one a search
-// from 15 degrees off ends in depends on its path: a search from the truth and one
-// from the start ended in neighbouring basins on 1 in 10 frames.
+// from 15 degrees off ends in depends on its path (docs/matching.md, stage 5c).
 void MatchStages::heading_return(SearchResult& rs, const TraceSink& trace) {
   if (o.heading_return_deg <= 0 || rs.cancelled || !so.free[kDheading]) return;
   const double turn = o.heading_return_deg * std::numbers::pi / 180;

@@ -8,12 +8,7 @@ namespace mv {
 SilhouetteRegions silhouette_regions(const FeaturePredictor& predictor, const Pinhole& k, const Rigid3& sensor_from_world,
                                      const Rigid3& world_from_model, double band_px, int supersample) {
   const int n = std::max(1, supersample);
-  // The pinhole n times finer: sub-pixel (n u + a, n v + b) looks along image pixel
-  // (u + (a + 0.5)/n - 0.5, v + (b + 0.5)/n - 0.5).
-  Pinhole fine = k;
-  fine.su = k.su * n, fine.sv = k.sv * n;
-  fine.tu = k.tu * n + 0.5 * (n - 1), fine.tv = k.tv * n + 0.5 * (n - 1);
-  fine.width = k.width * n, fine.height = k.height * n;
+  const Pinhole fine = finer_pinhole(k, n);
   const SampledSurface s = predictor.sample_surface(fine, sensor_from_world, world_from_model);
   SilhouetteRegions out;
   if (s.samples.empty()) return out;
