@@ -133,6 +133,7 @@ struct Outcome {
   ErrorTerms terms;     // the match error at the result
   std::string reason;   // the verdict's reason (MatchConfidence::reason)
   double ladar_moved_px = 0, flir_moved_px = 0;  // the offsets' move from the start, pixels at the start's depth
+  std::uint64_t visibility_hits = 0, visibility_misses = 0;  // MatchResult's view-cell lookups
   double range_m = 0; // the frame's range
 };
 
@@ -737,6 +738,8 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
         for (const std::string& a : r.confidence.ambiguous_in) o.flagged += (o.flagged.empty() ? "" : ",") + a;
         o.terms = r.search.terms;
         o.reason = r.confidence.reason;
+        o.visibility_hits = r.visibility_hits;
+        o.visibility_misses = r.visibility_misses;
         {
           const double z = r.start.depth_m();
           const auto moved = [&](std::optional<std::size_t> sensor, int ix, int iy) {
@@ -798,6 +801,14 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
                 static_cast<int>(v.runs.size()), 100.0 * ok / n, 100.0 * ok_no_tilt / n, cell(p, true).c_str(),
                 cell(h, true).c_str(), cell(ti, true).c_str(), cell(fl, v.judges_flir).c_str(), cell(la, v.judges_ladar).c_str(),
                 quantile(t, 0.5));
+  }
+  {
+    std::uint64_t hits = 0, misses = 0;
+    for (const Outcome& o : variants[0].runs) hits += o.visibility_hits, misses += o.visibility_misses;
+    if (hits + misses > 0)
+      std::printf("\n%s: visibility by view cell served %.1f%% of %llu edge predictions from the cache (%llu cells cast)\n",
+                  variants[0].name.c_str(), 100.0 * static_cast<double>(hits) / static_cast<double>(hits + misses),
+                  static_cast<unsigned long long>(hits + misses), static_cast<unsigned long long>(misses));
   }
   print_verdicts(variants[0]);
   print_breakdown(variants, "model", [](const Outcome& o) { return o.model; });
@@ -914,7 +925,13 @@ void BM_MatchErrorEvaluationUsers(benchmark::State& state) {
   const UsersSpeedFixture* fp = users_fixture_or_skip(state);
   if (!fp) return;
   const UsersSpeedFixture& f = *fp;
-  const MatchError& err = f.stages->match_error();
+  // Arg 1: 1 = visibility by view cell as matched (these poses lie in one cell, so every
+  // evaluation after the first is served from the cache: the rate of a cache hit),
+  // 0 = visibility cast at every pose (the rate of a miss, and of session 14's code).
+  const bool cells = state.range(1) != 0;
+  MatchErrorOptions eo = f.stages->match_error().options();
+  if (!cells) eo.optical.visibility_cell_px = 0;
+  const MatchError err(*f.predictor, f.stages->match_error().hypothesis(), f.inputs.data, eo, &f.stages->match_error());
   MatchParams p{};
   int i = 0;
   for (auto _ : state) {
@@ -922,13 +939,13 @@ void BM_MatchErrorEvaluationUsers(benchmark::State& state) {
     benchmark::DoNotOptimize(err.evaluate(p).total);
   }
   const RaysPerEvaluation r = rays_per_evaluation(f);
-  state.SetLabel(f.model.name);
+  state.SetLabel(f.model.name + (cells ? " (visibility from the cell)" : " (visibility cast)"));
   state.counters["evaluations/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["rays/eval"] = static_cast<double>(r.total());
   state.counters["ladar rays"] = static_cast<double>(r.ladar);
   state.counters["visibility rays"] = static_cast<double>(r.color + r.flir);
 }
-BENCHMARK(BM_MatchErrorEvaluationUsers)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatchErrorEvaluationUsers)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The baseline for the evaluation's speed: Embree alone casting as many rays as one
 // evaluation does, on one core, against the mesh as given (the range samples' model):

@@ -175,14 +175,14 @@ bool same_scene_points(const LadarSceneOptions& a, const LadarSceneOptions& b) {
 
 // Lent, not bound to a thread: a thread waiting inside the cast's parallel loop may
 // start another evaluation, which then takes a workspace of its own.
-struct MatchError::RangeWorkspacePool {
+struct MatchError::WorkspacePool {
   struct Workspace {
     PredictionWorkspace prediction;
     SampledSurface surface;
   };
   class Lease {
    public:
-    explicit Lease(RangeWorkspacePool& pool) : pool_(pool) {
+    explicit Lease(WorkspacePool& pool) : pool_(pool) {
       const std::lock_guard<std::mutex> lock(pool_.mutex);
       if (pool_.idle.empty()) {
         workspace_ = std::make_unique<Workspace>();
@@ -200,7 +200,7 @@ struct MatchError::RangeWorkspacePool {
     Workspace& get() const { return *workspace_; }
 
    private:
-    RangeWorkspacePool& pool_;
+    WorkspacePool& pool_;
     std::unique_ptr<Workspace> workspace_;
   };
   std::mutex mutex;
@@ -209,8 +209,19 @@ struct MatchError::RangeWorkspacePool {
 
 MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, const MatchData& data,
                        MatchErrorOptions options, const MatchError* gradients_from)
-    : predictor_(&predictor), start_(std::move(start)), options_(options), range_workspaces_(gradients_from ? gradients_from->range_workspaces_ : std::make_shared<RangeWorkspacePool>()) {
+    : predictor_(&predictor), start_(std::move(start)), options_(options),
+      workspaces_(gradients_from ? gradients_from->workspaces_ : std::make_shared<WorkspacePool>()) {
   const MatchWeights& w = options_.weights;
+  if (options_.optical.visibility_cell_px > 0) {
+    const Eigen::Vector3d light_in_model =
+        start_.world_from_model.rotation.conjugate() * options_.edges.light_in_world.normalized();
+    const double cell_px = options_.optical.visibility_cell_px;
+    if (gradients_from && gradients_from->visibility_ &&
+        gradients_from->visibility_->serves(predictor, options_.edges, light_in_model, cell_px))
+      visibility_ = gradients_from->visibility_;
+    else
+      visibility_ = std::make_shared<const VisibilityCache>(predictor, options_.edges, light_in_model, cell_px);
+  }
   if (start_.color && !data.color.empty() && w.color > 0) {
     check_size(data.color, start_.rig.sensor(*start_.color).pinhole(), "color");
     if (gradients_from && !gradients_from->color_grad_.empty() &&
@@ -278,7 +289,7 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   // A workspace kept across evaluations: it holds the footprint rays of the whole LADAR
   // image (n^2 per pixel), which depend on the sensor alone. Made anew per call they
   // took 40% of an evaluation.
-  const RangeWorkspacePool::Lease lease(*range_workspaces_);
+  const WorkspacePool::Lease lease(*workspaces_);
   SampledSurface& s = lease.get().surface;
   predictor_->sample_surface(fine, rig.sensor_from_world(*start_.range), start_.world_from_model, {},
                              lease.get().prediction, s);
@@ -390,13 +401,30 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   return total > 0 ? cost / total : 1.0;
 }
 
+void MatchError::predicted_edges(std::size_t sensor, const Rig& rig, PredictedEdges& out) const {
+  const RigSensor& rs = rig.sensor(sensor);
+  const Rigid3 sensor_from_world = rig.sensor_from_world(sensor);
+  const WorkspacePool::Lease lease(*workspaces_);
+  if (!visibility_) {
+    predictor_->predict_edges(rs.pinhole(), sensor_from_world, start_.world_from_model, options_.edges,
+                              lease.get().prediction, out);
+    return;
+  }
+  const Eigen::Vector3d centre_in_model = (sensor_from_world * start_.world_from_model).inverse().translation;
+  // The start's focal length, not this rig's: the colour scale parameters change su
+  // and sv by tenths of a percent, and the cells must not move with them.
+  const Pinhole& k0 = start_.rig.sensor(sensor).pinhole();
+  const double focal_px = std::max(k0.su, k0.sv);
+  const auto runs = visibility_->runs(static_cast<int>(sensor), centre_in_model, focal_px, lease.get().prediction);
+  predictor_->project_runs(*runs, rs.pinhole(), sensor_from_world, start_.world_from_model, out);
+}
+
 double MatchError::optical_term(const GradientImage& image, std::size_t sensor, const Rig& rig, bool internal_edges,
                                 int& samples, int& edge_count, std::vector<MatchedEdge>* details,
                                 double polarity, double signed_share) const {
   const OpticalTermOptions& o = options_.optical;
-  const RigSensor& rs = rig.sensor(sensor);
-  const PredictedEdges pe =
-      predictor_->predict_edges(rs.pinhole(), rig.sensor_from_world(sensor), start_.world_from_model, options_.edges);
+  PredictedEdges pe;
+  predicted_edges(sensor, rig, pe);
   const double inv_sat = 1.0 / image.saturation;
   const double spacing = std::max(0.25, o.sample_spacing_px);
   double score = 0, weight_sum = 0;

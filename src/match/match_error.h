@@ -51,6 +51,7 @@
 #include "match/flir_scene_options.h"
 #include "match/ladar_scene_options.h"
 #include "match/hypothesis.h"
+#include "match/visibility_cache.h"
 #include "predict/features.h"
 #include "sensor/range_image.h"
 
@@ -130,6 +131,11 @@ struct OpticalTermOptions {
   bool flir_internal_edges = false;
   // Weight of an internal edge's sample against a silhouette's in the mean score.
   double internal_edge_weight = 1.0;
+  // Visibility decided once per view cell of this many pixels (match/visibility_cache.h:
+  // a boundary within 0.71 of this of its exact place) and re-projected at every pose;
+  // 0 = predicted anew at every pose. It takes the visibility rays, two thirds of an
+  // evaluation's on the meshes users bring, out of most evaluations.
+  double visibility_cell_px = 0.25;
   // FLIR contrast polarity at the silhouette: +1 = the object is hotter (brighter)
   // than its surroundings, so across a silhouette edge the grey level rises INTO the
   // object and only -g.n_out (n_out the outward normal) earns; 0 = unsigned |g.n| as
@@ -259,6 +265,8 @@ class MatchError {
   const GradientImage& color_gradient() const { return color_grad_; }
   const GradientImage& flir_gradient() const { return flir_grad_; }
   const std::optional<RangeImage>& range_data() const { return range_; }
+  // The optical terms' visibility by view cell; nullptr when predicted at every pose.
+  const VisibilityCache* visibility_cache() const { return visibility_.get(); }
 
   // The individual terms (for tests and the benchmark), at a full rig.
   double range_term(const Rig& rig, ErrorTerms& counts, std::vector<MatchedRangePixel>* details) const;
@@ -288,13 +296,18 @@ class MatchError {
   std::shared_ptr<const GradientImage> ladar_scene_grad_;
   std::shared_ptr<SceneErrorCache> ladar_scene_cache_;
   double ladar_scene_error_at(const Rig& rig) const;
-  // Prediction workspaces for the range term, kept across evaluations (they hold the
+  // Prediction workspaces, kept across evaluations (for the range term they hold the
   // footprint rays of the whole LADAR image, which depend on the sensor alone); lent per
   // call, since evaluations run on many threads at once. A match error made with
   // gradients_from shares that one's pool (the same sensor), so a frame's family of
   // match errors holds one set.
-  struct RangeWorkspacePool;
-  std::shared_ptr<RangeWorkspacePool> range_workspaces_;
+  struct WorkspacePool;
+  std::shared_ptr<WorkspacePool> workspaces_;
+  // The optical terms' visible runs by view cell (OpticalTermOptions::
+  // visibility_cell_px > 0), shared with gradients_from when it would hold the same.
+  std::shared_ptr<const VisibilityCache> visibility_;
+  // The colour or FLIR sensor's visible edges at `rig`, into `out`.
+  void predicted_edges(std::size_t sensor, const Rig& rig, PredictedEdges& out) const;
 };
 
 }  // namespace mv

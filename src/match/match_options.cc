@@ -313,6 +313,8 @@ std::vector<MatchOptionField> make_fields() {
                       "the colour term scores internal edges too"));
   f.push_back(real("error.optical.internal_edge_weight", [](MatchOptions& o) -> double& { return o.error.optical.internal_edge_weight; },
                    0, 10, "weight of an internal edge's sample against a silhouette's in the optical terms' mean"));
+  f.push_back(real("error.optical.visibility_cell_px", [](MatchOptions& o) -> double& { return o.error.optical.visibility_cell_px; },
+                   0, 10, "edge visibility is decided once per view cell of this many pixels and re-projected at each pose (0: at every pose)"));
   f.push_back(boolean("error.optical.flir_internal_edges", [](MatchOptions& o) -> bool& { return o.error.optical.flir_internal_edges; },
                       "the FLIR term scores internal edges too"));
   f.push_back(real("error.optical.flir_polarity", [](MatchOptions& o) -> double& { return o.error.optical.flir_polarity; }, -1, 1,

@@ -146,6 +146,8 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
     r.errors = pose_errors(*truth, r.rig);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (const VisibilityCache* cells = error.visibility_cache())
+    r.visibility_hits = cells->hits(), r.visibility_misses = cells->misses();
   return r;
 }
 

@@ -197,6 +197,9 @@ struct MatchResult {
   std::optional<GroundPlane> ground;  // the ground the model was rested on (match/ground_contact.h), if fitted
   std::array<bool, 2> ground_taken{};  // which tilt components it set: along, across the line of sight
   double seconds = 0;               // wall time of the whole call
+  // The optical terms' view-cell lookups (match/visibility_cache.h): served from the
+  // cache, and cells whose visibility was cast. Both 0 with error.optical.visibility_cell_px 0.
+  std::uint64_t visibility_hits = 0, visibility_misses = 0;
 };
 
 // The model match_frame predicts features from when it starts at `start`: `model`

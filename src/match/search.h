@@ -2,8 +2,9 @@
 // Local search over the coregistration parameters (paper §4.3): from a start
 // hypothesis try every neighbour (+- step in each free parameter), move to the best
 // one that improves the match error, re-predicting the model's features at every
-// hypothesis tried (the paper's interleaving of prediction and matching: features are
-// never reused from another pose, so visibility changes are seen at once); when no
+// hypothesis tried (the paper's interleaving of prediction and matching: every edge is
+// projected at the hypothesis' own pose; which runs of edges are visible is decided
+// once per view cell, match/visibility_cache.h, within a quarter pixel); when no
 // neighbour improves, halve the steps; stop when the steps are at their floor and still
 // nothing improves. Then, optionally, a least-squares polish with Ceres of the same
 // terms (features fixed per round at the current hypothesis, re-predicted between

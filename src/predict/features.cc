@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "geometry/error.h"
@@ -36,7 +38,7 @@ struct Candidate {
   int samples = 0;
   double length_px = 0;              // projected length of the whole edge, pixels
   Eigen::Vector3d nudge_in_model;    // offset added to every sample point (metres)
-  Eigen::Vector3d reference_into;    // into the front face (silhouette) or the darker face (internal)
+  bool reference_is_face_a = true;   // the front face (silhouette) or the darker face (internal) is face_a
 };
 
 // d(u, v) for a small 3-D displacement w at p (both sensor frame) under eq 2 without
@@ -59,6 +61,7 @@ struct PredictionWorkspace::Buffers {
   std::vector<int> pixel_of_ray;            // v * width + u of each cast ray
   std::vector<std::optional<Hit>> hits;
   std::vector<int> hit_rays;                // rays that hit the model, when occluders are checked
+  VisibleRuns runs;                         // predict_edges' runs before projection
 };
 
 PredictionWorkspace::PredictionWorkspace() : buffers_(std::make_unique<Buffers>()) {}
@@ -143,32 +146,46 @@ PredictedEdges FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigi
   return out;
 }
 
-void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor_from_world,
-                                     const Rigid3& world_from_model, const EdgePredictionOptions& options,
-                                     PredictionWorkspace& workspace, PredictedEdges& out) const {
-  validate(sensor, "<predict>", "sensor");
+// How find_runs tests one sensor centre: the pose-dependent parts as values and a
+// callback, so that predict_edges (an exact pose) and visible_runs (a centre alone)
+// share the facing, shading, sampling and bisection.
+struct FeaturePredictor::RunSearch {
+  Eigen::Vector3d centre_in_model;
+  Eigen::Vector3d light_in_model;  // unit
+  // Projected length of the model segment p0 -> p1 (model frame), pixels; nullopt when
+  // an end point is at or behind the image plane.
+  std::function<std::optional<double>(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1)> length_px;
+  // With occluders: the centre in the world frame and the model's rotation into it.
+  bool with_occluders = false;
+  Eigen::Vector3d centre_in_world = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d world_from_model_r = Eigen::Matrix3d::Identity();
+  const EdgePredictionOptions* options = nullptr;
+};
+
+namespace {
+
+void validate_edge_options(const EdgePredictionOptions& options) {
   if (!(options.visibility_samples_per_10px > 0) || !std::isfinite(options.visibility_samples_per_10px))
     throw InputError("<predict>", "visibility_samples_per_10px", "must be finite and positive");
   if (!(options.visibility_tolerance_m >= 0) || !(options.visibility_nudge_m >= 0) ||
       !(options.boundary_precision_px > 0) || options.max_samples_per_edge < 2 || !options.light_in_world.allFinite())
     throw InputError("<predict>", "edge options",
                      "tolerance and nudge must be >= 0, boundary precision > 0, max samples >= 2, light finite");
+}
 
+}  // namespace
+
+void FeaturePredictor::find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out,
+                                 std::size_t& behind_sensor) const {
   const Impl& im = *impl_;
   const Model& model = im.model;
+  const EdgePredictionOptions& options = *how.options;
   PredictionWorkspace::Buffers& ws = *workspace.buffers_;
-  out.edges.clear();
+  const Eigen::Vector3d& centre_in_model = how.centre_in_model;
+  const Eigen::Vector3d& light_in_model = how.light_in_model;
+  out.runs.clear();
   out.hidden_edges = 0;
-  out.behind_sensor = 0;
   out.rays_cast = 0;
-
-  const Rigid3 sensor_from_model = sensor_from_world * world_from_model;
-  const Rigid3 model_from_sensor = sensor_from_model.inverse();
-  const Eigen::Vector3d centre_in_model = model_from_sensor.translation;
-  const Eigen::Vector3d centre_in_world = sensor_from_world.inverse().translation;
-  const Eigen::Matrix3d world_from_model_r = world_from_model.rotation_matrix();
-  const Eigen::Matrix3d sensor_from_model_r = sensor_from_model.rotation_matrix();
-  const Eigen::Vector3d light_in_model = world_from_model.rotation.conjugate() * options.light_in_world.normalized();
 
   ws.front.resize(model.faces.size());
   for (std::size_t f = 0; f < model.faces.size(); ++f)
@@ -178,7 +195,7 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
   ws.candidates.clear();
   ws.rays_model.clear();
   ws.rays_world.clear();
-  const bool with_occluders = occluders_ != nullptr;
+  const bool with_occluders = how.with_occluders;
   const double nudge = options.visibility_nudge_m;
   for (std::size_t ei = 0; ei < im.edges.size(); ++ei) {
     const EdgeInfo& e = im.edges[ei];
@@ -190,7 +207,7 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
       c.kind = EdgeKind::silhouette;
       const int front_face = fa ? e.face_a : e.face_b;
       c.nudge_in_model = nudge * model.faces[front_face].normal;
-      c.reference_into = fa ? e.into_a : e.into_b;
+      c.reference_is_face_a = fa;
     } else if (fa && fb) {
       const Eigen::Vector3d& na = model.faces[e.face_a].normal;
       const Eigen::Vector3d& nb = model.faces[e.face_b].normal;
@@ -199,19 +216,18 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
       c.kind = EdgeKind::internal;
       const Eigen::Vector3d mean = na + nb;
       c.nudge_in_model = mean.norm() > 1e-9 ? Eigen::Vector3d(nudge * mean.normalized()) : Eigen::Vector3d(nudge * na);
-      c.reference_into = la < lb ? e.into_a : e.into_b;
+      c.reference_is_face_a = la < lb;
     } else {
       continue;  // both faces turned away (or a boundary of a back face): not visible
     }
     const Eigen::Vector3d& p0 = model.vertices[e.v0];
     const Eigen::Vector3d& p1 = model.vertices[e.v1];
-    const auto a_px = project(sensor, sensor_from_model * p0);
-    const auto b_px = project(sensor, sensor_from_model * p1);
-    if (!a_px || !b_px) {
-      ++out.behind_sensor;
+    const std::optional<double> length_px = how.length_px(p0, p1);
+    if (!length_px) {
+      ++behind_sensor;
       continue;
     }
-    c.length_px = (*b_px - *a_px).norm();
+    c.length_px = *length_px;
     const double wanted = std::ceil(c.length_px * options.visibility_samples_per_10px / 10.0);
     c.samples = static_cast<int>(std::clamp(wanted, 2.0, static_cast<double>(options.max_samples_per_edge)));
     c.first_sample = static_cast<int>(ws.rays_model.size());
@@ -231,8 +247,8 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
       r.t_far = std::max(0.0, dist - options.visibility_tolerance_m - nudge);
       ws.rays_model.push_back(r);
       if (with_occluders) {
-        r.origin = centre_in_world;
-        r.direction = world_from_model_r * d;
+        r.origin = how.centre_in_world;
+        r.direction = how.world_from_model_r * d;
         ws.rays_world.push_back(r);
       }
     }
@@ -269,8 +285,8 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
       ++out.rays_cast;
       if (im.scene.occluded(r)) return false;
       if (!with_occluders) return true;
-      r.origin = centre_in_world;
-      r.direction = world_from_model_r * d;
+      r.origin = how.centre_in_world;
+      r.direction = how.world_from_model_r * d;
       return !occluders_->occluded(r);
     };
     // Parameter of the visible/hidden boundary between a visible s_vis and a hidden s_hid.
@@ -295,41 +311,117 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
       const double s0 = i == 0 ? 0.0 : boundary(param(i), param(i - 1));
       const double s1 = j == c.samples - 1 ? 1.0 : boundary(param(j), param(j + 1));
       any = true;
-
-      PredictedEdge pe;
-      pe.edge = c.edge;
-      pe.kind = c.kind;
-      pe.s0 = s0;
-      pe.s1 = s1;
-      const Eigen::Vector3d a_in_model = p0 + s0 * edge_vec, b_in_model = p0 + s1 * edge_vec;
-      pe.a_in_world = world_from_model * a_in_model;
-      pe.b_in_world = world_from_model * b_in_model;
-      // Eq 8 from the world points, as every display does; both are in front because
-      // the whole edge is.
-      pe.a_pixel = *project(sensor, sensor_from_world * pe.a_in_world);
-      pe.b_pixel = *project(sensor, sensor_from_world * pe.b_in_world);
-
-      const Eigen::Vector3d mid_in_sensor = sensor_from_model * (0.5 * (a_in_model + b_in_model));
-      Eigen::Vector2d along = image_displacement(sensor, mid_in_sensor, sensor_from_model_r * edge_vec);
-      if (along.norm() < 1e-12) along = pe.b_pixel - pe.a_pixel;
-      const Eigen::Vector2d into = image_displacement(sensor, mid_in_sensor, sensor_from_model_r * c.reference_into);
-      Eigen::Vector2d perp(-along.y(), along.x());
-      if (perp.norm() > 1e-12) {
-        perp.normalize();
-        // Silhouette: away from the front face; internal: toward the darker face.
-        const bool toward_reference = perp.dot(into) > 0;
-        if (toward_reference != (c.kind == EdgeKind::internal)) perp = -perp;
-      } else {
-        // The edge is seen end-on (projects to a point): only the face side is known.
-        perp = into.norm() > 0 ? Eigen::Vector2d((c.kind == EdgeKind::internal ? 1.0 : -1.0) * into.normalized())
-                               : Eigen::Vector2d(1, 0);
-      }
-      pe.outward_normal_pixel = perp;
-      out.edges.push_back(pe);
+      out.runs.push_back({c.edge, s0, s1, c.kind, c.reference_is_face_a});
       i = j + 1;
     }
     if (!any) ++out.hidden_edges;
   }
+}
+
+void FeaturePredictor::project_runs(const VisibleRuns& runs, const Pinhole& sensor, const Rigid3& sensor_from_world,
+                                    const Rigid3& world_from_model, PredictedEdges& out) const {
+  validate(sensor, "<predict>", "sensor");
+  const Impl& im = *impl_;
+  const Model& model = im.model;
+  out.edges.clear();
+  out.hidden_edges = runs.hidden_edges;
+  out.behind_sensor = 0;
+  out.rays_cast = runs.rays_cast;
+  const Rigid3 sensor_from_model = sensor_from_world * world_from_model;
+  const Eigen::Matrix3d sensor_from_model_r = sensor_from_model.rotation_matrix();
+  int last_behind = -1;
+  for (const EdgeRun& run : runs.runs) {
+    const EdgeInfo& e = im.edges[run.edge];
+    const Eigen::Vector3d& p0 = model.vertices[e.v0];
+    const Eigen::Vector3d edge_vec = model.vertices[e.v1] - p0;
+    const Eigen::Vector3d a_in_model = p0 + run.s0 * edge_vec, b_in_model = p0 + run.s1 * edge_vec;
+    PredictedEdge pe;
+    pe.edge = run.edge;
+    pe.kind = run.kind;
+    pe.s0 = run.s0;
+    pe.s1 = run.s1;
+    pe.a_in_world = world_from_model * a_in_model;
+    pe.b_in_world = world_from_model * b_in_model;
+    // Eq 8 from the world points, as every display does.
+    const auto a_px = project(sensor, sensor_from_world * pe.a_in_world);
+    const auto b_px = project(sensor, sensor_from_world * pe.b_in_world);
+    if (!a_px || !b_px) {
+      if (run.edge != last_behind) ++out.behind_sensor;
+      last_behind = run.edge;
+      continue;
+    }
+    pe.a_pixel = *a_px;
+    pe.b_pixel = *b_px;
+
+    const Eigen::Vector3d mid_in_sensor = sensor_from_model * (0.5 * (a_in_model + b_in_model));
+    Eigen::Vector2d along = image_displacement(sensor, mid_in_sensor, sensor_from_model_r * edge_vec);
+    if (along.norm() < 1e-12) along = pe.b_pixel - pe.a_pixel;
+    const Eigen::Vector3d& reference_into = run.reference_is_face_a ? e.into_a : e.into_b;
+    const Eigen::Vector2d into = image_displacement(sensor, mid_in_sensor, sensor_from_model_r * reference_into);
+    Eigen::Vector2d perp(-along.y(), along.x());
+    if (perp.norm() > 1e-12) {
+      perp.normalize();
+      // Silhouette: away from the front face; internal: toward the darker face.
+      const bool toward_reference = perp.dot(into) > 0;
+      if (toward_reference != (run.kind == EdgeKind::internal)) perp = -perp;
+    } else {
+      // The edge is seen end-on (projects to a point): only the face side is known.
+      perp = into.norm() > 0 ? Eigen::Vector2d((run.kind == EdgeKind::internal ? 1.0 : -1.0) * into.normalized())
+                             : Eigen::Vector2d(1, 0);
+    }
+    pe.outward_normal_pixel = perp;
+    out.edges.push_back(pe);
+  }
+}
+
+void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor_from_world,
+                                     const Rigid3& world_from_model, const EdgePredictionOptions& options,
+                                     PredictionWorkspace& workspace, PredictedEdges& out) const {
+  validate(sensor, "<predict>", "sensor");
+  validate_edge_options(options);
+  const Rigid3 sensor_from_model = sensor_from_world * world_from_model;
+  RunSearch how;
+  how.centre_in_model = sensor_from_model.inverse().translation;
+  how.light_in_model = world_from_model.rotation.conjugate() * options.light_in_world.normalized();
+  how.length_px = [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) -> std::optional<double> {
+    const auto a_px = project(sensor, sensor_from_model * p0);
+    const auto b_px = project(sensor, sensor_from_model * p1);
+    if (!a_px || !b_px) return std::nullopt;
+    return (*b_px - *a_px).norm();
+  };
+  how.with_occluders = occluders_ != nullptr;
+  how.centre_in_world = sensor_from_world.inverse().translation;
+  how.world_from_model_r = world_from_model.rotation_matrix();
+  how.options = &options;
+  VisibleRuns& runs = workspace.buffers_->runs;
+  std::size_t behind = 0;
+  find_runs(how, workspace, runs, behind);
+  project_runs(runs, sensor, sensor_from_world, world_from_model, out);
+  out.behind_sensor = behind;
+}
+
+void FeaturePredictor::visible_runs(const Eigen::Vector3d& centre_in_model, double focal_px,
+                                    const Eigen::Vector3d& light_in_model, const EdgePredictionOptions& options,
+                                    PredictionWorkspace& workspace, VisibleRuns& out) const {
+  validate_edge_options(options);
+  if (occluders_ != nullptr)
+    throw std::logic_error("FeaturePredictor::visible_runs: occluders need a pose (use predict_edges)");
+  if (!centre_in_model.allFinite() || !(focal_px > 0) || !std::isfinite(focal_px) || !light_in_model.allFinite())
+    throw InputError("<predict>", "visible_runs", "centre and light must be finite, focal_px finite and positive");
+  RunSearch how;
+  how.centre_in_model = centre_in_model;
+  how.light_in_model = light_in_model.normalized();
+  how.length_px = [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) -> std::optional<double> {
+    const Eigen::Vector3d ray = 0.5 * (p0 + p1) - centre_in_model;
+    const double dist = ray.norm();
+    if (!(dist > 0)) return std::nullopt;
+    const Eigen::Vector3d e = p1 - p0;
+    const Eigen::Vector3d r = ray / dist;
+    return focal_px * (e - e.dot(r) * r).norm() / dist;
+  };
+  how.options = &options;
+  std::size_t behind = 0;
+  find_runs(how, workspace, out, behind);
 }
 
 SampledSurface FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3& range_from_world,

@@ -84,6 +84,26 @@ struct PredictedEdges {
   std::size_t rays_cast = 0;     // visibility rays cast (batched samples + boundary bisection), per scene
 };
 
+// The pose-free half of an edge prediction: which runs of which model edges are
+// visible from a sensor centre, in the model frame alone. A local search re-poses the
+// model by centimetres and tenths of a degree, which moves a visibility boundary by far
+// less than a pixel, so runs found from one centre may be re-projected for nearby poses
+// (FeaturePredictor::visible_runs, project_runs; match/visibility_cache.h).
+struct EdgeRun {
+  int edge = 0;                // index into Model::edges
+  double s0 = 0, s1 = 1;       // the run on the edge, as PredictedEdge::s0, s1
+  EdgeKind kind = EdgeKind::silhouette;
+  // The face whose interior direction fixes the outward normal (PredictedEdge::
+  // outward_normal_pixel): the front face of a silhouette, the darker face of an
+  // internal edge. True: Edge::face_a, false: face_b.
+  bool reference_is_face_a = true;
+};
+struct VisibleRuns {
+  std::vector<EdgeRun> runs;     // ordered by edge index, then along the edge
+  std::size_t hidden_edges = 0;  // candidate edges entirely hidden
+  std::size_t rays_cast = 0;     // visibility rays cast
+};
+
 // One sampled surface point: the model hit through one range pixel centre.
 struct SurfaceSample {
   int u = 0, v = 0;            // range pixel
@@ -164,6 +184,23 @@ class FeaturePredictor {
   void predict_edges(const Pinhole& sensor, const Rigid3& sensor_from_world, const Rigid3& world_from_model,
                      const EdgePredictionOptions& options, PredictionWorkspace& workspace, PredictedEdges& out) const;
 
+  // The visible runs seen from a sensor centre `centre_in_model` (model frame, metres)
+  // under a light `light_in_model` (model frame, unit, toward the light), with no pose
+  // or image: the same facing, shading and visibility tests as predict_edges, but each
+  // edge's length in pixels (which sets its visibility samples and the boundaries'
+  // bisection) is taken as focal_px times the edge's length across the line of sight
+  // over its midpoint's distance from the centre, the projection's length for a
+  // sensor looking at it. A pure function of its arguments. Occluders need a pose:
+  // throws std::logic_error when set_occluders gave some.
+  void visible_runs(const Eigen::Vector3d& centre_in_model, double focal_px, const Eigen::Vector3d& light_in_model,
+                    const EdgePredictionOptions& options, PredictionWorkspace& workspace, VisibleRuns& out) const;
+  // Runs posed and projected into `sensor` as predict_edges does (end points, pixels
+  // and outward normals at this pose). A run with an end point at or behind the image
+  // plane is skipped and its edge counted in behind_sensor; hidden_edges and rays_cast
+  // are the runs'.
+  void project_runs(const VisibleRuns& runs, const Pinhole& sensor, const Rigid3& sensor_from_world,
+                    const Rigid3& world_from_model, PredictedEdges& out) const;
+
   // One ray per range pixel centre (pixel_to_ray of range_sensor, range_from_world as
   // above); the pixels whose ray hits the model (and no occluder first). Pixels outside
   // the projection of the model's bounding box are not cast (they cannot hit it).
@@ -177,6 +214,11 @@ class FeaturePredictor {
  private:
   struct Impl;
   std::shared_ptr<const Impl> impl_;
+  // predict_edges' and visible_runs' shared core: facing, shading, visibility samples
+  // and bisection for one sensor centre (features.cc).
+  struct RunSearch;
+  void find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out,
+                 std::size_t& behind_sensor) const;
   struct Surface;
   std::shared_ptr<const Surface> surface_;  // sample_surface's model, when not impl_'s
   const RayScene* occluders_ = nullptr;  // not owned; see set_occluders

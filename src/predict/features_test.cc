@@ -14,6 +14,7 @@
 #include "model/test_support.h"
 #include "raycast/pinhole_rays.h"
 #include "sensor/rig.h"
+#include "testing/look_at.h"
 
 namespace mv {
 namespace {
@@ -33,19 +34,7 @@ Pinhole camera() {
   return k;
 }
 
-// sensor_from_world for a sensor at `eye` looking at `target`, image +Y (down) as
-// close to world -y as possible. Rows of R are the sensor axes in the world:
-// Z = forward, X = down x Z (right), Y = Z x X.
-Rigid3 look_at(const V3& eye, const V3& target) {
-  const V3 z = (target - eye).normalized();
-  const V3 x = V3(0, -1, 0).cross(z).normalized();
-  const V3 y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.row(0) = x;
-  r.row(1) = y;
-  r.row(2) = z;
-  return {r, -(r * eye)};
-}
+using testing_poses::look_at;
 
 Model boxes(const std::vector<std::pair<V3, V3>>& solids) {
   std::vector<V3> positions;
