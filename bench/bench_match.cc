@@ -952,6 +952,8 @@ BENCHMARK(BM_MatchErrorEvaluationUsers)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(
 // the LADAR footprint rays of the model's window, cycled to the evaluation's ray count
 // (visibility rays are shadow queries, cheaper than these closest-hit casts, so the
 // ratio evaluation / Embree is if anything an underestimate of our own overhead's share).
+// Arg 1 as BM_MatchErrorEvaluationUsers': 0 = an evaluation that casts its visibility
+// (LADAR and visibility rays), 1 = one served from the view cell (LADAR rays alone).
 void BM_EmbreeSameRaysUsers(benchmark::State& state) {
   tbb::global_control one_core(tbb::global_control::max_allowed_parallelism, 1);
   const UsersSpeedFixture* fp = users_fixture_or_skip(state);
@@ -973,7 +975,8 @@ void BM_EmbreeSameRaysUsers(benchmark::State& state) {
       r.direction = model_from_sensor.rotate(pixel_to_ray(fine, Eigen::Vector2d(u, v)));
       window.push_back(r);
     }
-  const std::size_t count = rays_per_evaluation(f).total();
+  const RaysPerEvaluation per_evaluation = rays_per_evaluation(f);
+  const std::size_t count = state.range(1) != 0 ? per_evaluation.ladar : per_evaluation.total();
   std::vector<Ray> rays;
   for (std::size_t i = 0; i < count; ++i) rays.push_back(window[i % window.size()]);
   const RayScene scene({mesh_from_model(f.model, Rigid3(), 1)});
@@ -982,11 +985,11 @@ void BM_EmbreeSameRaysUsers(benchmark::State& state) {
     scene.intersect(rays, hits);  // 16-ray packets over consecutive rays (one core here)
     benchmark::DoNotOptimize(hits.data());
   }
-  state.SetLabel(f.model.name);
+  state.SetLabel(f.model.name + (state.range(1) != 0 ? " (LADAR rays)" : " (LADAR and visibility rays)"));
   state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations() * rays.size()), benchmark::Counter::kIsRate);
   state.counters["evaluations' rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_EmbreeSameRaysUsers)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EmbreeSameRaysUsers)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // Making the gradient images of one frame (colour 720x480 and FLIR 256x256) at the
 // fine pass's blur, on one core: x1 (the image's grid) and x4 over the whole images

@@ -178,7 +178,8 @@ bool same_scene_points(const LadarSceneOptions& a, const LadarSceneOptions& b) {
 struct MatchError::WorkspacePool {
   struct Workspace {
     PredictionWorkspace prediction;
-    SampledSurface surface;
+    SampledSurface surface;   // the range term's samples
+    PredictedEdges edges;     // an optical term's edges
   };
   class Lease {
    public:
@@ -401,13 +402,12 @@ double MatchError::range_term(const Rig& rig, ErrorTerms& counts, std::vector<Ma
   return total > 0 ? cost / total : 1.0;
 }
 
-void MatchError::predicted_edges(std::size_t sensor, const Rig& rig, PredictedEdges& out) const {
+void MatchError::predicted_edges(std::size_t sensor, const Rig& rig, PredictionWorkspace& workspace,
+                                 PredictedEdges& out) const {
   const RigSensor& rs = rig.sensor(sensor);
   const Rigid3 sensor_from_world = rig.sensor_from_world(sensor);
-  const WorkspacePool::Lease lease(*workspaces_);
   if (!visibility_) {
-    predictor_->predict_edges(rs.pinhole(), sensor_from_world, start_.world_from_model, options_.edges,
-                              lease.get().prediction, out);
+    predictor_->predict_edges(rs.pinhole(), sensor_from_world, start_.world_from_model, options_.edges, workspace, out);
     return;
   }
   const Eigen::Vector3d centre_in_model = (sensor_from_world * start_.world_from_model).inverse().translation;
@@ -415,7 +415,7 @@ void MatchError::predicted_edges(std::size_t sensor, const Rig& rig, PredictedEd
   // and sv by tenths of a percent, and the cells must not move with them.
   const Pinhole& k0 = start_.rig.sensor(sensor).pinhole();
   const double focal_px = std::max(k0.su, k0.sv);
-  const auto runs = visibility_->runs(static_cast<int>(sensor), centre_in_model, focal_px, lease.get().prediction);
+  const auto runs = visibility_->runs(static_cast<int>(sensor), centre_in_model, focal_px, workspace);
   predictor_->project_runs(*runs, rs.pinhole(), sensor_from_world, start_.world_from_model, out);
 }
 
@@ -423,8 +423,9 @@ double MatchError::optical_term(const GradientImage& image, std::size_t sensor, 
                                 int& samples, int& edge_count, std::vector<MatchedEdge>* details,
                                 double polarity, double signed_share) const {
   const OpticalTermOptions& o = options_.optical;
-  PredictedEdges pe;
-  predicted_edges(sensor, rig, pe);
+  const WorkspacePool::Lease lease(*workspaces_);
+  PredictedEdges& pe = lease.get().edges;
+  predicted_edges(sensor, rig, lease.get().prediction, pe);
   const double inv_sat = 1.0 / image.saturation;
   const double spacing = std::max(0.25, o.sample_spacing_px);
   double score = 0, weight_sum = 0;

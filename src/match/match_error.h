@@ -307,7 +307,7 @@ class MatchError {
   // visibility_cell_px > 0), shared with gradients_from when it would hold the same.
   std::shared_ptr<const VisibilityCache> visibility_;
   // The colour or FLIR sensor's visible edges at `rig`, into `out`.
-  void predicted_edges(std::size_t sensor, const Rig& rig, PredictedEdges& out) const;
+  void predicted_edges(std::size_t sensor, const Rig& rig, PredictionWorkspace& workspace, PredictedEdges& out) const;
 };
 
 }  // namespace mv

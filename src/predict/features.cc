@@ -327,33 +327,41 @@ void FeaturePredictor::project_runs(const VisibleRuns& runs, const Pinhole& sens
   out.hidden_edges = runs.hidden_edges;
   out.behind_sensor = 0;
   out.rays_cast = runs.rays_cast;
+  // Rotation matrices rather than quaternions: a model of thousands of runs transforms
+  // each end point twice.
   const Rigid3 sensor_from_model = sensor_from_world * world_from_model;
   const Eigen::Matrix3d sensor_from_model_r = sensor_from_model.rotation_matrix();
+  const Eigen::Matrix3d world_from_model_r = world_from_model.rotation_matrix();
+  const Eigen::Vector3d& sensor_from_model_t = sensor_from_model.translation;
+  const Eigen::Vector3d& world_from_model_t = world_from_model.translation;
+  out.edges.reserve(runs.runs.size());
   int last_behind = -1;
   for (const EdgeRun& run : runs.runs) {
     const EdgeInfo& e = im.edges[run.edge];
     const Eigen::Vector3d& p0 = model.vertices[e.v0];
     const Eigen::Vector3d edge_vec = model.vertices[e.v1] - p0;
     const Eigen::Vector3d a_in_model = p0 + run.s0 * edge_vec, b_in_model = p0 + run.s1 * edge_vec;
-    PredictedEdge pe;
-    pe.edge = run.edge;
-    pe.kind = run.kind;
-    pe.s0 = run.s0;
-    pe.s1 = run.s1;
-    pe.a_in_world = world_from_model * a_in_model;
-    pe.b_in_world = world_from_model * b_in_model;
-    // Eq 8 from the world points, as every display does.
-    const auto a_px = project(sensor, sensor_from_world * pe.a_in_world);
-    const auto b_px = project(sensor, sensor_from_world * pe.b_in_world);
+    const Eigen::Vector3d a_in_sensor = sensor_from_model_r * a_in_model + sensor_from_model_t;
+    const Eigen::Vector3d b_in_sensor = sensor_from_model_r * b_in_model + sensor_from_model_t;
+    // Eq 8.
+    const auto a_px = project(sensor, a_in_sensor);
+    const auto b_px = project(sensor, b_in_sensor);
     if (!a_px || !b_px) {
       if (run.edge != last_behind) ++out.behind_sensor;
       last_behind = run.edge;
       continue;
     }
+    PredictedEdge pe;
+    pe.edge = run.edge;
+    pe.kind = run.kind;
+    pe.s0 = run.s0;
+    pe.s1 = run.s1;
+    pe.a_in_world = world_from_model_r * a_in_model + world_from_model_t;
+    pe.b_in_world = world_from_model_r * b_in_model + world_from_model_t;
     pe.a_pixel = *a_px;
     pe.b_pixel = *b_px;
 
-    const Eigen::Vector3d mid_in_sensor = sensor_from_model * (0.5 * (a_in_model + b_in_model));
+    const Eigen::Vector3d mid_in_sensor = 0.5 * (a_in_sensor + b_in_sensor);
     Eigen::Vector2d along = image_displacement(sensor, mid_in_sensor, sensor_from_model_r * edge_vec);
     if (along.norm() < 1e-12) along = pe.b_pixel - pe.a_pixel;
     const Eigen::Vector3d& reference_into = run.reference_is_face_a ? e.into_a : e.into_b;
