@@ -150,7 +150,7 @@ struct BenchSettings {
   MatchOptions base;
   std::string frames_from = "builtin";  // "builtin": apc, tank, truck, 80-150 m; "users": the shared meshes too, 60-200 m
   bool diag_truth_only = false;   // --diag: only the search from the truth (the objective's bias)
-  std::string grid_png;           // --range-grid: colour and FLIR crops, 4x, predicted edges drawn, into this folder
+  std::string grid_png;           // --range-grid: colour and FLIR crops, 8x, predicted edges drawn, into this folder
   bool full_only = false;         // --accuracy: the full match only
   std::vector<int> only_frames;   // --accuracy: only these frames
   bool icp_debug = false;         // the ICP baseline's per-frame details
@@ -372,7 +372,8 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
       g[static_cast<std::size_t>(p.v * r.width + p.u)] = c;
       u0 = std::min(u0, p.u), u1 = std::max(u1, p.u);
     }
-    if (const std::string& dir = settings.grid_png; !dir.empty()) {  // colour and FLIR crops, 4x, predicted edges drawn
+    if (const std::string& dir = settings.grid_png; !dir.empty()) {  // colour and FLIR crops, 8x, predicted edges drawn
+      constexpr int kCropScale = 8;  // a vehicle at 150 m is 30 colour pixels long
       for (int s = 0; s < 2; ++s) {
         const cv::Mat& img = s == 0 ? in.data.color : in.data.thermal;
         const auto& edges = s == 0 ? d.color : d.flir;
@@ -392,9 +393,11 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
         } else {
           cv::cvtColor(img(roi), crop, cv::COLOR_RGB2BGR);
         }
-        cv::resize(crop, big, {}, 4, 4, cv::INTER_NEAREST);
+        cv::resize(crop, big, {}, kCropScale, kCropScale, cv::INTER_NEAREST);
         for (const MatchedEdge& e : edges) {
-          auto at = [&](const Eigen::Vector2d& q) { return cv::Point2d((q.x() - roi.x + 0.5) * 4, (q.y() - roi.y + 0.5) * 4); };
+          auto at = [&](const Eigen::Vector2d& q) {
+            return cv::Point2d((q.x() - roi.x + 0.5) * kCropScale, (q.y() - roi.y + 0.5) * kCropScale);
+          };
           cv::line(big, at(e.model_a), at(e.model_b), e.kind == EdgeKind::silhouette ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
         }
         cv::imwrite(std::string(dir) + "/grid" + std::to_string(i) + (s == 0 ? "_color_" : "_flir_") + (which == 0 ? "truth" : "end") + ".png", big);
