@@ -213,7 +213,8 @@ MatchError::MatchError(const FeaturePredictor& predictor, Hypothesis start, cons
     : predictor_(&predictor), start_(std::move(start)), options_(options),
       workspaces_(gradients_from ? gradients_from->workspaces_ : std::make_shared<WorkspacePool>()) {
   const MatchWeights& w = options_.weights;
-  if (options_.optical.visibility_cell_px > 0) {
+  // Occluders in the world need each pose's own visibility (features.h).
+  if (options_.optical.visibility_cell_px > 0 && !predictor.has_occluders()) {
     const Eigen::Vector3d light_in_model =
         start_.world_from_model.rotation.conjugate() * options_.edges.light_in_world.normalized();
     const double cell_px = options_.optical.visibility_cell_px;

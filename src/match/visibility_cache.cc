@@ -1,5 +1,6 @@
 #include "match/visibility_cache.h"
 
+#include <bit>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -53,7 +54,7 @@ ViewCell view_cell(const Eigen::Vector3d& centre_in_model, const Eigen::Vector3d
 }
 
 struct VisibilityCache::Store {
-  using Key = std::array<std::int64_t, 4>;  // sensor, then the cell's bins
+  using Key = std::array<std::int64_t, 5>;  // sensor, focal length's bits, then the cell's bins
   std::mutex mutex;
   std::map<Key, std::shared_ptr<const VisibleRuns>> cells;
   std::deque<Key> order;  // first in, first out
@@ -81,7 +82,7 @@ bool VisibilityCache::serves(const FeaturePredictor& predictor, const EdgePredic
 std::shared_ptr<const VisibleRuns> VisibilityCache::runs(int sensor_key, const Eigen::Vector3d& centre_in_model,
                                                          double focal_px, PredictionWorkspace& workspace) const {
   const ViewCell cell = view_cell(centre_in_model, box_centre_, diagonal_m_, focal_px, cell_px_);
-  const Store::Key key = {sensor_key, cell.index[0], cell.index[1], cell.index[2]};
+  const Store::Key key = {sensor_key, std::bit_cast<std::int64_t>(focal_px), cell.index[0], cell.index[1], cell.index[2]};
   Store& s = *store_;
   {
     const std::lock_guard<std::mutex> lock(s.mutex);

@@ -47,7 +47,8 @@ ViewCell view_cell(const Eigen::Vector3d& centre_in_model, const Eigen::Vector3d
 
 class VisibilityCache {
  public:
-  // predictor: not owned, must outlive the cache; it must have no occluders. The light
+  // predictor: not owned, must outlive the cache; it must have no occluders
+  // (FeaturePredictor::has_occluders; runs() would throw std::logic_error). The light
   // in the model frame (unit, toward the light) fixes which internal edges show.
   // cell_px > 0: the tolerance above. capacity: cells kept (first in, first out).
   VisibilityCache(const FeaturePredictor& predictor, const EdgePredictionOptions& edges,
@@ -55,7 +56,8 @@ class VisibilityCache {
   ~VisibilityCache();
 
   // The runs seen from the cell holding `centre_in_model` by a sensor of `focal_px`
-  // pixels; sensor_key tells the rig's sensors apart (their cells differ in size).
+  // pixels; sensor_key tells the rig's sensors apart. Cells are kept by sensor, focal
+  // length and bins, so callers with other focal lengths never share one.
   // Thread-safe; `workspace` is the caller's (one per thread).
   std::shared_ptr<const VisibleRuns> runs(int sensor_key, const Eigen::Vector3d& centre_in_model, double focal_px,
                                           PredictionWorkspace& workspace) const;

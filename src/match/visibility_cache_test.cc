@@ -163,6 +163,16 @@ TEST(VisibilityCache, ValuesDoNotDependOnTheOrderCellsWereFilledAndStayNearExact
     EXPECT_NEAR(c.flir, e.flir, 0.01) << i;
     EXPECT_EQ(c.range, e.range) << i;  // the range term casts its own rays, always
   }
+  // A predictor with occluders in the world (here a copy of the APC 1 km away) is
+  // predicted at every pose: its visibility depends on the pose in the world.
+  FeaturePredictor occluded = pred;
+  Rigid3 far_away = Rigid3::identity();
+  far_away.translation = V3(0, 0, 1000);
+  const RayScene occluders(std::vector<TriangleMesh>{mesh_from_model(model, far_away, 1)});
+  occluded.set_occluders(&occluders);
+  const MatchError with_occluders(occluded, truth, in.data);
+  EXPECT_EQ(with_occluders.visibility_cache(), nullptr);
+  EXPECT_EQ(with_occluders.evaluate(poses[0]).total, exact.evaluate(poses[0]).total);
   // Seven poses within a few centimetres and a third of a degree: a handful of cells.
   ASSERT_NE(forward.visibility_cache(), nullptr);
   EXPECT_EQ(exact.visibility_cache(), nullptr);

@@ -173,6 +173,7 @@ class FeaturePredictor {
   // scene. Not owned; must outlive the predictor's use. nullptr = model only. The
   // occluder scene must not contain this model itself (its own faces would hide it).
   void set_occluders(const RayScene* occluders_in_world);
+  bool has_occluders() const { return occluders_ != nullptr; }
 
   // The visible silhouette and internal edges of the model posed by world_from_model
   // in `sensor` posed by sensor_from_world (x_in_sensor = sensor_from_world * x_in_world).
