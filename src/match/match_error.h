@@ -134,8 +134,8 @@ struct OpticalTermOptions {
   // Visibility decided once per view cell of this many pixels (match/visibility_cache.h:
   // a boundary within 0.71 of this of its exact place) and re-projected at every pose;
   // 0 = predicted anew at every pose (as it always is for a predictor with occluders,
-  // whose visibility depends on the pose in the world). It takes the visibility rays, two thirds of an
-  // evaluation's on the meshes users bring, out of most evaluations.
+  // whose visibility depends on the pose in the world). It takes the visibility rays,
+  // two thirds of an evaluation's on the meshes users bring, out of most evaluations.
   double visibility_cell_px = 0.25;
   // FLIR contrast polarity at the silhouette: +1 = the object is hotter (brighter)
   // than its surroundings, so across a silhouette edge the grey level rises INTO the

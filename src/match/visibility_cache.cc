@@ -14,13 +14,6 @@ namespace {
 
 constexpr double kRadiusBin = 0.02;  // relative width of a radius bin
 
-bool same_edge_options(const EdgePredictionOptions& a, const EdgePredictionOptions& b) {
-  return a.light_in_world == b.light_in_world && a.shading_threshold == b.shading_threshold &&
-         a.visibility_samples_per_10px == b.visibility_samples_per_10px &&
-         a.visibility_tolerance_m == b.visibility_tolerance_m && a.visibility_nudge_m == b.visibility_nudge_m &&
-         a.boundary_precision_px == b.boundary_precision_px && a.max_samples_per_edge == b.max_samples_per_edge;
-}
-
 }  // namespace
 
 ViewCell view_cell(const Eigen::Vector3d& centre_in_model, const Eigen::Vector3d& box_centre, double diagonal_m,
@@ -75,7 +68,7 @@ VisibilityCache::~VisibilityCache() = default;
 
 bool VisibilityCache::serves(const FeaturePredictor& predictor, const EdgePredictionOptions& edges,
                              const Eigen::Vector3d& light_in_model, double cell_px) const {
-  return &predictor == predictor_ && same_edge_options(edges, edges_) && light_in_model.normalized() == light_in_model_ &&
+  return &predictor == predictor_ && edges == edges_ && light_in_model.normalized() == light_in_model_ &&
          cell_px == cell_px_;
 }
 

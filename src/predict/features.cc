@@ -175,8 +175,7 @@ void validate_edge_options(const EdgePredictionOptions& options) {
 
 }  // namespace
 
-void FeaturePredictor::find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out,
-                                 std::size_t& behind_sensor) const {
+void FeaturePredictor::find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out) const {
   const Impl& im = *impl_;
   const Model& model = im.model;
   const EdgePredictionOptions& options = *how.options;
@@ -185,6 +184,7 @@ void FeaturePredictor::find_runs(const RunSearch& how, PredictionWorkspace& work
   const Eigen::Vector3d& light_in_model = how.light_in_model;
   out.runs.clear();
   out.hidden_edges = 0;
+  out.behind_sensor = 0;
   out.rays_cast = 0;
 
   ws.front.resize(model.faces.size());
@@ -224,7 +224,7 @@ void FeaturePredictor::find_runs(const RunSearch& how, PredictionWorkspace& work
     const Eigen::Vector3d& p1 = model.vertices[e.v1];
     const std::optional<double> length_px = how.length_px(p0, p1);
     if (!length_px) {
-      ++behind_sensor;
+      ++out.behind_sensor;
       continue;
     }
     c.length_px = *length_px;
@@ -325,7 +325,7 @@ void FeaturePredictor::project_runs(const VisibleRuns& runs, const Pinhole& sens
   const Model& model = im.model;
   out.edges.clear();
   out.hidden_edges = runs.hidden_edges;
-  out.behind_sensor = 0;
+  out.behind_sensor = runs.behind_sensor;
   out.rays_cast = runs.rays_cast;
   // Rotation matrices rather than quaternions: a model of thousands of runs transforms
   // each end point twice.
@@ -402,17 +402,15 @@ void FeaturePredictor::predict_edges(const Pinhole& sensor, const Rigid3& sensor
   how.world_from_model_r = world_from_model.rotation_matrix();
   how.options = &options;
   VisibleRuns& runs = workspace.buffers_->runs;
-  std::size_t behind = 0;
-  find_runs(how, workspace, runs, behind);
+  find_runs(how, workspace, runs);
   project_runs(runs, sensor, sensor_from_world, world_from_model, out);
-  out.behind_sensor = behind;
 }
 
 void FeaturePredictor::visible_runs(const Eigen::Vector3d& centre_in_model, double focal_px,
                                     const Eigen::Vector3d& light_in_model, const EdgePredictionOptions& options,
                                     PredictionWorkspace& workspace, VisibleRuns& out) const {
   validate_edge_options(options);
-  if (occluders_ != nullptr)
+  if (has_occluders())
     throw std::logic_error("FeaturePredictor::visible_runs: occluders need a pose (use predict_edges)");
   if (!centre_in_model.allFinite() || !(focal_px > 0) || !std::isfinite(focal_px) || !light_in_model.allFinite())
     throw InputError("<predict>", "visible_runs", "centre and light must be finite, focal_px finite and positive");
@@ -428,8 +426,7 @@ void FeaturePredictor::visible_runs(const Eigen::Vector3d& centre_in_model, doub
     return focal_px * (e - e.dot(r) * r).norm() / dist;
   };
   how.options = &options;
-  std::size_t behind = 0;
-  find_runs(how, workspace, out, behind);
+  find_runs(how, workspace, out);
 }
 
 SampledSurface FeaturePredictor::sample_surface(const Pinhole& range_sensor, const Rigid3& range_from_world,

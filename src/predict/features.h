@@ -74,6 +74,7 @@ struct EdgePredictionOptions {
   double boundary_precision_px = 0.25;
   // Cap on visibility samples per edge (an edge very close to the sensor), >= 2.
   int max_samples_per_edge = 2048;
+  bool operator==(const EdgePredictionOptions&) const = default;
 };
 
 // Edges are not clipped to the image rectangle: a pixel may lie outside the image.
@@ -101,6 +102,7 @@ struct EdgeRun {
 struct VisibleRuns {
   std::vector<EdgeRun> runs;     // ordered by edge index, then along the edge
   std::size_t hidden_edges = 0;  // candidate edges entirely hidden
+  std::size_t behind_sensor = 0; // candidate edges with an end point behind the sensor, skipped
   std::size_t rays_cast = 0;     // visibility rays cast
 };
 
@@ -197,8 +199,8 @@ class FeaturePredictor {
                     const EdgePredictionOptions& options, PredictionWorkspace& workspace, VisibleRuns& out) const;
   // Runs posed and projected into `sensor` as predict_edges does (end points, pixels
   // and outward normals at this pose). A run with an end point at or behind the image
-  // plane is skipped and its edge counted in behind_sensor; hidden_edges and rays_cast
-  // are the runs'.
+  // plane is skipped and its edge counted in behind_sensor, besides the runs' own;
+  // hidden_edges and rays_cast are the runs'.
   void project_runs(const VisibleRuns& runs, const Pinhole& sensor, const Rigid3& sensor_from_world,
                     const Rigid3& world_from_model, PredictedEdges& out) const;
 
@@ -218,8 +220,7 @@ class FeaturePredictor {
   // predict_edges' and visible_runs' shared core: facing, shading, visibility samples
   // and bisection for one sensor centre (features.cc).
   struct RunSearch;
-  void find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out,
-                 std::size_t& behind_sensor) const;
+  void find_runs(const RunSearch& how, PredictionWorkspace& workspace, VisibleRuns& out) const;
   struct Surface;
   std::shared_ptr<const Surface> surface_;  // sample_surface's model, when not impl_'s
   const RayScene* occluders_ = nullptr;  // not owned; see set_occluders
