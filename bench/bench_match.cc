@@ -114,9 +114,14 @@ struct BenchFrame {
   Model model;
   MatchInputs inputs;
 };
-BenchFrame load_bench_frame(const std::string& set, int i, std::uint64_t seed) {
+// noise_scale multiplies every sensor's noise (1 = the simulator's defaults; 0 = noise-free
+// frames, which tell an objective's bias from the estimation error the noise alone causes).
+BenchFrame load_bench_frame(const std::string& set, int i, std::uint64_t seed, double noise_scale) {
   BenchFrame b;
   b.options = frame_options(set, i, seed);
+  b.options.color_noise_dn *= noise_scale;
+  b.options.thermal_netd_k *= noise_scale;
+  b.options.ladar_sigma_m *= noise_scale;
   b.sim = simulate_frame(b.options);
   b.model = load_vehicle_models(b.options)[0];
   b.inputs = match_inputs_from_sim(b.sim);
@@ -155,6 +160,7 @@ struct BenchSettings {
   std::vector<int> only_frames;   // --accuracy: only these frames
   bool icp_debug = false;         // the ICP baseline's per-frame details
   bool icp_from_truth = false;    // the ICP baseline started at the truth
+  double noise_scale = 1;         // every sensor's noise times this (0: noise-free frames)
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -259,7 +265,7 @@ Outcome icp_baseline(const BenchSettings& settings, const Model& model, const Ma
 // trapped; final total < truth total = the objective prefers a wrong pose.
 int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -332,7 +338,7 @@ int diagnose(const BenchSettings& settings, int frames, std::uint64_t seed, int 
 // search from the truth ends (f fit, F fit with cost >= 0.3, o omission, c occluded,
 // u unexplained, . not counted, # data return not counted), for looking at the bias.
 int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
-  const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+  const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
   const Model& model = bf.model;
   const MatchInputs& in = bf.inputs;
   MatchOptions mt = settings.base;
@@ -421,7 +427,7 @@ int range_grid(const BenchSettings& settings, int i, std::uint64_t seed) {
 int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
   double sum[3] = {0, 0, 0}, sum_h[3] = {0, 0, 0};
   for (int i = 0; i < frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -471,7 +477,7 @@ int sensitivity(const BenchSettings& settings, int frames, std::uint64_t seed) {
 // One line "frame du dv unsigned signed contrast" per offset, for offline analysis.
 int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
   for (int i = 0; i < frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const FeaturePredictor pred = matched_predictor(bf.model, th, settings.base);
@@ -515,7 +521,7 @@ int flir_dump(const BenchSettings& settings, int frames, std::uint64_t seed) {
 int flir_background(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   const Eigen::Vector2d moved_px(3.0, -2.0);
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const double z = th.platform_from_model0().translation.z();
@@ -574,7 +580,7 @@ int flir_background(const BenchSettings& settings, int frames, std::uint64_t see
 // for the unsigned and the polarity-signed score, fine (0.7 px) and coarse (3 px) blur.
 int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -619,7 +625,7 @@ int flir_profile(const BenchSettings& settings, int frames, std::uint64_t seed, 
 int ground_profile(const BenchSettings& settings, int frames, std::uint64_t seed, int first) {
   std::vector<double> at_truth, at_start;
   for (int i = first; i < first + frames; ++i) {
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const MatchInputs& in = bf.inputs;
     const Hypothesis th = Hypothesis::from_rig(*in.truth, in.world_from_model);
     const Model m = matched_model(bf.model, th, settings.base);
@@ -707,7 +713,7 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
   const std::vector<int>& only = settings.only_frames;
   for (int i = 0; i < frames; ++i) {
     if (!only.empty() && std::find(only.begin(), only.end(), i) == only.end()) continue;
-    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed);
+    const BenchFrame bf = load_bench_frame(settings.frames_from, i, seed, settings.noise_scale);
     const SimOptions& so = bf.options;
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
@@ -1096,6 +1102,7 @@ int accuracy_main(int argc, char** argv) {
   app.add_flag("--full-only", settings.full_only, "--accuracy: the full match only");
   app.add_option("--only-frames", settings.only_frames, "--accuracy: only these frames (0,6,11)")->delimiter(',');
   app.add_flag("--icp-debug", settings.icp_debug, "the ICP baseline's details per frame");
+  app.add_option("--noise-scale", settings.noise_scale, "every sensor's noise times this (0: noise-free frames)")->check(CLI::Range(0.0, 10.0));
   app.add_flag("--icp-from-truth", settings.icp_from_truth, "start the ICP baseline at the truth");
   if (const auto status = mv::app::parse_command_line(app, argc, argv)) return *status;
   try {
