@@ -100,6 +100,10 @@ int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& option
     if (f.truth)
       std::cout << "; against the truth: centre " << f.error.centre_m << " m, heading " << std::setprecision(2) << f.error.heading_deg
                 << " deg";
+    const LidarFitConfidence& c = f.fit.confidence;
+    std::cout << "\n    confidence: " << to_string(c.verdict) << std::setprecision(3) << " (1-sigma x " << c.sigma[0] << " m, z "
+              << c.sigma[2] << " m, heading " << std::setprecision(2) << c.sigma[3] << " deg)";
+    if (!c.reason.empty()) std::cout << ": " << c.reason;
     std::cout << "\n";
   }
   std::cout << std::setprecision(2) << s << " s; wrote " << a.out << "\n";

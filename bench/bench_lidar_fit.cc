@@ -116,7 +116,10 @@ int main(int argc, char** argv) {
     std::printf("\n## models: %s (seed %u, %d starts per vehicle, +-1 m, +-15 deg)\n\n",
                 mode == 0 ? "boxes of the label's size" : mode == 1 ? "library meshes fitted to the box" : "library meshes, lidar and every camera's silhouettes (camera weight 0.5)",
                 seed, starts);
-    std::printf("| frame | vehicle | points in box | fit: centre m (median) | heading deg (median) | success | start: centre m | centroid: centre m | ms per fit |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| frame | vehicle | points in box | fit: centre m (median) | heading deg (median) | success | \"matched\" | error (median) | 1-sigma centre m / heading deg (median) | start: centre m | centroid: centre m | ms per fit |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    struct Verdicts {
+      int matched = 0, matched_right = 0, failures = 0, flagged = 0;
+    } verdicts;
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
     struct Band {
@@ -132,7 +135,8 @@ int main(int argc, char** argv) {
         if (const auto px = project(c.camera, p); px && p.z() > 0 && c.camera.contains(*px)) seeing.push_back(c);
       }
       std::vector<double> centre, heading, start_c, centroid_c, ms;
-      int ok = 0, ok_start = 0, ok_centroid = 0;
+      int ok = 0, ok_start = 0, ok_centroid = 0, matched_here = 0;
+      std::vector<double> errors, sigma_xz, sigma_h;
       for (int k = 0; k < starts; ++k) {
         const double dx = u(rng), dz = u(rng), dh = u(rng) * 15 * M_PI / 180;
         const Rigid3 start(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * v.truth.rotation,
@@ -153,7 +157,13 @@ int main(int argc, char** argv) {
         }
         const Outcome cb = judge(v, c);
         centre.push_back(f.centre_m), heading.push_back(f.heading_deg), start_c.push_back(s0.centre_m), centroid_c.push_back(cb.centre_m);
-        ok += f.centre_m <= 0.3 && f.heading_deg <= 5;
+        const bool right = f.centre_m <= 0.3 && f.heading_deg <= 5;
+        ok += right;
+        const bool matched = r.confidence.verdict == MatchVerdict::matched;
+        verdicts.matched += matched, verdicts.matched_right += matched && right;
+        verdicts.failures += !right, verdicts.flagged += !right && !matched;
+        matched_here += matched;
+        errors.push_back(r.error), sigma_xz.push_back(std::max(r.confidence.sigma[0], r.confidence.sigma[2])), sigma_h.push_back(r.confidence.sigma[3]);
         ok_start += s0.centre_m <= 0.3 && s0.heading_deg <= 5;
         ok_centroid += cb.centre_m <= 0.3 && cb.heading_deg <= 5;
       }
@@ -161,11 +171,14 @@ int main(int argc, char** argv) {
         std::sort(x.begin(), x.end());
         return x[x.size() / 2];
       };
-      std::printf("| %s | %s | %d | %.3f | %.2f | %d/%d | %.2f | %.2f | %.0f |\n", v.frame.c_str(), v.name.c_str(), v.points_in_box,
-                  median(centre), median(heading), ok, starts, median(start_c), median(centroid_c), median(ms));
+      std::printf("| %s | %s | %d | %.3f | %.2f | %d/%d | %d/%d | %.3f | %.3f / %.2f | %.2f | %.2f | %.0f |\n", v.frame.c_str(), v.name.c_str(), v.points_in_box,
+                  median(centre), median(heading), ok, starts, matched_here, starts, median(errors), median(sigma_xz), median(sigma_h),
+                  median(start_c), median(centroid_c), median(ms));
       for (Band& b : bands)
         if (v.points_in_box >= b.lo && v.points_in_box <= b.hi) b.n += starts, b.ok += ok, b.ok_start += ok_start, b.ok_centroid += ok_centroid;
     }
+    std::printf("\nconfidence: \"matched\" %d of %d fits, right on %d; %d of %d failures not \"matched\" (flagged)\n",
+                verdicts.matched, static_cast<int>(all.size()) * starts, verdicts.matched_right, verdicts.flagged, verdicts.failures);
     std::printf("\n| points in box | fits | success (fit) | success (start) | success (centroid) |\n|---|---|---|---|---|\n");
     for (const Band& b : bands)
       if (b.n)

@@ -18,7 +18,7 @@ models=(builtin:apc builtin:tank builtin:truck)
 [[ -d "$shared" ]] && models+=("$shared/sedan/sedan_chassis_vis.obj" "$shared/VW_microbus/van_chassis.obj"
   "$shared/Nissan_Patrol/suv_chassis.obj" "$shared/gclass/gd250_Chassis.obj" "$shared/hmmwv/hmmwv_chassis_simple.obj"
   "$shared/M113/meshes/Chassis.obj" "$shared/mtv/meshes/m1078_front.obj" "$shared/MAN_Kat1/meshes/MAN_5t_chassis.obj")
-total=0; ok=0
+total=0; ok=0; matched=0; matched_ok=0; misses=0; flagged=0
 for m in "${models[@]}"; do
   name=$(basename "$m"); d="$work/$name"
   if [[ "$m" == builtin:* ]]; then
@@ -42,11 +42,16 @@ for m in "${models[@]}"; do
         read -r cm hd <<< "$c"
         pts=$(sed -n 's/^ *[^:]*: \([0-9]*\) points.*/\1/p' <<< "$line")
         good=$(awk -v c="$cm" -v h="$hd" 'BEGIN { print (c <= 0.25 && h <= 2) ? 1 : 0 }')
+        # The fit's confidence is on the next line ("confidence: matched (1-sigma ...").
+        verdict=$(grep -A1 -F "$line" <<< "$out" | sed -n 's/^ *confidence: \([a-z ]*\) (.*/\1/p' | head -1)
         total=$((total + 1)); ok=$((ok + good))
-        printf '%-26s seed %s start %s: %5s points, centre %s m, heading %s deg%s\n' "$name" $((sim_seed + f)) "$seed" "$pts" "$cm" "$hd" \
-          "$([[ $good == 1 ]] || echo '  (miss)')"
+        if [[ "$verdict" == matched ]]; then matched=$((matched + 1)); matched_ok=$((matched_ok + good)); fi
+        if [[ $good == 0 ]]; then misses=$((misses + 1)); [[ "$verdict" == matched ]] || flagged=$((flagged + 1)); fi
+        printf '%-26s seed %s start %s: %5s points, centre %s m, heading %s deg, %s%s\n' "$name" $((sim_seed + f)) "$seed" "$pts" "$cm" "$hd" \
+          "$verdict" "$([[ $good == 1 ]] || echo '  (miss)')"
       done <<< "$out"
     done
   done
 done
 echo "success (centre <= 0.25 m, heading <= 2 deg): $ok / $total"
+echo "confidence: \"matched\" $matched, right on $matched_ok; $flagged of $misses misses not \"matched\""

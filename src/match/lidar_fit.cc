@@ -30,6 +30,12 @@ void LidarFitOptions::validate() const {
     if (!std::isfinite(h)) bad("heading_restarts", "must be finite");
   for (double t : tau_schedule_m)
     if (!(t > 0 && t < 10)) bad("tau_schedule_m", "each tau must be in (0, 10) metres");
+  for (double p : probe_steps)
+    if (!(p > 0 && p < 10)) bad("probe_steps", "each probe step must be in (0, 10)");
+  if (min_points < 0) bad("min_points", "must be >= 0");
+  if (!(max_error > 0 && max_error <= 1)) bad("max_error", "must be in (0, 1]");
+  if (!(max_centre_sigma_m > 0)) bad("max_centre_sigma_m", "must be positive");
+  if (!(max_heading_sigma_deg > 0)) bad("max_heading_sigma_deg", "must be positive");
 }
 
 namespace {
@@ -232,8 +238,53 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
     }
   }
   total(best.world_from_model, o, &best.counted);
+  best.confidence = lidar_fit_confidence(best, static_cast<int>(points.size()), o, [&](const std::array<double, 6>& q) {
+    ++evaluations;
+    return total(moved(best.world_from_model, q), o, nullptr);
+  });
   best.evaluations = evaluations;
   return best;
+}
+
+LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_points, const LidarFitOptions& o,
+                                        const std::function<double(const std::array<double, 6>&)>& error_at) {
+  LidarFitConfidence c;
+  static const char* const kNames[6] = {"x", "y", "z", "heading", "pitch", "roll"};
+  const double e = fit.error;
+  for (int i = 0; i < 6; ++i) {
+    if (!o.free[static_cast<std::size_t>(i)]) continue;
+    const double h = o.probe_steps[static_cast<std::size_t>(i)];
+    std::array<double, 6> q{};
+    q[static_cast<std::size_t>(i)] = h;
+    const double up = error_at(q);
+    q[static_cast<std::size_t>(i)] = -h;
+    const double down = error_at(q);
+    const double curvature = (up + down - 2 * e) / (h * h);
+    double sigma = curvature > 0 && region_points > 0 ? std::sqrt(2 * e / (region_points * curvature))
+                                                      : std::numeric_limits<double>::infinity();
+    if (i >= 3) sigma *= 180 / M_PI;
+    c.sigma[static_cast<std::size_t>(i)] = sigma;
+  }
+  if (fit.counted < o.min_points) {
+    c.verdict = MatchVerdict::no_match;
+    c.reason = std::to_string(fit.counted) + " lidar points meet the model (at least " + std::to_string(o.min_points) + " needed)";
+    return c;
+  }
+  if (e > o.max_error) {
+    c.verdict = MatchVerdict::no_match;
+    c.reason = "the fit's error " + std::to_string(e) + " is above " + std::to_string(o.max_error);
+    return c;
+  }
+  for (int i : {0, 2})
+    if (o.free[static_cast<std::size_t>(i)] && !(c.sigma[static_cast<std::size_t>(i)] <= o.max_centre_sigma_m))
+      c.ambiguous_in.push_back(kNames[i]);
+  if (o.free[3] && !(c.sigma[3] <= o.max_heading_sigma_deg)) c.ambiguous_in.push_back(kNames[3]);
+  c.verdict = c.ambiguous_in.empty() ? MatchVerdict::matched : MatchVerdict::ambiguous;
+  if (!c.ambiguous_in.empty()) {
+    c.reason = "too little constrained:";
+    for (const std::string& n : c.ambiguous_in) c.reason += " " + n;
+  }
+  return c;
 }
 
 }  // namespace mv

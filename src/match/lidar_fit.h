@@ -42,10 +42,13 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "geometry/pinhole.h"
 #include "geometry/rigid3.h"
+#include "match/confidence.h"
 #include "match/match_error.h"
 #include "model/model.h"
 
@@ -84,7 +87,32 @@ struct LidarFitOptions {
   // Headings tried as starts besides the given one (radians added to it: a box's
   // front and back look alike to a lidar); the best after a coarse search is refined.
   std::vector<double> heading_restarts = {};
+  // The result's confidence (LidarFitConfidence): each free parameter probed this far
+  // either way (x, y, z metres; heading, pitch, roll radians) for the error's curvature.
+  std::array<double, 6> probe_steps = {0.05, 0.05, 0.05, 0.01745, 0.01745, 0.01745};
+  // Verdict: "no match" with fewer rays meeting the model than min_points or an error
+  // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m
+  // or the heading's exceeds max_heading_sigma_deg (each half the label benchmark's
+  // success rule, 0.3 m and 5 deg); "matched" otherwise.
+  int min_points = 10;
+  double max_error = 0.6;
+  double max_centre_sigma_m = 0.15;
+  double max_heading_sigma_deg = 2.5;
   void validate() const;  // InputError("<lidar fit>", field, ...)
+};
+
+// How sure a lidar fit is. Per free parameter i, the error's curvature c_i at the result
+// (central differences over probe_steps) gives sigma_i = sqrt(2 E / (N c_i)), E the error
+// and N the region's points: for E = mean of r^2 / tau^2 over residuals r of noise sigma_r,
+// E estimates sigma_r^2 / tau^2 at the minimum and N E'' / (2 sigma_r^2 / tau^2) is the
+// Fisher information, so sigma_i is the parameter's 1-sigma (robust costs that saturate
+// make it larger: conservative). A curvature <= 0 (flat or not at a minimum) gives
+// infinity. Metres for x, y, z; degrees for heading, pitch, roll; 0 for held parameters.
+struct LidarFitConfidence {
+  std::array<double, 6> sigma{};
+  MatchVerdict verdict = MatchVerdict::no_match;
+  std::vector<std::string> ambiguous_in;  // "x", "z", "heading" whose sigma is too large
+  std::string reason;                     // for "no match" and "ambiguous", in words
 };
 
 struct LidarFitResult {
@@ -94,7 +122,14 @@ struct LidarFitResult {
   int points = 0;          // points in the region
   int counted = 0;         // rays meeting the model at the result
   int evaluations = 0;
+  LidarFitConfidence confidence;
 };
+
+// The confidence of `fit` (its error and counted rays set) from the error at the result
+// moved by q (lidar_fit.cc's parameters: x, y, z in metres, heading, pitch, roll in
+// radians, about the model's axes at the result); region_points: N above.
+LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_points, const LidarFitOptions& options,
+                                        const std::function<double(const std::array<double, 6>&)>& error_at);
 
 // E (above) of `model` at `world_from_model` for the points (world frame) seen from
 // `lidar_in_world`; `counted` (optional) receives the number of rays meeting the model.

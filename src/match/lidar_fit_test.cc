@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -98,6 +100,53 @@ TEST(LidarFit, RecoversThePoseFromStartsAMetreAndTwelveDegreesOff) {
           << "start " << k;
     }
   }
+}
+
+// The confidence's sigmas against the scatter of the fits themselves: the same vehicle
+// fitted to 16 sweeps that differ only in their range noise (0.15 m), each from the
+// truth; the reported 1-sigma of x, z and heading (median over the fits) must lie within
+// a factor 2 of the standard deviation of the fits' errors. Fewer points (a farther
+// vehicle) must give larger sigmas, and a start far from every point no match.
+TEST(LidarFit, ConfidenceSigmasMatchTheScatterOfFitsToNoisySweeps) {
+  const Model m = builtin_model("apc");
+  std::array<double, 2> median_sigma_xz{};
+  for (int far = 0; far < 2; ++far) {
+    SCOPED_TRACE(far ? "60 m" : "30 m");
+    const Rigid3 truth = standing(m, far ? 60 : 30, -3, -0.7);
+    std::vector<double> ex, ez, eh, sx, sz, sh;
+    for (unsigned seed = 1; seed <= 16; ++seed) {
+      const std::vector<Eigen::Vector3f> sweep = cast_sweep(m, truth, 0.15, seed);
+      const LidarFitResult r = fit_model_to_lidar(m, truth, sweep, {0, 1.7, 0});
+      ex.push_back(r.world_from_model.translation.x() - truth.translation.x());
+      ez.push_back(r.world_from_model.translation.z() - truth.translation.z());
+      eh.push_back(std::remainder(heading_of(r.world_from_model) - heading_of(truth), 2 * M_PI) * 180 / M_PI);
+      sx.push_back(r.confidence.sigma[0]), sz.push_back(r.confidence.sigma[2]), sh.push_back(r.confidence.sigma[3]);
+      EXPECT_EQ(r.confidence.verdict, MatchVerdict::matched) << r.confidence.reason;
+    }
+    const auto spread = [](const std::vector<double>& v) {
+      double mean = 0, sq = 0;
+      for (double x : v) mean += x;
+      mean /= v.size();
+      for (double x : v) sq += (x - mean) * (x - mean);
+      return std::sqrt(sq / (v.size() - 1));
+    };
+    const auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    const std::array<std::pair<double, double>, 3> pairs = {
+        std::pair{median(sx), spread(ex)}, std::pair{median(sz), spread(ez)}, std::pair{median(sh), spread(eh)}};
+    for (const auto& [sigma, scatter] : pairs) {
+      EXPECT_GT(sigma, 0.5 * scatter) << "sigma " << sigma << " scatter " << scatter;
+      EXPECT_LT(sigma, 2.0 * scatter) << "sigma " << sigma << " scatter " << scatter;
+    }
+    median_sigma_xz[static_cast<std::size_t>(far)] = std::max(median(sx), median(sz));
+  }
+  EXPECT_GT(median_sigma_xz[1], median_sigma_xz[0]);
+  // Started 10 m from the vehicle, the region holds ground only: no match.
+  const Rigid3 truth = standing(m, 30, -3, -0.7);
+  const LidarFitResult away = fit_model_to_lidar(m, standing(m, 30, 7, -0.7), cast_sweep(m, truth, 0.02, 1), {0, 1.7, 0});
+  EXPECT_EQ(away.confidence.verdict, MatchVerdict::no_match) << away.confidence.reason;
 }
 
 // The cameras' silhouette term: an image of the model's projection (white on black,
