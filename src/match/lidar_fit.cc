@@ -30,6 +30,8 @@ void LidarFitOptions::validate() const {
     if (!std::isfinite(h)) bad("heading_restarts", "must be finite");
   for (double t : tau_schedule_m)
     if (!(t > 0 && t < 10)) bad("tau_schedule_m", "each tau must be in (0, 10) metres");
+  for (double h : rival_headings)
+    if (!std::isfinite(h)) bad("rival_headings", "must be finite");
   for (double p : probe_steps)
     if (!(p > 0 && p < 10)) bad("probe_steps", "each probe step must be in (0, 10)");
   if (min_points < 0) bad("min_points", "must be >= 0");
@@ -198,11 +200,11 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
   headings.insert(headings.end(), o.heading_restarts.begin(), o.heading_restarts.end());
   std::vector<double> taus = o.tau_schedule_m;
   taus.push_back(o.tau_m);
-  for (const double h : headings) {
-    std::array<double, 6> p{};
-    p[3] = h;
-    double e = 1;
-    for (const double tau : taus) {
+  // A local search from p through the taus (see the header); e receives its error at
+  // the last tau.
+  const auto descend = [&](std::array<double, 6> p, const std::vector<double>& tau_list, double& e) {
+    e = 1;
+    for (const double tau : tau_list) {
       LidarFitOptions stage = o;
       stage.tau_m = tau;
       std::array<double, 6> step = o.initial_steps;
@@ -232,22 +234,43 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
         if (at_floor) break;
       }
     }
+    return p;
+  };
+  std::array<double, 6> best_p{};
+  for (const double h : headings) {
+    std::array<double, 6> p{};
+    p[3] = h;
+    double e = 1;
+    p = descend(p, taus, e);
     if (e < best.error) {
       best.error = e;
       best.world_from_model = moved(start, p);
+      best_p = p;
     }
   }
+  // Rival basins for the confidence: the search again from the result turned by each
+  // rival heading, on the same points (a box's front and back, its sides, look alike).
+  std::vector<LidarFitRival> rivals;
+  if (o.free[3])
+    for (const double h : o.rival_headings) {
+      std::array<double, 6> p = best_p;
+      p[3] += h;
+      double e = 1;
+      p = descend(p, taus, e);
+      rivals.push_back({moved(start, p), e});
+    }
   total(best.world_from_model, o, &best.counted);
   best.confidence = lidar_fit_confidence(best, static_cast<int>(points.size()), o, [&](const std::array<double, 6>& q) {
     ++evaluations;
     return total(moved(best.world_from_model, q), o, nullptr);
-  });
+  }, rivals);
   best.evaluations = evaluations;
   return best;
 }
 
 LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_points, const LidarFitOptions& o,
-                                        const std::function<double(const std::array<double, 6>&)>& error_at) {
+                                        const std::function<double(const std::array<double, 6>&)>& error_at,
+                                        const std::vector<LidarFitRival>& rivals) {
   LidarFitConfidence c;
   static const char* const kNames[6] = {"x", "y", "z", "heading", "pitch", "roll"};
   const double e = fit.error;
@@ -279,11 +302,26 @@ LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_po
     if (o.free[static_cast<std::size_t>(i)] && !(c.sigma[static_cast<std::size_t>(i)] <= o.max_centre_sigma_m))
       c.ambiguous_in.push_back(kNames[i]);
   if (o.free[3] && !(c.sigma[3] <= o.max_heading_sigma_deg)) c.ambiguous_in.push_back(kNames[3]);
-  c.verdict = c.ambiguous_in.empty() ? MatchVerdict::matched : MatchVerdict::ambiguous;
   if (!c.ambiguous_in.empty()) {
     c.reason = "too little constrained:";
     for (const std::string& n : c.ambiguous_in) c.reason += " " + n;
   }
+  // Another basin (a rival's result away from this one by more than the benchmark's
+  // rule, 0.3 m or 5 degrees) whose error lies within the error's own noise,
+  // E sqrt(2 / N) (the standard error of a mean of N chi-square-like costs).
+  const double noise = region_points > 0 ? e * std::sqrt(2.0 / region_points) : 1.0;
+  for (const LidarFitRival& r : rivals) {
+    const Eigen::Vector3d d = r.world_from_model.translation - fit.world_from_model.translation;
+    const Eigen::Vector3d a = fit.world_from_model.rotation * Eigen::Vector3d::UnitX(), b = r.world_from_model.rotation * Eigen::Vector3d::UnitX();
+    const double turn_deg = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI;
+    if (std::hypot(d.x(), d.z()) <= 0.3 && turn_deg <= 5) continue;  // back in this basin
+    if (r.error > e + noise) continue;
+    if (std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "heading") == c.ambiguous_in.end()) c.ambiguous_in.push_back("heading");
+    c.reason += std::string(c.reason.empty() ? "" : "; ") + "a pose turned " + std::to_string(static_cast<int>(std::lround(turn_deg))) +
+                " deg fits as well or better (error " + std::to_string(r.error) + " against " + std::to_string(e) + ")";
+    break;
+  }
+  c.verdict = c.ambiguous_in.empty() ? MatchVerdict::matched : MatchVerdict::ambiguous;
   return c;
 }
 

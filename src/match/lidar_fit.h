@@ -42,6 +42,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -94,6 +95,11 @@ struct LidarFitOptions {
   // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m
   // or the heading's exceeds max_heading_sigma_deg (each half the label benchmark's
   // success rule, 0.3 m and 5 deg); "matched" otherwise.
+  // Rival basins: after the fit, the search again from the result turned by each of
+  // these (radians; a vehicle's two ends look alike to a lidar); one that ends
+  // elsewhere within the error's noise makes the heading ambiguous. Each costs about
+  // one more fit. Empty: none.
+  std::vector<double> rival_headings = {M_PI};
   int min_points = 10;
   double max_error = 0.6;
   double max_centre_sigma_m = 0.15;
@@ -108,6 +114,8 @@ struct LidarFitOptions {
 // Fisher information, so sigma_i is the parameter's 1-sigma (robust costs that saturate
 // make it larger: conservative). A curvature <= 0 (flat or not at a minimum) gives
 // infinity. Metres for x, y, z; degrees for heading, pitch, roll; 0 for held parameters.
+// A rival basin (rival_headings) ending more than 0.3 m or 5 degrees away with an error
+// within E sqrt(2 / N) of the fit's makes the heading ambiguous too.
 struct LidarFitConfidence {
   std::array<double, 6> sigma{};
   MatchVerdict verdict = MatchVerdict::no_match;
@@ -125,11 +133,18 @@ struct LidarFitResult {
   LidarFitConfidence confidence;
 };
 
+// Where a rival search (LidarFitOptions::rival_headings) ended, and its error.
+struct LidarFitRival {
+  Rigid3 world_from_model;
+  double error = 1;
+};
+
 // The confidence of `fit` (its error and counted rays set) from the error at the result
 // moved by q (lidar_fit.cc's parameters: x, y, z in metres, heading, pitch, roll in
 // radians, about the model's axes at the result); region_points: N above.
 LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_points, const LidarFitOptions& options,
-                                        const std::function<double(const std::array<double, 6>&)>& error_at);
+                                        const std::function<double(const std::array<double, 6>&)>& error_at,
+                                        const std::vector<LidarFitRival>& rivals = {});
 
 // E (above) of `model` at `world_from_model` for the points (world frame) seen from
 // `lidar_in_world`; `counted` (optional) receives the number of rays meeting the model.

@@ -13,6 +13,7 @@
 
 #include "geometry/error.h"
 #include "model/builtin.h"
+#include "model/import.h"
 #include "predict/features.h"
 #include "raycast/ray_scene.h"
 
@@ -92,7 +93,9 @@ TEST(LidarFit, RecoversThePoseFromStartsAMetreAndTwelveDegreesOff) {
     std::uniform_real_distribution<double> u(-1, 1);
     for (int k = 0; k < 4; ++k) {
       const Rigid3 start = standing(m, 20 + u(rng), -3 + u(rng), -0.7 + 0.21 * u(rng));
-      const LidarFitResult r = fit_model_to_lidar(m, start, sweep, {0, 1.7, 0});
+      LidarFitOptions o;
+      o.rival_headings = {};  // the fit alone
+      const LidarFitResult r = fit_model_to_lidar(m, start, sweep, {0, 1.7, 0}, o);
       EXPECT_LT(r.error, r.start_error);
       const Eigen::Vector3d d = r.world_from_model.translation - truth.translation;
       EXPECT_LT(std::hypot(d.x(), d.z()), 0.05) << "start " << k << ": " << d.transpose();
@@ -116,7 +119,9 @@ TEST(LidarFit, ConfidenceSigmasMatchTheScatterOfFitsToNoisySweeps) {
     std::vector<double> ex, ez, eh, sx, sz, sh;
     for (unsigned seed = 1; seed <= 16; ++seed) {
       const std::vector<Eigen::Vector3f> sweep = cast_sweep(m, truth, 0.15, seed);
-      const LidarFitResult r = fit_model_to_lidar(m, truth, sweep, {0, 1.7, 0});
+      LidarFitOptions o;
+      o.rival_headings = {};  // the sigmas alone; rivals below
+      const LidarFitResult r = fit_model_to_lidar(m, truth, sweep, {0, 1.7, 0}, o);
       ex.push_back(r.world_from_model.translation.x() - truth.translation.x());
       ez.push_back(r.world_from_model.translation.z() - truth.translation.z());
       eh.push_back(std::remainder(heading_of(r.world_from_model) - heading_of(truth), 2 * M_PI) * 180 / M_PI);
@@ -143,6 +148,21 @@ TEST(LidarFit, ConfidenceSigmasMatchTheScatterOfFitsToNoisySweeps) {
     median_sigma_xz[static_cast<std::size_t>(far)] = std::max(median(sx), median(sz));
   }
   EXPECT_GT(median_sigma_xz[1], median_sigma_xz[0]);
+  // A model whose two ends look alike to the lidar (a box of the APC's size, seen from
+  // its side) fits as well turned half a turn: the rival makes the heading ambiguous.
+  {
+    const Eigen::Vector3d lo = m.bbox_min(), hi = m.bbox_max();
+    std::vector<Eigen::Vector3d> v;
+    for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    // Outward (counter-clockwise from outside) faces: -x, +x, -y, +y, -z, +z.
+    const std::vector<std::array<int, 3>> t = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
+                                               {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
+    const Model box = build_brep("box", v, t, std::vector<int>(t.size(), 0), {Surface{}});
+    const Rigid3 side = standing(box, 30, -3, -M_PI / 2);  // its long axis across the line of sight
+    const LidarFitResult r = fit_model_to_lidar(box, side, cast_sweep(box, side, 0.02, 3), {0, 1.7, 0});
+    EXPECT_EQ(r.confidence.verdict, MatchVerdict::ambiguous) << r.confidence.reason;
+    EXPECT_NE(r.confidence.reason.find("turned 180 deg"), std::string::npos) << r.confidence.reason;
+  }
   // Started 10 m from the vehicle, the region holds ground only: no match.
   const Rigid3 truth = standing(m, 30, -3, -0.7);
   const LidarFitResult away = fit_model_to_lidar(m, standing(m, 30, 7, -0.7), cast_sweep(m, truth, 0.02, 1), {0, 1.7, 0});
