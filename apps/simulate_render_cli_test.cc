@@ -167,6 +167,17 @@ TEST(SimulateCli, KittiFramesImportAndRenderAsKitti) {
   const Result shown = run(dir, "render scene/scene.yaml --view lidar-over-color --out loc.png");
   ASSERT_EQ(shown.status, 0) << shown.err;
   EXPECT_TRUE(fs::file_size(dir.file("loc.png")) > 0);
+  // Matched (the lidar fit), every fit is followed by its confidence: a verdict and the
+  // 1-sigma of its centre and heading.
+  const Result fitted = run(dir, "match scene/scene.yaml --init truth --out fit.yaml");
+  ASSERT_EQ(fitted.status, 0) << fitted.err;
+  std::size_t fits = 0, confidences = 0;
+  for (std::size_t at = fitted.out.find(" points, error "); at != std::string::npos; at = fitted.out.find(" points, error ", at + 1))
+    ++fits;
+  for (const char* verdict : {"confidence: matched (1-sigma x ", "confidence: ambiguous (1-sigma x ", "confidence: no match (1-sigma x "})
+    for (std::size_t at = fitted.out.find(verdict); at != std::string::npos; at = fitted.out.find(verdict, at + 1)) ++confidences;
+  EXPECT_GT(fits, 0u) << fitted.out;
+  EXPECT_EQ(confidences, fits) << fitted.out;
   // Refusals: lidar flags without --format kitti, a bad lidar value, a foreign folder.
   expect_refused(run(dir, "simulate --out f --lidar-beams 32"), "--format kitti");
   expect_refused(run(dir, "simulate --format kitti --out f --lidar-dropout 2"), "lidar.dropout");
