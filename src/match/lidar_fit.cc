@@ -268,6 +268,15 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
   return best;
 }
 
+GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth) {
+  const auto heading_of = [](const Rigid3& p) {
+    const Eigen::Vector3d nose = p.rotation * Eigen::Vector3d::UnitX();
+    return std::atan2(-nose.z(), nose.x());
+  };
+  const Eigen::Vector3d d = estimate.translation - truth.translation;
+  return {std::hypot(d.x(), d.z()), std::abs(std::remainder(heading_of(estimate) - heading_of(truth), 2 * M_PI)) * 180 / M_PI};
+}
+
 LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_points, const LidarFitOptions& o,
                                         const std::function<double(const std::array<double, 6>&)>& error_at,
                                         const std::vector<LidarFitRival>& rivals) {
@@ -311,10 +320,9 @@ LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_po
   // E sqrt(2 / N) (the standard error of a mean of N chi-square-like costs).
   const double noise = region_points > 0 ? e * std::sqrt(2.0 / region_points) : 1.0;
   for (const LidarFitRival& r : rivals) {
-    const Eigen::Vector3d d = r.world_from_model.translation - fit.world_from_model.translation;
-    const Eigen::Vector3d a = fit.world_from_model.rotation * Eigen::Vector3d::UnitX(), b = r.world_from_model.rotation * Eigen::Vector3d::UnitX();
-    const double turn_deg = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI;
-    if (std::hypot(d.x(), d.z()) <= 0.3 && turn_deg <= 5) continue;  // back in this basin
+    const GroundPoseError apart = ground_pose_error(r.world_from_model, fit.world_from_model);
+    const double turn_deg = apart.heading_deg;
+    if (apart.centre_m <= 0.3 && turn_deg <= 5) continue;  // back in this basin
     if (r.error > e + noise) continue;
     if (std::find(c.ambiguous_in.begin(), c.ambiguous_in.end(), "heading") == c.ambiguous_in.end()) c.ambiguous_in.push_back("heading");
     c.reason += std::string(c.reason.empty() ? "" : "; ") + "a pose turned " + std::to_string(static_cast<int>(std::lround(turn_deg))) +

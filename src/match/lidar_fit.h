@@ -91,21 +91,29 @@ struct LidarFitOptions {
   // The result's confidence (LidarFitConfidence): each free parameter probed this far
   // either way (x, y, z metres; heading, pitch, roll radians) for the error's curvature.
   std::array<double, 6> probe_steps = {0.05, 0.05, 0.05, 0.01745, 0.01745, 0.01745};
-  // Verdict: "no match" with fewer rays meeting the model than min_points or an error
-  // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m
-  // or the heading's exceeds max_heading_sigma_deg (each half the label benchmark's
-  // success rule, 0.3 m and 5 deg); "matched" otherwise.
   // Rival basins: after the fit, the search again from the result turned by each of
   // these (radians; a vehicle's two ends look alike to a lidar); one that ends
   // elsewhere within the error's noise makes the heading ambiguous. Each costs about
   // one more fit. Empty: none.
   std::vector<double> rival_headings = {M_PI};
+  // Verdict: "no match" with fewer rays meeting the model than min_points or an error
+  // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m
+  // or the heading's exceeds max_heading_sigma_deg (each half the label benchmark's
+  // success rule, 0.3 m and 5 deg), or a rival fits as well; "matched" otherwise.
   int min_points = 10;
   double max_error = 0.6;
   double max_centre_sigma_m = 0.15;
   double max_heading_sigma_deg = 2.5;
   void validate() const;  // InputError("<lidar fit>", field, ...)
 };
+
+// One pose against another (a fit against the truth, or a rival basin against the
+// fit): the horizontal (world x-z) distance of the centres, metres, and the heading
+// difference about world +y, degrees in [0, 180].
+struct GroundPoseError {
+  double centre_m = 0, heading_deg = 0;
+};
+GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth);
 
 // How sure a lidar fit is. Per free parameter i, the error's curvature c_i at the result
 // (central differences over probe_steps) gives sigma_i = sqrt(2 E / (N c_i)), E the error

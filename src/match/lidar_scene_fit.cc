@@ -18,11 +18,6 @@ std::optional<std::size_t> lidar_of(const Scene& scene) {
   return std::nullopt;
 }
 
-double heading_of(const Rigid3& p) {
-  const Eigen::Vector3d nose = p.rotation * Eigen::Vector3d::UnitX();
-  return std::atan2(-nose.z(), nose.x());
-}
-
 }  // namespace
 
 bool has_lidar(const Scene& scene) { return lidar_of(scene).has_value(); }
@@ -40,11 +35,6 @@ LidarInWorld lidar_in_world(const Scene& scene, const SceneData& data) {
   out.points.reserve(cloud->second.size());
   for (const Eigen::Vector3f& p : cloud->second.points) out.points.push_back((world_from_lidar * p.cast<double>()).cast<float>());
   return out;
-}
-
-GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth) {
-  const Eigen::Vector3d d = estimate.translation - truth.translation;
-  return {std::hypot(d.x(), d.z()), std::abs(std::remainder(heading_of(estimate) - heading_of(truth), 2 * M_PI)) * 180 / M_PI};
 }
 
 std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {

@@ -27,13 +27,6 @@ struct LidarInWorld {
 };
 LidarInWorld lidar_in_world(const Scene& scene, const SceneData& data);
 
-// A fitted pose against the truth: the horizontal (world x-z) distance of the centres,
-// metres, and the heading difference about world +y, degrees in [0, 180].
-struct GroundPoseError {
-  double centre_m = 0, heading_deg = 0;
-};
-GroundPoseError ground_pose_error(const Rigid3& estimate, const Rigid3& truth);
-
 struct LidarModelFit {
   std::string model;                 // ModelEntry::name
   Rigid3 start;                      // world_from_model the search began from
