@@ -1,0 +1,237 @@
+// bench/bench_outline_alignment.cc: the lidar-to-camera extrinsic recovered jointly with
+// the car poses (issue 15, "alignment" and "simulated rigs with truth";
+// match/outline_alignment.h). Simulated KITTI-format frames (sim/kitti_frame.h) with
+// several vehicles (the shared meshes users bring, then the built-ins) 8-35 m ahead, any
+// heading, times of day 07:00-17:00; each vehicle fitted to the lidar alone from a start
+// +-1 m / +-15 deg off its truth, then the extrinsic perturbed by up to 1 deg and 5 cm
+// (sizes uniform, directions uniform on the sphere; seeded) and recovered from the
+// fitted vehicles' outlines. Reported per frame: vehicles, the fits' errors, the
+// recovered extrinsic's error (median, max, share within 0.1 deg / 1 cm), the same from
+// the true poses (the alignment's own error, without the fits'), time.
+//   bench_outline_alignment [--frames N] [--seed S] [--vehicles K] [--perturbations P]
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "geometry/error.h"
+#include "io/kitti_scene.h"
+#include "match/lidar_fit.h"
+#include "match/match_error.h"
+#include "match/outline_alignment.h"
+#include "sim/kitti_frame.h"
+#include "testing/shared_meshes.h"
+
+using namespace mv;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Args {
+  int frames = 6, seed = 1, vehicles = 3, perturbations = 10;
+  bool diag = false;
+  bool rotation_only = false;  // --rotation-only 1: the translation held at the truth, only the rotation perturbed and searched
+  double size = 1;  // --size S: perturbations up to S deg and 5 S cm (0: from the truth)  // --diag 1: the error at the truth beside each result
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i];
+    const int v = std::atoi(argv[i + 1]);
+    if (k == "--frames") a.frames = v;
+    else if (k == "--seed") a.seed = v;
+    else if (k == "--vehicles") a.vehicles = v;
+    else if (k == "--perturbations") a.perturbations = v;
+    else if (k == "--diag") a.diag = v != 0;
+    else if (k == "--rotation-only") a.rotation_only = v != 0;
+    else if (k == "--size") a.size = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "bench_outline_alignment: unknown option %s\n", k.c_str());
+      std::exit(2);
+    }
+  }
+  return a;
+}
+
+std::vector<SimVehicle> vehicle_pool() {
+  std::vector<SimVehicle> pool;
+  for (const testing_meshes::SharedMesh& m : testing_meshes::shared_vehicle_meshes(MODELVIEW_SHARED_DIR)) {
+    if (m.name == "milktruck") continue;  // glTF: its textures are not rendered as a car's paint
+    SimVehicle v;
+    v.model_path = m.path;
+    v.import = m.import;
+    pool.push_back(v);
+  }
+  for (const char* b : {"apc", "truck", "tank"}) {
+    SimVehicle v;
+    v.builtin = b;
+    pool.push_back(v);
+  }
+  return pool;
+}
+
+// A frame of `count` vehicles from the pool, in the camera's view, apart from each other.
+KittiSimFrame make_frame(const std::vector<SimVehicle>& pool, int count, std::mt19937_64& rng, int seed) {
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int attempt = 0;; ++attempt) {
+    KittiSimOptions o;
+    o.sim.seed = static_cast<std::uint64_t>(seed);
+    o.sim.time_hours = 7 + 10 * u(rng);
+    o.sim.vehicles.clear();
+    o.placements.clear();
+    std::vector<Eigen::Vector2d> spots;
+    while (static_cast<int>(o.sim.vehicles.size()) < count) {
+      const double forward = 8 + 27 * u(rng), bearing = (u(rng) - 0.5) * 60 * kPi / 180;
+      const Eigen::Vector2d spot(forward, forward * std::tan(bearing));
+      if (std::any_of(spots.begin(), spots.end(), [&](const Eigen::Vector2d& s) { return (s - spot).norm() < 7; })) continue;
+      spots.push_back(spot);
+      o.sim.vehicles.push_back(pool[static_cast<std::size_t>(rng() % pool.size())]);
+      o.placements.push_back({spot.x(), spot.y(), 2 * kPi * u(rng), ""});
+    }
+    try {
+      return simulate_kitti_frame(o, load_vehicle_models(o.sim));
+    } catch (const InputError&) {
+      if (attempt > 20) throw;
+    }
+  }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+Eigen::Vector3d random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0, 1);
+  Eigen::Vector3d d(n(rng), n(rng), n(rng));
+  return d.normalized();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  const std::vector<SimVehicle> pool = vehicle_pool();
+  std::mt19937_64 rng(static_cast<std::uint64_t>(a.seed) * 7919u + 17u);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Rigid3 velo_from_world = world_from_velo().inverse();
+  int total = 0, within = 0, within_truth = 0;
+  std::vector<double> all_rot, all_trans, all_seconds;
+  std::printf("frame | vehicles (in image) | fits: centre max m, heading max deg | from fits: rot median / max deg, trans median / max cm, "
+              "within 0.1 deg & 1 cm | from true poses: rot median deg, trans median cm, within | s per alignment\n");
+  for (int f = 0; f < a.frames; ++f) {
+    const KittiSimFrame frame = make_frame(pool, a.vehicles, rng, a.seed * 1000 + f);
+    const Pinhole& camera = frame.world.rig.sensor(frame.cam2).pinhole();
+    const Rigid3 truth = frame.world.rig.sensor_from_world(frame.cam2) * world_from_velo();  // camera_from_lidar
+    std::vector<Eigen::Vector3f> cloud_w;
+    for (const Eigen::Vector3f& p : frame.cloud.points) cloud_w.push_back((world_from_velo() * p.cast<double>()).cast<float>());
+    std::vector<PosedVehicle> fitted, exact;
+    double worst_centre = 0, worst_heading = 0;
+    int seen = 0;
+    for (std::size_t i = 0; i < frame.vehicles.size(); ++i) {
+      const Rigid3& t = frame.vehicles[i].world_from_model;
+      const double dx = (u(rng) * 2 - 1), dz = (u(rng) * 2 - 1), dh = (u(rng) * 2 - 1) * 15 * kPi / 180;
+      const Rigid3 start(t.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())),
+                         t.translation + Eigen::Vector3d(dx, 0, dz));
+      LidarFitOptions lo;
+      lo.rival_headings = {};
+      const LidarFitResult fit = fit_model_to_lidar(frame.models[i], start, cloud_w, Eigen::Vector3d::Zero(), lo);
+      const GroundPoseError e = ground_pose_error(fit.world_from_model, t);
+      worst_centre = std::max(worst_centre, e.centre_m), worst_heading = std::max(worst_heading, e.heading_deg);
+      fitted.push_back({&frame.models[i], velo_from_world * fit.world_from_model});
+      exact.push_back({&frame.models[i], velo_from_world * t});
+      seen += frame.vehicles[i].labelled ? 1 : 0;
+    }
+    if (a.diag) {  // 1-D scans of E about the truth on the finest gradient, as the search sees it
+      OutlineAlignmentOptions o;
+      OpticalTermOptions go;
+      go.blur_px = o.blur_px.back();
+      go.gradient_upsample = 4;
+      const GradientImage g = make_gradient_image(frame.image.rgb, go);
+      const std::vector<OutlineSample> at_truth = outline_samples(exact, camera, truth, o);
+      const char* names[6] = {"wx", "wy", "wz", "tx", "ty", "tz"};
+      for (int i = 0; i < 6; ++i) {
+        std::printf("  scan %s:", names[i]);
+        for (int k = -4; k <= 4; ++k) {
+          Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+          axis[i % 3] = 1;
+          const Rigid3 x = i < 3 ? perturbed_extrinsic(truth, axis, 0.1 * k, axis, 0) : perturbed_extrinsic(truth, axis, 0, axis, 0.02 * k);
+          std::printf(" %.4f", outline_error(at_truth, g, camera, x));
+        }
+        std::printf("   (%s per step)\n", i < 3 ? "0.1 deg" : "2 cm");
+      }
+    }
+    std::vector<double> rot, trans, rot_t, trans_t, secs;
+    int ok = 0, ok_t = 0;
+    for (int p = 0; p < a.perturbations; ++p) {
+      const Rigid3 start = perturbed_extrinsic(truth, random_unit(rng), a.size * u(rng), random_unit(rng), (a.rotation_only ? 0.0 : a.size * 0.05) * u(rng));
+      OutlineAlignmentOptions o;
+      if (a.rotation_only) o.free = {true, true, true, false, false, false};
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        const OutlineAlignmentResult r = align_by_outlines(fitted, frame.image.rgb, camera, start, o);
+        secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        const ExtrinsicError e = extrinsic_error(r.camera_from_lidar, truth);
+        rot.push_back(e.rotation_deg), trans.push_back(100 * e.translation_m);
+        ok += e.rotation_deg <= 0.1 && e.translation_m <= 0.01;
+        if (a.diag) {
+          OpticalTermOptions go;
+          go.blur_px = o.blur_px.back();
+          go.gradient_upsample = 4;
+          const GradientImage g = make_gradient_image(frame.image.rgb, go);
+          const std::vector<OutlineSample> at_truth = outline_samples(fitted, camera, truth, o);
+          const std::vector<OutlineSample> at_start = outline_samples(fitted, camera, start, o);
+          std::printf("  start %.4f end %.4f (re-evaluated %.4f); truth %.4f (samples from truth %.4f); result rot %.3f trans %.2f cm\n",
+                      r.start_error, r.error, outline_error(at_start, g, camera, r.camera_from_lidar), outline_error(at_start, g, camera, truth),
+                      outline_error(at_truth, g, camera, truth), e.rotation_deg, 100 * e.translation_m);
+        }
+        if (a.diag) {  // E on the segment from the truth to the result
+          OpticalTermOptions go;
+          go.blur_px = o.blur_px.back();
+          go.gradient_upsample = 4;
+          const GradientImage g = make_gradient_image(frame.image.rgb, go);
+          const std::vector<OutlineSample> at_truth = outline_samples(exact, camera, truth, o);
+          std::printf("  truth->result:");
+          for (int k = 0; k <= 10; ++k) {
+            const double t = k / 10.0;
+            const Rigid3 x(truth.rotation.slerp(t, r.camera_from_lidar.rotation), (1 - t) * truth.translation + t * r.camera_from_lidar.translation);
+            std::printf(" %.4f", outline_error(at_truth, g, camera, x));
+          }
+          std::printf("  (%zu samples; vehicles at", at_truth.size());
+          for (const PosedVehicle& v : exact) std::printf(" %.1f", (truth * v.lidar_from_model.translation).z());
+          std::printf(" m)\n");
+        }
+        const OutlineAlignmentResult rt = align_by_outlines(exact, frame.image.rgb, camera, start, o);
+        const ExtrinsicError et = extrinsic_error(rt.camera_from_lidar, truth);
+        rot_t.push_back(et.rotation_deg), trans_t.push_back(100 * et.translation_m);
+        ok_t += et.rotation_deg <= 0.1 && et.translation_m <= 0.01;
+      } catch (const InputError& e) {
+        std::printf("frame %d: %s\n", f, e.what());
+        break;
+      }
+    }
+    total += static_cast<int>(rot.size()), within += ok, within_truth += ok_t;
+    all_rot.insert(all_rot.end(), rot.begin(), rot.end());
+    all_trans.insert(all_trans.end(), trans.begin(), trans.end());
+    all_seconds.insert(all_seconds.end(), secs.begin(), secs.end());
+    std::printf("%d | %zu (%d) | %.3f, %.2f | %.3f / %.3f, %.2f / %.2f, %d/%zu | %.3f, %.2f, %d/%zu | %.2f\n", f, frame.vehicles.size(), seen,
+                worst_centre, worst_heading, median(rot), rot.empty() ? 0 : *std::max_element(rot.begin(), rot.end()), median(trans),
+                trans.empty() ? 0 : *std::max_element(trans.begin(), trans.end()), ok, rot.size(), median(rot_t), median(trans_t), ok_t,
+                rot_t.size(), median(secs));
+    std::fflush(stdout);
+  }
+  std::printf("all: %d alignments; rotation median %.3f deg, translation median %.2f cm; within 0.1 deg and 1 cm: %d (%.0f%%); "
+              "from true poses %d; %.2f s per alignment (median)\n",
+              total, median(all_rot), median(all_trans), within, total ? 100.0 * within / total : 0.0, within_truth, median(all_seconds));
+  return 0;
+}
