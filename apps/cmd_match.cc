@@ -22,6 +22,7 @@ namespace {
 
 struct MatchArgs {
   std::string scene, out, trace, init = "pose", options_file;
+  std::string align_cameras;  // lidar scenes: "", "rotation" or "all" (match/outline_alignment.h)
   std::vector<std::string> assignments;  // --set key=value
   std::uint64_t seed = 1;
   bool polish = false, print_options = false;
@@ -85,15 +86,42 @@ void print_ground(const MatchResult& r) {
   std::cout << s.str();
 }
 
+// Each camera's alignment to the fitted vehicles' outlines (--align-cameras).
+void print_alignments(const std::vector<CameraAlignment>& alignments, const std::string& mode) {
+  if (mode.empty()) return;
+  if (alignments.empty()) std::cout << "camera alignment: no colour camera sees a fitted vehicle\n";
+  for (const CameraAlignment& c : alignments) {
+    std::cout << "camera " << c.camera << " aligned (" << mode << ") to " << c.vehicles.size() << " vehicle(s)";
+    if (!c.skipped.empty()) {
+      std::cout << ": skipped, " << c.skipped << "\n";
+      continue;
+    }
+    std::cout << std::fixed << std::setprecision(3) << ", " << c.result.samples << " outline samples: outline error "
+              << c.result.start_error << " -> " << c.result.error << "; turned " << c.change.rotation_deg << " deg, moved "
+              << c.change.translation_m << " m";
+    if (c.error)
+      std::cout << "; against the truth: " << c.start_error->rotation_deg << " -> " << c.error->rotation_deg << " deg, "
+                << c.start_error->translation_m << " -> " << c.error->translation_m << " m";
+    std::cout << "\n";
+  }
+}
+
 // A lidar scene: every model fitted to the lidar's points (match/lidar_scene_fit.h).
 int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& options) {
+  // (--align-cameras is checked in run: it is for lidar scenes only.)
   if (!a.trace.empty()) throw InputError("<command line>", "--trace", "is not written for a lidar fit yet");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<LidarModelFit> fits = fit_scene_to_lidar(scene, options.init, options.seed);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Scene out = with_fitted_poses(scene, fits);
-  save_scene(out, a.out);
-  std::cout << "lidar fit (points to the model's surface; the cameras do not enter yet), start " << to_string(options.init) << "\n";
+  std::vector<CameraAlignment> alignments;
+  if (!a.align_cameras.empty()) {
+    OutlineAlignmentOptions ao;
+    if (a.align_cameras == "all") ao.free = {true, true, true, true, true, true};
+    alignments = align_cameras_to_fits(scene, load_scene_data(scene), fits, ao);
+  }
+  const double s_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  save_scene(with_aligned_cameras(with_fitted_poses(scene, fits), alignments), a.out);
+  std::cout << "lidar fit (points to the model's surface), start " << to_string(options.init) << "\n";
   for (const LidarModelFit& f : fits) {
     std::cout << std::fixed << std::setprecision(3) << "  " << f.model << ": " << f.fit.points << " points, error "
               << f.fit.start_error << " -> " << f.fit.error << ", " << f.fit.evaluations << " evaluations";
@@ -106,7 +134,10 @@ int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& option
     if (!c.reason.empty()) std::cout << ": " << c.reason;
     std::cout << "\n";
   }
-  std::cout << std::setprecision(2) << s << " s; wrote " << a.out << "\n";
+  print_alignments(alignments, a.align_cameras);
+  std::cout << std::setprecision(2) << s << " s fitting";
+  if (!a.align_cameras.empty()) std::cout << ", " << s_all - s << " s aligning";
+  std::cout << "; wrote " << a.out << "\n";
   return 0;
 }
 
@@ -126,6 +157,8 @@ int run(const MatchArgs& a) {
   const std::vector<std::string> inputs = scene.input_files();
   require_output_distinct(a.out, inputs, "--out");
   if (has_lidar(scene)) return run_lidar(a, scene, options);
+  if (!a.align_cameras.empty())
+    throw InputError("<command line>", "--align-cameras", "is for scenes whose range sensor is a lidar (the paper's rig aligns its sensors itself)");
   if (!a.trace.empty()) {
     require_output_distinct(a.trace, inputs, "--trace");
     if (std::filesystem::absolute(a.trace).lexically_normal() == std::filesystem::absolute(a.out).lexically_normal())
@@ -172,6 +205,10 @@ Command add_match_command(CLI::App& modelview) {
   c->add_flag("--print-options", a->print_options, "print every match option with its value (a complete options file) and exit");
   c->add_option("--trace", a->trace, "write every accepted search step as a JSON line");
   c->add_flag("--polish", a->polish, "finish with a Ceres least-squares polish");
+  c->add_option("--align-cameras", a->align_cameras,
+                "lidar scenes: after the fits, align each colour camera's extrinsic to the fitted vehicles' outlines: "
+                "rotation (the camera's centre held) or all (six degrees of freedom; barely observable from one frame)")
+      ->check(CLI::IsMember({"rotation", "all"}));
   return {c, [a] { return run(*a); }};
 }
 

@@ -218,4 +218,37 @@ TEST(SimulateCli, MatchOnASimulatedKittiFrameRecoversTheTruth) {
   EXPECT_GE(checked, 3);  // a vehicle each seed
 }
 
+// `match --align-cameras` on a lidar scene: the camera's extrinsic written to the result
+// scene is the scene's turned by what the command reports, the lidar's mounting is kept,
+// and the camera's centre stays put (rotation mode).
+TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
+  TempDir dir;
+  const Result sim = run(dir, "simulate --format kitti --out kitti --vehicle apc --range 14 --heading 30 --seed 5 --lidar-azimuth-step 0.2");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  dir.write("lib.yaml", "modelview_models: 1\nmodels:\n  - name: vehicle\n    source: builtin:apc\n");
+  ASSERT_EQ(run(dir, "import kitti kitti --frame 000000 --library lib.yaml --out scene/scene.yaml").status, 0);
+  const Result m = run(dir, "match scene/scene.yaml --init truth --out fit.yaml --align-cameras rotation");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const std::size_t at = m.out.find("camera cam2 aligned (rotation) to 1 vehicle(s)");
+  ASSERT_NE(at, std::string::npos) << m.out;
+  const std::size_t turned = m.out.find("turned ", at);
+  ASSERT_NE(turned, std::string::npos) << m.out;
+  const double reported_deg = std::stod(m.out.substr(turned + 7));
+  const mv::Scene before = mv::load_scene(dir.file("scene/scene.yaml")), after = mv::load_scene(dir.file("fit.yaml"));
+  const mv::Rig rb = before.rig(), ra = after.rig();
+  std::size_t cam = 0, lidar = 0;
+  for (std::size_t i = 0; i < rb.sensors().size(); ++i) (rb.sensor(i).kind == mv::SensorKind::range ? lidar : cam) = i;
+  const mv::Rigid3 eb = rb.sensor_from_world(cam) * rb.sensor_from_world(lidar).inverse();
+  const mv::Rigid3 ea = ra.sensor_from_world(cam) * ra.sensor_from_world(lidar).inverse();
+  EXPECT_NEAR(ea.rotation.angularDistance(eb.rotation) * 180 / M_PI, reported_deg, 0.001) << m.out;
+  EXPECT_LT(reported_deg, 1.0);  // from the true extrinsic, no more than a small drift
+  EXPECT_LT((ea.inverse().translation - eb.inverse().translation).norm(), 1e-6);
+  EXPECT_TRUE(ra.sensor_from_world(lidar).translation.isApprox(rb.sensor_from_world(lidar).translation, 1e-9));
+  // Not a lidar scene: refused, naming the flag.
+  ASSERT_EQ(run(dir, "simulate --out frames --range 100 --heading 30 --seed 2").status, 0);
+  const Result paper = run(dir, "match frames/scene.yaml --init truth --out p.yaml --align-cameras rotation");
+  EXPECT_EQ(paper.status, 2) << paper.out;
+  EXPECT_NE(paper.err.find("--align-cameras"), std::string::npos) << paper.err;
+}
+
 }  // namespace

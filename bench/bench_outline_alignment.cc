@@ -23,6 +23,15 @@
 
 #include "geometry/error.h"
 #include "io/kitti_scene.h"
+#include "io/nuscenes_scene.h"
+#include "match/lidar_scene_fit.h"
+#include "scene/scene.h"
+
+#include <filesystem>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include "match/lidar_fit.h"
 #include "match/match_error.h"
 #include "match/outline_alignment.h"
@@ -38,6 +47,8 @@ constexpr double kPi = std::numbers::pi;
 struct Args {
   int frames = 6, seed = 1, vehicles = 3, perturbations = 10;
   bool diag = false;
+  bool real = false;       // --real 1: the shared KITTI frames and the nuScenes sample against their given extrinsics
+  std::string png_dir;     // --png DIR (real): KITTI 000001 before and after, lidar and outlines over the image
   bool rotation_only = false;  // --rotation-only 1: the translation held at the truth, only the rotation perturbed and searched
   double size = 1;  // --size S: perturbations up to S deg and 5 S cm (0: from the truth)  // --diag 1: the error at the truth beside each result
 };
@@ -47,12 +58,17 @@ Args parse(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
+    if (k == "--png") {
+      a.png_dir = argv[i + 1];
+      continue;
+    }
     if (k == "--frames") a.frames = v;
     else if (k == "--seed") a.seed = v;
     else if (k == "--vehicles") a.vehicles = v;
     else if (k == "--perturbations") a.perturbations = v;
     else if (k == "--diag") a.diag = v != 0;
     else if (k == "--rotation-only") a.rotation_only = v != 0;
+    else if (k == "--real") a.real = v != 0;
     else if (k == "--size") a.size = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_outline_alignment: unknown option %s\n", k.c_str());
@@ -117,10 +133,132 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   return d.normalized();
 }
 
+// The lidar points (colour by range) and the vehicles' outline samples (green) over the
+// camera's image at camera_from_lidar, written to `path`.
+void write_overlay(const std::string& path, const cv::Mat& rgb, const Pinhole& camera, const Rigid3& camera_from_lidar,
+                   const std::vector<Eigen::Vector3f>& cloud_in_lidar, const std::vector<PosedVehicle>& vehicles) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  for (const Eigen::Vector3f& p : cloud_in_lidar) {
+    const Eigen::Vector3d q = camera_from_lidar * p.cast<double>();
+    const auto c = project(camera, q);
+    if (!c || q.z() < 1 || !camera.contains(*c)) continue;
+    const double t = std::clamp((q.z() - 5) / 40, 0.0, 1.0);
+    cv::circle(bgr, cv::Point(static_cast<int>(c->x()), static_cast<int>(c->y())), 1,
+               cv::Scalar(255 * t, 64, 255 * (1 - t)), cv::FILLED);
+  }
+  OutlineAlignmentOptions o;
+  o.sample_spacing_px = 1;
+  for (const OutlineSample& s : outline_samples(vehicles, camera, camera_from_lidar, o))
+    if (const auto c = project(camera, camera_from_lidar * s.point); c && camera.contains(*c))
+      bgr.at<cv::Vec3b>(static_cast<int>(c->y() + 0.5), static_cast<int>(c->x() + 0.5)) = cv::Vec3b(0, 255, 0);
+  cv::imwrite(path, bgr);
+}
+
+// The shared real frames: each vehicle fitted to the lidar from its label moved +-1 m /
+// +-15 deg (the library mesh for its class), then every colour camera that sees a fitted
+// vehicle aligned from its given extrinsic (the drift) and from `perturbations` rotations
+// of up to 1 degree about the camera's centre.
+int run_real(const Args& a) {
+  namespace fs = std::filesystem;
+  const fs::path shared = fs::path(MODELVIEW_SHARED_DIR) / "data";
+  if (!fs::exists(shared / "kitti-object-vis")) {
+    std::printf("shared data absent: nothing to measure\n");
+    return 0;
+  }
+  const fs::path work = fs::temp_directory_path() / ("mv_bench_outline_" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  const std::vector<ModelEntry> library = load_model_library((fs::path(MODELVIEW_SOURCE_DIR) / "data/model-library.yaml").string());
+  std::vector<std::pair<std::string, std::string>> scenes;
+  for (const char* frame : {"000001", "000002"}) {
+    const std::string path = (work / (std::string("kitti-") + frame + ".yaml")).string();
+    import_kitti_frame((shared / "kitti-object-vis").string(), frame, path, nullptr, &library);
+    scenes.push_back({std::string("kitti ") + frame, path});
+  }
+  const std::string nu = (work / "nuscenes.yaml").string();
+  import_nuscenes_sample((shared / "nuscenes-sample/sample_info.json").string(), nu, nullptr, &library);
+  scenes.push_back({"nuscenes", nu});
+  std::mt19937_64 rng(static_cast<std::uint64_t>(a.seed) * 7919u + 5u);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::printf("| frame | camera | vehicles in view (lidar points on them) | outline samples | drift from the given, deg | "
+              "from %d perturbations <= 1 deg: median / max deg | within 0.3 deg | s per alignment |\n|---|---|---|---|---|---|---|---|\n",
+              a.perturbations);
+  for (const auto& [name, path] : scenes) {
+    const Scene scene = load_scene(path);
+    const SceneData data = load_scene_data(scene);
+    const Rig rig = scene.rig();
+    const LidarInWorld lidar = lidar_in_world(scene, data);
+    std::size_t lidar_index = 0;
+    for (std::size_t i = 0; i < rig.sensors().size(); ++i)
+      if (rig.sensor(i).kind == SensorKind::range) lidar_index = i;
+    const Rigid3 lidar_from_world = rig.sensor_from_world(lidar_index);
+    std::vector<Eigen::Vector3f> cloud_in_lidar;
+    for (const Eigen::Vector3f& p : lidar.points) cloud_in_lidar.push_back((lidar_from_world * p.cast<double>()).cast<float>());
+    std::vector<PosedVehicle> fitted;
+    std::vector<int> points;
+    for (std::size_t m = 0; m < scene.models.size(); ++m) {
+      const Rigid3& label = scene.models[m].world_from_model;
+      const double dx = 2 * u(rng) - 1, dz = 2 * u(rng) - 1, dh = (2 * u(rng) - 1) * 15 * kPi / 180;
+      const Rigid3 start(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * label.rotation,
+                         label.translation + Eigen::Vector3d(dx, 0, dz));
+      LidarFitOptions lo;
+      lo.rival_headings = {};
+      const LidarFitResult fit = fit_model_to_lidar(data.models[m], start, lidar.points, lidar.origin, lo);
+      fitted.push_back({&data.models[m], lidar_from_world * fit.world_from_model});
+      points.push_back(fit.counted);
+    }
+    for (std::size_t c = 0; c < rig.sensors().size(); ++c) {
+      if (rig.sensor(c).kind != SensorKind::color || !rig.sensor(c).is_pinhole()) continue;
+      const Pinhole& camera = rig.sensor(c).pinhole();
+      const Rigid3 given = rig.sensor_from_world(c) * lidar_from_world.inverse();
+      std::vector<PosedVehicle> seen;
+      std::string counts;
+      for (std::size_t m = 0; m < fitted.size(); ++m) {
+        const Eigen::Vector3d q = given * fitted[m].lidar_from_model.translation;
+        if (const auto px = project(camera, q); px && q.z() > 3 && camera.contains(*px)) {
+          seen.push_back(fitted[m]);
+          counts += (counts.empty() ? "" : ", ") + std::to_string(points[m]);
+        }
+      }
+      if (seen.empty()) continue;
+      const cv::Mat& image = data.images.at(rig.sensor(c).name);
+      const OutlineAlignmentOptions o;
+      try {
+        const OutlineAlignmentResult drift = align_by_outlines(seen, image, camera, given, o, path);
+        std::vector<double> errors, secs;
+        for (int p = 0; p < a.perturbations; ++p) {
+          const Eigen::Quaterniond q(Eigen::AngleAxisd(u(rng) * kPi / 180, random_unit(rng)));
+          const Rigid3 start((q * given.rotation).normalized(), q * given.translation);
+          const auto t0 = std::chrono::steady_clock::now();
+          const OutlineAlignmentResult r = align_by_outlines(seen, image, camera, start, o, path);
+          secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          errors.push_back(extrinsic_error(r.camera_from_lidar, given).rotation_deg);
+          if (!a.png_dir.empty() && p == 0 && name == "kitti 000001") {
+            fs::create_directories(a.png_dir);
+            write_overlay(a.png_dir + "/kitti_000001_before.png", image, camera, start, cloud_in_lidar, seen);
+            write_overlay(a.png_dir + "/kitti_000001_after.png", image, camera, r.camera_from_lidar, cloud_in_lidar, seen);
+            write_overlay(a.png_dir + "/kitti_000001_given.png", image, camera, given, cloud_in_lidar, seen);
+          }
+        }
+        const int within = static_cast<int>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.3; }));
+        std::printf("| %s | %s | %zu (%s) | %zu | %.3f | %.3f / %.3f | %d/%zu | %.2f |\n", name.c_str(), rig.sensor(c).name.c_str(), seen.size(),
+                    counts.c_str(), drift.samples, extrinsic_error(drift.camera_from_lidar, given).rotation_deg, median(errors),
+                    *std::max_element(errors.begin(), errors.end()), within, errors.size(), median(secs));
+      } catch (const InputError& e) {
+        std::printf("| %s | %s | %zu (%s) | - | %s | | | |\n", name.c_str(), rig.sensor(c).name.c_str(), seen.size(), counts.c_str(), e.what());
+      }
+      std::fflush(stdout);
+    }
+  }
+  fs::remove_all(work);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
+  if (a.real) return run_real(a);
   const std::vector<SimVehicle> pool = vehicle_pool();
   std::mt19937_64 rng(static_cast<std::uint64_t>(a.seed) * 7919u + 17u);
   std::uniform_real_distribution<double> u(0, 1);

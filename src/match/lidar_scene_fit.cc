@@ -73,4 +73,66 @@ Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits) {
   return scene;
 }
 
+std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const SceneData& data, const std::vector<LidarModelFit>& fits,
+                                                   const OutlineAlignmentOptions& options) {
+  options.validate();
+  const std::string file = scene.path.empty() ? "<scene>" : scene.path;
+  const auto l = lidar_of(scene);
+  if (!l) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
+  const Rig rig = scene.rig();
+  const Rigid3 lidar_from_world = rig.sensor_from_world(*l);
+  // The truth's extrinsic, when the scene has both sensors' true mountings.
+  auto true_camera_from_lidar = [&](std::size_t c) -> std::optional<Rigid3> {
+    if (!scene.truth) return std::nullopt;
+    const auto& m = scene.truth->sensor_from_platform;
+    const auto cam = m.find(rig.sensor(c).name), lid = m.find(rig.sensor(*l).name);
+    if (cam == m.end() || lid == m.end()) return std::nullopt;
+    return cam->second * lid->second.inverse();
+  };
+  std::vector<CameraAlignment> out;
+  for (std::size_t c = 0; c < rig.sensors().size(); ++c) {
+    const RigSensor& sensor = rig.sensor(c);
+    if (sensor.kind != SensorKind::color || !sensor.is_pinhole() || !data.images.contains(sensor.name)) continue;
+    CameraAlignment a;
+    a.camera = sensor.name;
+    a.sensor = c;
+    a.start = rig.sensor_from_world(c) * lidar_from_world.inverse();
+    std::vector<PosedVehicle> seen;
+    for (std::size_t m = 0; m < fits.size() && m < data.models.size(); ++m) {
+      const PosedVehicle v{&data.models[m], lidar_from_world * fits[m].fit.world_from_model};
+      const Eigen::Vector3d q = a.start * v.lidar_from_model.translation;
+      if (const auto px = project(sensor.pinhole(), q); px && q.z() > 3 && sensor.pinhole().contains(*px)) {
+        seen.push_back(v);
+        a.vehicles.push_back(fits[m].model);
+      }
+    }
+    if (seen.empty()) continue;
+    try {
+      a.result = align_by_outlines(seen, data.images.at(sensor.name), sensor.pinhole(), a.start, options, file);
+    } catch (const InputError& e) {
+      a.skipped = e.what();
+      out.push_back(std::move(a));
+      continue;
+    }
+    a.camera_from_lidar = a.result.camera_from_lidar;
+    a.change = extrinsic_error(a.camera_from_lidar, a.start);
+    if (const auto truth = true_camera_from_lidar(c)) {
+      a.error = extrinsic_error(a.camera_from_lidar, *truth);
+      a.start_error = extrinsic_error(a.start, *truth);
+    }
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+Scene with_aligned_cameras(Scene scene, const std::vector<CameraAlignment>& alignments) {
+  const auto l = lidar_of(scene);
+  if (!l) return scene;
+  const Rigid3 lidar_from_platform = scene.sensors[*l].sensor.sensor_from_platform;
+  for (const CameraAlignment& a : alignments)
+    if (a.skipped.empty() && a.sensor < scene.sensors.size())
+      scene.sensors[a.sensor].sensor.sensor_from_platform = a.camera_from_lidar * lidar_from_platform;
+  return scene;
+}
+
 }  // namespace mv

@@ -3,7 +3,9 @@
 // unordered points: KITTI, nuScenes, PCD/PLY imports, simulated KITTI frames): every
 // model is fitted to the lidar's points alone (match/lidar_fit.h), each from its own
 // start. The cameras do not enter yet, nor do the sensors' alignment or a joint search
-// over several objects (issue 15).
+// over several objects (issue 15). After the fits, each colour camera's extrinsic can
+// be aligned to the fitted vehicles' outlines (align_cameras_to_fits,
+// match/outline_alignment.h), shared by every vehicle that camera sees.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "match/lidar_fit.h"
+#include "match/outline_alignment.h"
 #include "match/run_match.h"
 #include "scene/scene.h"
 
@@ -44,5 +47,27 @@ std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init
 
 // The scene with each model at its fitted pose (the truth kept).
 Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits);
+
+struct CameraAlignment {
+  std::string camera;                   // RigSensor::name
+  std::size_t sensor = 0;               // index into scene.sensors
+  std::vector<std::string> vehicles;    // the fitted models it was aligned to
+  Rigid3 start, camera_from_lidar;      // the scene's extrinsic and the aligned one
+  OutlineAlignmentResult result;
+  ExtrinsicError change;                // aligned against the scene's
+  std::optional<ExtrinsicError> error;  // aligned against the truth's, when the scene has it
+  std::optional<ExtrinsicError> start_error;  // the scene's against the truth's
+  std::string skipped;                  // why the camera was not aligned (then the rest is unset)
+};
+
+// Every colour pinhole camera with an image that sees at least one fitted vehicle (its
+// centre in the image, 3 m or more ahead) aligned from the scene's extrinsic to those
+// vehicles' outlines at their fitted poses (lidar frame: the scene's first lidar). A
+// camera whose outlines are too few is reported with `skipped` set.
+std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const SceneData& data, const std::vector<LidarModelFit>& fits,
+                                                   const OutlineAlignmentOptions& options = {});
+
+// The scene with each aligned camera's sensor_from_platform replaced (the lidar's kept).
+Scene with_aligned_cameras(Scene scene, const std::vector<CameraAlignment>& alignments);
 
 }  // namespace mv
