@@ -49,7 +49,14 @@ struct Args {
   bool diag = false;
   bool real = false;       // --real 1: the shared KITTI frames and the nuScenes sample against their given extrinsics
   std::string png_dir;     // --png DIR (real): KITTI 000001 before and after, lidar and outlines over the image
-  bool rotation_only = false;  // --rotation-only 1: the translation held at the truth, only the rotation perturbed and searched
+  // --confidence 0: the fits without their confidence's rival search, every fit used;
+  // 1 (as `match --align-cameras`): with it, the fits that do not anchor_alignment left out.
+  bool confidence = true;
+  bool verdicts = false;  // --verdicts 1: each fit's verdict printed
+  bool joint = false;  // --joint 1: the vehicles refitted with the camera's silhouette term at the aligned extrinsic, then aligned again
+  // --six-dof 1: all six searched and the translation perturbed too (up to 5 cm); by
+  // default the rotation alone (the camera's centre held at the truth's).
+  bool six_dof = false;
   double size = 1;  // --size S: perturbations up to S deg and 5 S cm (0: from the truth)  // --diag 1: the error at the truth beside each result
 };
 
@@ -67,8 +74,11 @@ Args parse(int argc, char** argv) {
     else if (k == "--vehicles") a.vehicles = v;
     else if (k == "--perturbations") a.perturbations = v;
     else if (k == "--diag") a.diag = v != 0;
-    else if (k == "--rotation-only") a.rotation_only = v != 0;
+    else if (k == "--six-dof") a.six_dof = v != 0;
     else if (k == "--real") a.real = v != 0;
+    else if (k == "--joint") a.joint = v != 0;
+    else if (k == "--verdicts") a.verdicts = v != 0;
+    else if (k == "--confidence") a.confidence = v != 0;
     else if (k == "--size") a.size = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_outline_alignment: unknown option %s\n", k.c_str());
@@ -201,9 +211,8 @@ int run_real(const Args& a) {
       const double dx = 2 * u(rng) - 1, dz = 2 * u(rng) - 1, dh = (2 * u(rng) - 1) * 15 * kPi / 180;
       const Rigid3 start(Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())) * label.rotation,
                          label.translation + Eigen::Vector3d(dx, 0, dz));
-      LidarFitOptions lo;
-      lo.rival_headings = {};
-      const LidarFitResult fit = fit_model_to_lidar(data.models[m], start, lidar.points, lidar.origin, lo);
+      const LidarFitResult fit = fit_model_to_lidar(data.models[m], start, lidar.points, lidar.origin, LidarFitOptions{});
+      if (a.confidence && !anchors_alignment(fit.confidence)) continue;  // as align_cameras_to_fits
       fitted.push_back({&data.models[m], lidar_from_world * fit.world_from_model});
       points.push_back(fit.counted);
     }
@@ -265,8 +274,8 @@ int main(int argc, char** argv) {
   const Rigid3 velo_from_world = world_from_velo().inverse();
   int total = 0, within = 0, within_truth = 0;
   std::vector<double> all_rot, all_trans, all_seconds;
-  std::printf("frame | vehicles (in image) | fits: centre max m, heading max deg | from fits: rot median / max deg, trans median / max cm, "
-              "within 0.1 deg & 1 cm | from true poses: rot median deg, trans median cm, within | s per alignment\n");
+  std::printf("frame | vehicles (anchors in the image) | fits: centre max m, heading max deg | from fits: rot median / max deg, trans median / max cm, "
+              "within 0.1 deg & 1 cm | from true poses: rot median deg, trans median cm, within | s per alignment | s fitting the vehicles\n");
   for (int f = 0; f < a.frames; ++f) {
     const KittiSimFrame frame = make_frame(pool, a.vehicles, rng, a.seed * 1000 + f);
     const Pinhole& camera = frame.world.rig.sensor(frame.cam2).pinhole();
@@ -276,16 +285,21 @@ int main(int argc, char** argv) {
     std::vector<PosedVehicle> fitted, exact;
     double worst_centre = 0, worst_heading = 0;
     int seen = 0;
+    LidarFitOptions lo;
+    if (!a.confidence) lo.rival_headings = {};
+    const auto fit_t0 = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < frame.vehicles.size(); ++i) {
       const Rigid3& t = frame.vehicles[i].world_from_model;
       const double dx = (u(rng) * 2 - 1), dz = (u(rng) * 2 - 1), dh = (u(rng) * 2 - 1) * 15 * kPi / 180;
       const Rigid3 start(t.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(dh, Eigen::Vector3d::UnitY())),
                          t.translation + Eigen::Vector3d(dx, 0, dz));
-      LidarFitOptions lo;
-      lo.rival_headings = {};
       const LidarFitResult fit = fit_model_to_lidar(frame.models[i], start, cloud_w, Eigen::Vector3d::Zero(), lo);
       const GroundPoseError e = ground_pose_error(fit.world_from_model, t);
+      if (a.verdicts)
+        std::printf("  fit %zu: %.3f m, %.2f deg, error %.3f, %d points: %s %s\n", i, e.centre_m, e.heading_deg, fit.error, fit.points,
+                    to_string(fit.confidence.verdict), fit.confidence.reason.c_str());
       worst_centre = std::max(worst_centre, e.centre_m), worst_heading = std::max(worst_heading, e.heading_deg);
+      if (a.confidence && !anchors_alignment(fit.confidence)) continue;  // as align_cameras_to_fits
       fitted.push_back({&frame.models[i], velo_from_world * fit.world_from_model});
       exact.push_back({&frame.models[i], velo_from_world * t});
       seen += frame.vehicles[i].labelled ? 1 : 0;
@@ -309,15 +323,55 @@ int main(int argc, char** argv) {
         std::printf("   (%s per step)\n", i < 3 ? "0.1 deg" : "2 cm");
       }
     }
+    const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_t0).count();
     std::vector<double> rot, trans, rot_t, trans_t, secs;
     int ok = 0, ok_t = 0;
     for (int p = 0; p < a.perturbations; ++p) {
-      const Rigid3 start = perturbed_extrinsic(truth, random_unit(rng), a.size * u(rng), random_unit(rng), (a.rotation_only ? 0.0 : a.size * 0.05) * u(rng));
+      Rigid3 start = perturbed_extrinsic(truth, random_unit(rng), a.size * u(rng), random_unit(rng), (a.six_dof ? a.size * 0.05 : 0.0) * u(rng));
+      // Rotation alone: turned about the camera's centre, which the search then holds.
+      if (!a.six_dof) start.translation = start.rotation * truth.rotation.inverse() * truth.translation;
       OutlineAlignmentOptions o;
-      if (a.rotation_only) o.free = {true, true, true, false, false, false};
+      if (a.six_dof) o.free = {true, true, true, true, true, true};
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const OutlineAlignmentResult r = align_by_outlines(fitted, frame.image.rgb, camera, start, o);
+        OutlineAlignmentResult r = align_by_outlines(fitted, frame.image.rgb, camera, start, o);
+        if (a.diag) {  // each vehicle's own outline error at the result, beside its fit's error
+          OpticalTermOptions go;
+          go.blur_px = o.blur_px.back();
+          go.gradient_upsample = 1;
+          const GradientImage g = make_gradient_image(frame.image.rgb, go);
+          std::printf("  vehicles:");
+          for (std::size_t i = 0; i < fitted.size(); ++i) {
+            const std::vector<OutlineSample> own = outline_samples({fitted[i]}, camera, r.camera_from_lidar, o);
+            const GroundPoseError fe = ground_pose_error(world_from_velo() * fitted[i].lidar_from_model, world_from_velo() * exact[i].lidar_from_model);
+            std::printf(" [fit %.2f m %.1f deg: E %.3f at result, %.3f at truth, %zu samples]", fe.centre_m, fe.heading_deg,
+                        outline_error(own, g, camera, r.camera_from_lidar), outline_error(own, g, camera, truth), own.size());
+          }
+          std::printf("\n");
+          if (!a.png_dir.empty()) {
+            std::filesystem::create_directories(a.png_dir);
+            std::vector<Eigen::Vector3f> none;
+            write_overlay(a.png_dir + "/sim_" + std::to_string(f) + "_truth.png", frame.image.rgb, camera, truth, none, fitted);
+            write_overlay(a.png_dir + "/sim_" + std::to_string(f) + "_result.png", frame.image.rgb, camera, r.camera_from_lidar, none, fitted);
+          }
+        }
+        if (a.joint) {
+          OpticalTermOptions go;
+          go.blur_px = 2;
+          go.gradient_upsample = 1;
+          const std::vector<FitCamera> cams{{camera, r.camera_from_lidar * velo_from_world, make_gradient_image(frame.image.rgb, go)}};
+          std::vector<PosedVehicle> refit = fitted;
+          LidarFitOptions lo;
+          lo.rival_headings = {};
+          lo.camera_weight = 0.5;
+          lo.tau_schedule_m = {};
+          for (PosedVehicle& v : refit) {
+            const Rigid3 w = world_from_velo() * v.lidar_from_model;
+            const LidarFitResult fit = fit_model_to_lidar(*v.model, w, cloud_w, Eigen::Vector3d::Zero(), lo, cams);
+            v.lidar_from_model = velo_from_world * fit.world_from_model;
+          }
+          r = align_by_outlines(refit, frame.image.rgb, camera, r.camera_from_lidar, o);
+        }
         secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         const ExtrinsicError e = extrinsic_error(r.camera_from_lidar, truth);
         rot.push_back(e.rotation_deg), trans.push_back(100 * e.translation_m);
@@ -362,10 +416,10 @@ int main(int argc, char** argv) {
     all_rot.insert(all_rot.end(), rot.begin(), rot.end());
     all_trans.insert(all_trans.end(), trans.begin(), trans.end());
     all_seconds.insert(all_seconds.end(), secs.begin(), secs.end());
-    std::printf("%d | %zu (%d) | %.3f, %.2f | %.3f / %.3f, %.2f / %.2f, %d/%zu | %.3f, %.2f, %d/%zu | %.2f\n", f, frame.vehicles.size(), seen,
+    std::printf("%d | %zu (%d) | %.3f, %.2f | %.3f / %.3f, %.2f / %.2f, %d/%zu | %.3f, %.2f, %d/%zu | %.2f | %.2f\n", f, frame.vehicles.size(), seen,
                 worst_centre, worst_heading, median(rot), rot.empty() ? 0 : *std::max_element(rot.begin(), rot.end()), median(trans),
                 trans.empty() ? 0 : *std::max_element(trans.begin(), trans.end()), ok, rot.size(), median(rot_t), median(trans_t), ok_t,
-                rot_t.size(), median(secs));
+                rot_t.size(), median(secs), fit_seconds);
     std::fflush(stdout);
   }
   std::printf("all: %d alignments; rotation median %.3f deg, translation median %.2f cm; within 0.1 deg and 1 cm: %d (%.0f%%); "

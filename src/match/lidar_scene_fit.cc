@@ -1,6 +1,7 @@
 #include "match/lidar_scene_fit.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -73,6 +74,11 @@ Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits) {
   return scene;
 }
 
+bool anchors_alignment(const LidarFitConfidence& c) {
+  if (c.verdict == MatchVerdict::no_match) return false;
+  return std::none_of(c.ambiguous_in.begin(), c.ambiguous_in.end(), [](const std::string& p) { return p == "x" || p == "z"; });
+}
+
 std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const SceneData& data, const std::vector<LidarModelFit>& fits,
                                                    const OutlineAlignmentOptions& options) {
   options.validate();
@@ -99,6 +105,7 @@ std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const Sce
     a.start = rig.sensor_from_world(c) * lidar_from_world.inverse();
     std::vector<PosedVehicle> seen;
     for (std::size_t m = 0; m < fits.size() && m < data.models.size(); ++m) {
+      if (!anchors_alignment(fits[m].fit.confidence)) continue;
       const PosedVehicle v{&data.models[m], lidar_from_world * fits[m].fit.world_from_model};
       const Eigen::Vector3d q = a.start * v.lidar_from_model.translation;
       if (const auto px = project(sensor.pinhole(), q); px && q.z() > 3 && sensor.pinhole().contains(*px)) {

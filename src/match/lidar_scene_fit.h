@@ -60,8 +60,14 @@ struct CameraAlignment {
   std::string skipped;                  // why the camera was not aligned (then the rest is unset)
 };
 
-// Every colour pinhole camera with an image that sees at least one fitted vehicle (its
-// centre in the image, 3 m or more ahead) aligned from the scene's extrinsic to those
+// Whether a fit's pose can anchor a camera's alignment: not "no match" (too few points:
+// the pose is its start), and not too little constrained in x or z. A heading made
+// ambiguous by a rival basin alone is kept (a vehicle's two ends outline it alike).
+// On simulated three-vehicle KITTI frames every fit 0.3-1.5 m off was left out so.
+bool anchors_alignment(const LidarFitConfidence& confidence);
+
+// Every colour pinhole camera with an image that sees at least one fitted vehicle that
+// anchors_alignment (its centre in the image, 3 m or more ahead) aligned from the scene's extrinsic to those
 // vehicles' outlines at their fitted poses (lidar frame: the scene's first lidar). A
 // camera whose outlines are too few is reported with `skipped` set.
 std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const SceneData& data, const std::vector<LidarModelFit>& fits,
