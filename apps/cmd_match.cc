@@ -23,6 +23,7 @@ namespace {
 struct MatchArgs {
   std::string scene, out, trace, init = "pose", options_file;
   std::string align_cameras;  // lidar scenes: "", "rotation" or "all" (match/outline_alignment.h)
+  int align_min_vehicles = OutlineAlignmentOptions{}.min_vehicles;
   std::vector<std::string> assignments;  // --set key=value
   std::uint64_t seed = 1;
   bool polish = false, print_options = false;
@@ -117,6 +118,7 @@ int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& option
   if (!a.align_cameras.empty()) {
     OutlineAlignmentOptions ao;
     if (a.align_cameras == "all") ao.free = {true, true, true, true, true, true};
+    ao.min_vehicles = a.align_min_vehicles;
     alignments = align_cameras_to_fits(scene, load_scene_data(scene), fits, ao);
   }
   const double s_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -209,6 +211,11 @@ Command add_match_command(CLI::App& modelview) {
                 "lidar scenes: after the fits, align each colour camera's extrinsic to the fitted vehicles' outlines: "
                 "rotation (the camera's centre held) or all (six degrees of freedom; barely observable from one frame)")
       ->check(CLI::IsMember({"rotation", "all"}));
+  c->add_option("--align-min-vehicles", a->align_min_vehicles,
+                "--align-cameras: a camera is aligned only when it outlines at least this many matched fits (one leaves the roll "
+                "about its line of sight nearly free)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   return {c, [a] { return run(*a); }};
 }
 

@@ -218,7 +218,8 @@ TEST(SimulateCli, MatchOnASimulatedKittiFrameRecoversTheTruth) {
   EXPECT_GE(checked, 3);  // a vehicle each seed
 }
 
-// `match --align-cameras` on a lidar scene: the camera's extrinsic written to the result
+// `match --align-cameras` on a lidar scene: with one vehicle the camera is skipped by
+// default (kept as it was); allowed one, the camera's extrinsic written to the result
 // scene is the scene's turned by what the command reports, the lidar's mounting is kept,
 // and the camera's centre stays put (rotation mode).
 TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
@@ -227,7 +228,17 @@ TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
   ASSERT_EQ(sim.status, 0) << sim.err;
   dir.write("lib.yaml", "modelview_models: 1\nmodels:\n  - name: vehicle\n    source: builtin:apc\n");
   ASSERT_EQ(run(dir, "import kitti kitti --frame 000000 --library lib.yaml --out scene/scene.yaml").status, 0);
-  const Result m = run(dir, "match scene/scene.yaml --init truth --out fit.yaml --align-cameras rotation");
+  // One vehicle: by default too few to align to, the camera skipped and kept.
+  const Result one = run(dir, "match scene/scene.yaml --init truth --out kept.yaml --align-cameras rotation");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("skipped, "), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("at least 2 needed"), std::string::npos) << one.out;
+  {
+    const mv::Rig rb = mv::load_scene(dir.file("scene/scene.yaml")).rig(), rk = mv::load_scene(dir.file("kept.yaml")).rig();
+    for (std::size_t i = 0; i < rb.sensors().size(); ++i)
+      EXPECT_TRUE(rk.sensor_from_world(i).rotation.isApprox(rb.sensor_from_world(i).rotation, 1e-12)) << i;
+  }
+  const Result m = run(dir, "match scene/scene.yaml --init truth --out fit.yaml --align-cameras rotation --align-min-vehicles 1");
   ASSERT_EQ(m.status, 0) << m.err;
   const std::size_t at = m.out.find("camera cam2 aligned (rotation) to 1 vehicle(s)");
   ASSERT_NE(at, std::string::npos) << m.out;

@@ -1,14 +1,23 @@
-// bench/bench_outline_alignment.cc: the lidar-to-camera extrinsic recovered jointly with
-// the car poses (issue 15, "alignment" and "simulated rigs with truth";
-// match/outline_alignment.h). Simulated KITTI-format frames (sim/kitti_frame.h) with
-// several vehicles (the shared meshes users bring, then the built-ins) 8-35 m ahead, any
-// heading, times of day 07:00-17:00; each vehicle fitted to the lidar alone from a start
-// +-1 m / +-15 deg off its truth, then the extrinsic perturbed by up to 1 deg and 5 cm
-// (sizes uniform, directions uniform on the sphere; seeded) and recovered from the
-// fitted vehicles' outlines. Reported per frame: vehicles, the fits' errors, the
-// recovered extrinsic's error (median, max, share within 0.1 deg / 1 cm), the same from
-// the true poses (the alignment's own error, without the fits'), time.
+// bench/bench_outline_alignment.cc: the lidar-to-camera extrinsic recovered from the
+// lidar-fitted vehicles' outlines (issue 15, "alignment" and "simulated rigs with
+// truth"; match/outline_alignment.h).
+// Simulated: KITTI-format frames (sim/kitti_frame.h) with several vehicles (the shared
+// meshes users bring, then the built-ins) 8-35 m ahead within +-30 deg, any heading,
+// times of day 07:00-17:00, each frame from its own seeded generator; each vehicle
+// fitted to the lidar alone from a start +-1 m / +-15 deg off its truth (with the
+// confidence; only "matched" fits anchor, as `match --align-cameras`), then the camera
+// turned by up to 1 deg about its centre (axis uniform on the sphere; with --six-dof 1
+// also moved by up to 5 cm, and all six searched) and aligned back. Reported per frame:
+// vehicles, the fits' worst errors, the recovered extrinsic's error (median, max, share
+// within 0.1 deg and 1 cm), the same from the true poses (the alignment's own error),
+// time per alignment and for the fits.
+// Real (--real 1): the shared KITTI frames and the nuScenes sample, each labelled vehicle
+// fitted from its label moved +-1 m / +-15 deg (the library mesh for its class), every
+// colour camera that sees a "matched" fit aligned from its given extrinsic (the drift)
+// and from rotations of up to 1 deg about its centre; --png DIR writes KITTI 000001's
+// lidar and outlines over the image at the given, perturbed and aligned extrinsics.
 //   bench_outline_alignment [--frames N] [--seed S] [--vehicles K] [--perturbations P]
+//                           [--six-dof 1] [--confidence 0] [--only F] [--diag 1] [--real 1 [--png DIR]]
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -46,6 +55,7 @@ constexpr double kPi = std::numbers::pi;
 
 struct Args {
   int frames = 6, seed = 1, vehicles = 3, perturbations = 10;
+  int only = -1;  // --only F: frame F alone (as in the whole run)
   bool diag = false;
   bool real = false;       // --real 1: the shared KITTI frames and the nuScenes sample against their given extrinsics
   std::string png_dir;     // --png DIR (real): KITTI 000001 before and after, lidar and outlines over the image
@@ -74,6 +84,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--vehicles") a.vehicles = v;
     else if (k == "--perturbations") a.perturbations = v;
     else if (k == "--diag") a.diag = v != 0;
+    else if (k == "--only") a.only = v;
     else if (k == "--six-dof") a.six_dof = v != 0;
     else if (k == "--real") a.real = v != 0;
     else if (k == "--joint") a.joint = v != 0;
@@ -272,11 +283,14 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(a.seed) * 7919u + 17u);
   std::uniform_real_distribution<double> u(0, 1);
   const Rigid3 velo_from_world = world_from_velo().inverse();
-  int total = 0, within = 0, within_truth = 0;
+  int total = 0, within = 0, within_truth = 0, skipped = 0;
   std::vector<double> all_rot, all_trans, all_seconds;
   std::printf("frame | vehicles (anchors in the image) | fits: centre max m, heading max deg | from fits: rot median / max deg, trans median / max cm, "
               "within 0.1 deg & 1 cm | from true poses: rot median deg, trans median cm, within | s per alignment | s fitting the vehicles\n");
   for (int f = 0; f < a.frames; ++f) {
+    if (a.only >= 0 && f != a.only) continue;
+    // Each frame its own generator: a frame is the same whatever else the run does.
+    rng.seed(static_cast<std::uint64_t>(a.seed) * 7919u + 17u + static_cast<std::uint64_t>(f) * 104729u);
     const KittiSimFrame frame = make_frame(pool, a.vehicles, rng, a.seed * 1000 + f);
     const Pinhole& camera = frame.world.rig.sensor(frame.cam2).pinhole();
     const Rigid3 truth = frame.world.rig.sensor_from_world(frame.cam2) * world_from_velo();  // camera_from_lidar
@@ -408,7 +422,8 @@ int main(int argc, char** argv) {
         rot_t.push_back(et.rotation_deg), trans_t.push_back(100 * et.translation_m);
         ok_t += et.rotation_deg <= 0.1 && et.translation_m <= 0.01;
       } catch (const InputError& e) {
-        std::printf("frame %d: %s\n", f, e.what());
+        std::printf("frame %d: not aligned: %s\n", f, e.what());
+        ++skipped;
         break;
       }
     }
@@ -422,6 +437,7 @@ int main(int argc, char** argv) {
                 rot_t.size(), median(secs), fit_seconds);
     std::fflush(stdout);
   }
+  std::printf("frames not aligned (too few matched fits outlined): %d\n", skipped);
   std::printf("all: %d alignments; rotation median %.3f deg, translation median %.2f cm; within 0.1 deg and 1 cm: %d (%.0f%%); "
               "from true poses %d; %.2f s per alignment (median)\n",
               total, median(all_rot), median(all_trans), within, total ? 100.0 * within / total : 0.0, within_truth, median(all_seconds));

@@ -282,14 +282,10 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
       p = descend(p, taus, e);
       rivals.push_back({moved(start, p), e});
     }
-  // A rival that fits better is the better minimum: it becomes the result, and the
-  // search's own end a rival (KITTI-format frames: a vehicle's turned twin 1.5 m off
-  // along its length ended at error 0.22 against its rival's 0.11).
-  for (LidarFitRival& r : rivals)
-    if (r.error < best.error) {
-      std::swap(r.world_from_model, best.world_from_model);
-      std::swap(r.error, best.error);
-    }
+  // A rival that fits better is NOT taken as the result: on the real frames a class
+  // mesh turned 180 degrees often fits its vehicle's points better than the right way
+  // round (taking it, the nuScenes truck fell from 5/5 to 0/5 within 0.3 m and 5 deg,
+  // and 14 of 17 "matched" library fits were wrong); it makes the heading ambiguous.
   total(best.world_from_model, o, &best.counted);
   best.confidence = lidar_fit_confidence(best, static_cast<int>(points.size()), o, [&](const std::array<double, 6>& q) {
     ++evaluations;

@@ -92,10 +92,9 @@ struct LidarFitOptions {
   // either way (x, y, z metres; heading, pitch, roll radians) for the error's curvature.
   std::array<double, 6> probe_steps = {0.05, 0.05, 0.05, 0.01745, 0.01745, 0.01745};
   // Rival basins: after the fit, the search again from the result turned by each of
-  // these (radians; a vehicle's two ends look alike to a lidar); one that ends with a
-  // lower error becomes the result (the first search's end then the rival), one that
-  // ends elsewhere within the error's noise makes the heading ambiguous. Each costs
-  // about one more fit. Empty: none.
+  // these (radians; a vehicle's two ends look alike to a lidar); one that ends
+  // elsewhere within the error's noise (or below it) makes the heading ambiguous. Each
+  // costs about one more fit. Empty: none.
   std::vector<double> rival_headings = {M_PI};
   // Verdict: "no match" with fewer rays meeting the model than min_points or an error
   // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m

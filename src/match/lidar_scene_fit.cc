@@ -74,10 +74,7 @@ Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits) {
   return scene;
 }
 
-bool anchors_alignment(const LidarFitConfidence& c) {
-  if (c.verdict == MatchVerdict::no_match) return false;
-  return std::none_of(c.ambiguous_in.begin(), c.ambiguous_in.end(), [](const std::string& p) { return p == "x" || p == "z"; });
-}
+bool anchors_alignment(const LidarFitConfidence& c) { return c.verdict == MatchVerdict::matched; }
 
 std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const SceneData& data, const std::vector<LidarModelFit>& fits,
                                                    const OutlineAlignmentOptions& options) {

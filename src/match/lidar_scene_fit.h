@@ -60,10 +60,10 @@ struct CameraAlignment {
   std::string skipped;                  // why the camera was not aligned (then the rest is unset)
 };
 
-// Whether a fit's pose can anchor a camera's alignment: not "no match" (too few points:
-// the pose is its start), and not too little constrained in x or z. A heading made
-// ambiguous by a rival basin alone is kept (a vehicle's two ends outline it alike).
-// On simulated three-vehicle KITTI frames every fit 0.3-1.5 m off was left out so.
+// Whether a fit's pose can anchor a camera's alignment: its verdict is "matched". A
+// "no match" pose is its start (too few points); an "ambiguous" one may be turned 180
+// degrees, whose outline differs enough to turn the camera: on simulated three-vehicle
+// KITTI frames (seed 4), two flipped fits kept as anchors turned it 0.25 and 0.8 deg.
 bool anchors_alignment(const LidarFitConfidence& confidence);
 
 // Every colour pinhole camera with an image that sees at least one fitted vehicle that

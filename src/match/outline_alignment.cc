@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <functional>
+#include <limits>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -54,8 +55,10 @@ struct Budgeted {
   std::function<double(const Vec6&)> f;
   int* evaluations;
   int max_evaluations;
+  double max_rotation_rad, max_translation_m;  // the search's bounds around the start
   double operator()(const Vec6& x) const {
     ++*evaluations;
+    if (x.head<3>().norm() > max_rotation_rad || x.tail<3>().norm() > max_translation_m) return std::numeric_limits<double>::infinity();
     return f(x);
   }
   bool spent() const { return *evaluations >= max_evaluations; }
@@ -107,6 +110,11 @@ std::vector<Vec6> principal_steps(const Budgeted& f, const Vec6& x, double fx, c
     h(a, a) = at(a, 1, a, 0) - 2 * fx + at(a, -1, a, 0);
     for (int b = 0; b < a; ++b) h(a, b) = h(b, a) = (at(a, 1, b, 1) - at(a, 1, b, -1) - at(a, -1, b, 1) + at(a, -1, b, -1)) / 4;
   }
+  if (!h.allFinite()) {  // at the search's bounds: the axes themselves
+    std::vector<Vec6> axes;
+    for (int i : idx) axes.push_back(Vec6::Unit(i) * unit[i]);
+    return axes;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(h);
   std::vector<Vec6> steps;
   for (int k = 0; k < n; ++k) {
@@ -139,6 +147,9 @@ void OutlineAlignmentOptions::validate() const {
     bad("floor_translation_m", "must be in (0, initial_translation_m]");
   if (std::none_of(free.begin(), free.end(), [](bool f) { return f; })) bad("free", "at least one parameter must be free");
   if (max_evaluations < 1 || max_evaluations > 10000000) bad("max_evaluations", "must be in [1, 10000000]");
+  if (!(max_rotation_deg > 0 && max_rotation_deg <= 30)) bad("max_rotation_deg", "must be in (0, 30]");
+  if (!(max_translation_m > 0 && max_translation_m <= 2)) bad("max_translation_m", "must be in (0, 2]");
+  if (min_vehicles < 1 || min_vehicles > 100) bad("min_vehicles", "must be in [1, 100]");
 }
 
 std::vector<OutlineSample> outline_samples(const std::vector<PosedVehicle>& vehicles, const Pinhole& camera,
@@ -164,7 +175,7 @@ std::vector<OutlineSample> outline_samples(const std::vector<PosedVehicle>& vehi
       const Eigen::Vector3d d = e.b_in_world - e.a_in_world;
       if (!(len_px > 1e-6) || !(d.norm() > 1e-9)) continue;
       const int n = std::max(1, static_cast<int>(len_px / o.sample_spacing_px));
-      for (int k = 0; k < n; ++k) out.push_back({e.a_in_world + d * ((k + 0.5) / n), d.normalized()});
+      for (int k = 0; k < n; ++k) out.push_back({e.a_in_world + d * ((k + 0.5) / n), d.normalized(), static_cast<int>(i)});
     }
   }
   return out;
@@ -201,11 +212,16 @@ OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicl
                                           std::to_string(camera.height));
   const std::vector<OutlineSample> samples = outline_samples(vehicles, camera, start, o);
   std::size_t in_image = 0;
+  std::vector<int> per_vehicle(vehicles.size(), 0);
   for (const OutlineSample& s : samples)
-    if (const auto c = project(camera, start * s.point); c && camera.contains(*c)) ++in_image;
+    if (const auto c = project(camera, start * s.point); c && camera.contains(*c)) ++in_image, ++per_vehicle[static_cast<std::size_t>(s.vehicle)];
   if (in_image < 50)
     throw InputError(source, "vehicles", "only " + std::to_string(in_image) +
                                              " outline samples of the fitted vehicles fall in the camera's image (at least 50 needed)");
+  const int seen = static_cast<int>(std::count_if(per_vehicle.begin(), per_vehicle.end(), [](int n) { return n >= 20; }));
+  if (seen < o.min_vehicles)
+    throw InputError(source, "vehicles", std::to_string(seen) + " fitted vehicle(s) outlined in the camera's image (at least " +
+                                             std::to_string(o.min_vehicles) + " needed: one leaves the roll about its line of sight free)");
   OutlineAlignmentResult r;
   r.samples = samples.size();
   // With the translation held, rotations turn about the camera's centre.
@@ -234,7 +250,7 @@ OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicl
                            for (int i = 0; i < 6; ++i) q[static_cast<std::size_t>(i)] = p[i];
                            return outline_error(samples, g, camera, moved(start, pivot, q), o.tangential_weight);
                          },
-                         &r.evaluations, o.max_evaluations};
+                         &r.evaluations, o.max_evaluations, o.max_rotation_deg * kDeg, o.max_translation_m};
     if (finest) r.start_error = outline_error(samples, g, camera, start, o.tangential_weight);
     const double first_rotation = (finest ? o.fine_rotation_deg : o.initial_rotation_deg) * kDeg;
     std::vector<Vec6> axes;

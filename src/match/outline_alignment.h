@@ -69,6 +69,14 @@ struct OutlineAlignmentOptions {
   // stood 17-31 m away (docs/lidar-fit.md, "Extrinsic").
   std::array<bool, 6> free{true, true, true, false, false, false};
   int max_evaluations = 20000;
+  // The search stays within this of the start (rotation angle, degrees; translation,
+  // metres): the rig's extrinsic is known to a degree or so, and where the vehicles
+  // leave a direction unconstrained (one vehicle far away: the roll about its line of
+  // sight) the search would otherwise walk on (the KITTI 000001 truck at 69 m: 36 deg).
+  double max_rotation_deg = 2.0, max_translation_m = 0.1;
+  // At least this many vehicles with 20 samples or more in the image: one vehicle's
+  // outline leaves the roll about its line of sight nearly free.
+  int min_vehicles = 2;
   // Throws InputError("<outline alignment>", key, ...) for a value out of range.
   void validate() const;
 };
@@ -84,6 +92,7 @@ struct PosedVehicle {
 struct OutlineSample {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d along = Eigen::Vector3d::UnitX();
+  int vehicle = 0;  // index into the vehicles given
 };
 
 // The samples above of every vehicle seen by `camera` at `camera_from_lidar`, each
@@ -105,7 +114,8 @@ struct OutlineAlignmentResult {
 
 // Aligns from `start` (above). `image`: the camera's image (8- or 16-bit, grey or
 // colour) of the pinhole's size. Throws InputError(source, ...) when the image is empty
-// or not the pinhole's size, or fewer than 50 outline samples fall in the image.
+// or not the pinhole's size, fewer than 50 outline samples fall in the image, or fewer
+// than min_vehicles vehicles have 20 there.
 OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicles, const cv::Mat& image, const Pinhole& camera,
                                          const Rigid3& start, const OutlineAlignmentOptions& options,
                                          const std::string& source = "<outline alignment>");
