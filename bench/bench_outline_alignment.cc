@@ -366,6 +366,7 @@ int main(int argc, char** argv) {
             std::filesystem::create_directories(a.png_dir);
             std::vector<Eigen::Vector3f> none;
             write_overlay(a.png_dir + "/sim_" + std::to_string(f) + "_truth.png", frame.image.rgb, camera, truth, none, fitted);
+            write_overlay(a.png_dir + "/sim_" + std::to_string(f) + "_start.png", frame.image.rgb, camera, start, none, fitted);
             write_overlay(a.png_dir + "/sim_" + std::to_string(f) + "_result.png", frame.image.rgb, camera, r.camera_from_lidar, none, fitted);
           }
         }
