@@ -90,13 +90,14 @@ void print_ground(const MatchResult& r) {
 // Each camera's alignment to the fitted vehicles' outlines (--align-cameras).
 void print_alignments(const std::vector<CameraAlignment>& alignments, const std::string& mode) {
   if (mode.empty()) return;
-  if (alignments.empty()) std::cout << "camera alignment: no colour camera sees a fitted vehicle\n";
+  if (alignments.empty()) std::cout << "camera alignment: no colour camera sees a fit whose verdict is matched\n";
   for (const CameraAlignment& c : alignments) {
-    std::cout << "camera " << c.camera << " aligned (" << mode << ") to " << c.vehicles.size() << " vehicle(s)";
     if (!c.skipped.empty()) {
-      std::cout << ": skipped, " << c.skipped << "\n";
+      std::cout << "camera " << c.camera << " not aligned (" << c.vehicles.size() << " matched fit(s) in view; kept as it was): "
+                << c.skipped << "\n";
       continue;
     }
+    std::cout << "camera " << c.camera << " aligned (" << mode << ") to " << c.vehicles.size() << " vehicle(s)";
     std::cout << std::fixed << std::setprecision(3) << ", " << c.result.samples << " outline samples: outline error "
               << c.result.start_error << " -> " << c.result.error << "; turned " << c.change.rotation_deg << " deg, moved "
               << c.change.translation_m << " m";

@@ -231,7 +231,7 @@ TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
   // One vehicle: by default too few to align to, the camera skipped and kept.
   const Result one = run(dir, "match scene/scene.yaml --init truth --out kept.yaml --align-cameras rotation");
   ASSERT_EQ(one.status, 0) << one.err;
-  EXPECT_NE(one.out.find("skipped, "), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("camera cam2 not aligned (1 matched fit(s) in view; kept as it was)"), std::string::npos) << one.out;
   EXPECT_NE(one.out.find("at least 2 needed"), std::string::npos) << one.out;
   {
     const mv::Rig rb = mv::load_scene(dir.file("scene/scene.yaml")).rig(), rk = mv::load_scene(dir.file("kept.yaml")).rig();

@@ -282,10 +282,9 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
       p = descend(p, taus, e);
       rivals.push_back({moved(start, p), e});
     }
-  // A rival that fits better is NOT taken as the result: on the real frames a class
-  // mesh turned 180 degrees often fits its vehicle's points better than the right way
-  // round (taking it, the nuScenes truck fell from 5/5 to 0/5 within 0.3 m and 5 deg,
-  // and 14 of 17 "matched" library fits were wrong); it makes the heading ambiguous.
+  // A rival that fits better only makes the heading ambiguous, it does not replace the
+  // fit: a class mesh turned 180 degrees often fits a real vehicle's points better
+  // (docs/lidar-fit.md, "Confidence").
   total(best.world_from_model, o, &best.counted);
   best.confidence = lidar_fit_confidence(best, static_cast<int>(points.size()), o, [&](const std::array<double, 6>& q) {
     ++evaluations;
