@@ -27,11 +27,13 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // across the view shift every vehicle alike in the image: their combination that keeps
 // the vehicles in place is a long narrow valley an axis-wise search crawls along; about
 // the pivot, that valley is the rotation's axis itself.
-Rigid3 moved(const Rigid3& start, const Eigen::Vector3d& pivot, const std::array<double, 6>& x) {
-  const Eigen::Vector3d w(x[0], x[1], x[2]);
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+Rigid3 moved(const Rigid3& start, const Eigen::Vector3d& pivot, const Vec6& x) {
+  const Eigen::Vector3d w = x.head<3>();
   const double angle = w.norm();
   const Eigen::Quaterniond q = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
-  return Rigid3((q * start.rotation).normalized(), q * (start.translation - pivot) + pivot + Eigen::Vector3d(x[3], x[4], x[5]));
+  return Rigid3((q * start.rotation).normalized(), q * (start.translation - pivot) + pivot + x.tail<3>());
 }
 
 // The samples' bounding box in the image grown by margin pixels, clipped to the image.
@@ -47,8 +49,6 @@ cv::Rect samples_window(const std::vector<OutlineSample>& samples, const Pinhole
                    static_cast<int>(hi_u - lo_u) + 2 * margin + 1, static_cast<int>(hi_v - lo_v) + 2 * margin + 1);
   return r & cv::Rect(0, 0, k.width, k.height);
 }
-
-using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 // The error counted against a budget of evaluations.
 struct Budgeted {
@@ -245,11 +245,7 @@ OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicl
     go.blur_px = o.blur_px[level];
     go.gradient_upsample = finest ? o.gradient_upsample : 1;
     const GradientImage g = make_gradient_image(image, go, finest ? window : cv::Rect());
-    const Budgeted error{[&](const Vec6& p) {
-                           std::array<double, 6> q;
-                           for (int i = 0; i < 6; ++i) q[static_cast<std::size_t>(i)] = p[i];
-                           return outline_error(samples, g, camera, moved(start, pivot, q), o.tangential_weight);
-                         },
+    const Budgeted error{[&](const Vec6& p) { return outline_error(samples, g, camera, moved(start, pivot, p), o.tangential_weight); },
                          &r.evaluations, o.max_evaluations, o.max_rotation_deg * kDeg, o.max_translation_m};
     if (finest) r.start_error = outline_error(samples, g, camera, start, o.tangential_weight);
     const double first_rotation = (finest ? o.fine_rotation_deg : o.initial_rotation_deg) * kDeg;
@@ -265,9 +261,7 @@ OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicl
     for (int round = 0; round < 2; ++round) x = pattern_search(error, x, fx, principal_steps(error, x, fx, o.free, unit), floor);
     if (finest) r.error = fx;
   }
-  std::array<double, 6> q;
-  for (int i = 0; i < 6; ++i) q[static_cast<std::size_t>(i)] = x[i];
-  r.camera_from_lidar = moved(start, pivot, q);
+  r.camera_from_lidar = moved(start, pivot, x);
   return r;
 }
 
