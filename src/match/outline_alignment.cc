@@ -41,7 +41,7 @@ cv::Rect samples_window(const std::vector<OutlineSample>& samples, const Pinhole
   double lo_u = k.width, lo_v = k.height, hi_u = 0, hi_v = 0;
   for (const OutlineSample& s : samples) {
     const std::optional<Eigen::Vector2d> c = project(k, x * s.point);
-    if (!c) continue;
+    if (!c || !k.contains(*c)) continue;  // (off the image: no gradient to window, and no int overflow)
     lo_u = std::min(lo_u, c->x()), lo_v = std::min(lo_v, c->y());
     hi_u = std::max(hi_u, c->x()), hi_v = std::max(hi_v, c->y());
   }
