@@ -55,10 +55,8 @@ struct Budgeted {
   std::function<double(const Vec6&)> f;
   int* evaluations;
   int max_evaluations;
-  double max_rotation_rad, max_translation_m;  // the search's bounds around the start
   double operator()(const Vec6& x) const {
     ++*evaluations;
-    if (x.head<3>().norm() > max_rotation_rad || x.tail<3>().norm() > max_translation_m) return std::numeric_limits<double>::infinity();
     return f(x);
   }
   bool spent() const { return *evaluations >= max_evaluations; }
@@ -245,8 +243,17 @@ OutlineAlignmentResult align_by_outlines(const std::vector<PosedVehicle>& vehicl
     go.blur_px = o.blur_px[level];
     go.gradient_upsample = finest ? o.gradient_upsample : 1;
     const GradientImage g = make_gradient_image(image, go, finest ? window : cv::Rect());
-    const Budgeted error{[&](const Vec6& p) { return outline_error(samples, g, camera, moved(start, pivot, p), o.tangential_weight); },
-                         &r.evaluations, o.max_evaluations, o.max_rotation_deg * kDeg, o.max_translation_m};
+    // Outside the bounds (the camera turned or its centre moved too far from the start's)
+    // nothing is better.
+    const Eigen::Vector3d start_centre = start.inverse().translation;
+    const Budgeted error{[&](const Vec6& p) {
+                           const Rigid3 x = moved(start, pivot, p);
+                           if (extrinsic_error(x, start).rotation_deg > o.max_rotation_deg ||
+                               (x.inverse().translation - start_centre).norm() > o.max_translation_m)
+                             return std::numeric_limits<double>::infinity();
+                           return outline_error(samples, g, camera, x, o.tangential_weight);
+                         },
+                         &r.evaluations, o.max_evaluations};
     if (finest) r.start_error = outline_error(samples, g, camera, start, o.tangential_weight);
     const double first_rotation = (finest ? o.fine_rotation_deg : o.initial_rotation_deg) * kDeg;
     std::vector<Vec6> axes;

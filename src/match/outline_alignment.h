@@ -69,8 +69,8 @@ struct OutlineAlignmentOptions {
   // stood 17-31 m away (docs/lidar-fit.md, "Extrinsic").
   std::array<bool, 6> free{true, true, true, false, false, false};
   int max_evaluations = 20000;
-  // The search stays within this of the start (rotation angle, degrees; translation,
-  // metres): the rig's extrinsic is known to a degree or so, and where the vehicles
+  // The search stays within this of the start (the camera's turn, degrees; its centre's
+  // move, metres): the rig's extrinsic is known to a degree or so, and where the vehicles
   // leave a direction unconstrained (one vehicle far away: the roll about its line of
   // sight) the search would otherwise walk on (the KITTI 000001 truck at 69 m: 36 deg).
   double max_rotation_deg = 2.0, max_translation_m = 0.1;
