@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "apps/cli_checks.h"
 #include "apps/commands.h"
@@ -113,14 +114,17 @@ int run_lidar(const MatchArgs& a, const Scene& scene, const MatchOptions& option
   // (--align-cameras is checked in run: it is for lidar scenes only.)
   if (!a.trace.empty()) throw InputError("<command line>", "--trace", "is not written for a lidar fit yet");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<LidarModelFit> fits = fit_scene_to_lidar(scene, options.init, options.seed);
+  // The sweep and images are read once when the cameras are aligned too.
+  const std::optional<SceneData> data = a.align_cameras.empty() ? std::nullopt : std::optional<SceneData>(load_scene_data(scene));
+  const std::vector<LidarModelFit> fits =
+      data ? fit_scene_to_lidar(scene, *data, options.init, options.seed) : fit_scene_to_lidar(scene, options.init, options.seed);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<CameraAlignment> alignments;
-  if (!a.align_cameras.empty()) {
+  if (data) {
     OutlineAlignmentOptions ao;
     if (a.align_cameras == "all") ao.free = {true, true, true, true, true, true};
     ao.min_vehicles = a.align_min_vehicles;
-    alignments = align_cameras_to_fits(scene, load_scene_data(scene), fits, ao);
+    alignments = align_cameras_to_fits(scene, *data, fits, ao);
   }
   const double s_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   save_scene(with_aligned_cameras(with_fitted_poses(scene, fits), alignments), a.out);

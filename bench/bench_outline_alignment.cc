@@ -209,10 +209,7 @@ int run_real(const Args& a) {
     const SceneData data = load_scene_data(scene);
     const Rig rig = scene.rig();
     const LidarInWorld lidar = lidar_in_world(scene, data);
-    std::size_t lidar_index = 0;
-    for (std::size_t i = 0; i < rig.sensors().size(); ++i)
-      if (rig.sensor(i).kind == SensorKind::range) lidar_index = i;
-    const Rigid3 lidar_from_world = rig.sensor_from_world(lidar_index);
+    const Rigid3 lidar_from_world = rig.sensor_from_world(*lidar_of(scene));
     std::vector<Eigen::Vector3f> cloud_in_lidar;
     for (const Eigen::Vector3f& p : lidar.points) cloud_in_lidar.push_back((lidar_from_world * p.cast<double>()).cast<float>());
     std::vector<PosedVehicle> fitted;

@@ -8,7 +8,6 @@
 #include "geometry/error.h"
 
 namespace mv {
-namespace {
 
 std::optional<std::size_t> lidar_of(const Scene& scene) {
   for (std::size_t i = 0; i < scene.sensors.size(); ++i)
@@ -18,8 +17,6 @@ std::optional<std::size_t> lidar_of(const Scene& scene) {
     }
   return std::nullopt;
 }
-
-}  // namespace
 
 bool has_lidar(const Scene& scene) { return lidar_of(scene).has_value(); }
 
@@ -38,7 +35,10 @@ LidarInWorld lidar_in_world(const Scene& scene, const SceneData& data) {
   return out;
 }
 
-std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {
+namespace {
+
+// The request's own checks, before any data is read.
+void check_lidar_fit(const Scene& scene, MatchInit init, const LidarFitOptions& options) {
   options.validate();
   const std::string file = scene.path.empty() ? "<scene>" : scene.path;
   if (!lidar_of(scene)) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
@@ -47,7 +47,19 @@ std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init
   const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
   if ((init == MatchInit::truth || init == MatchInit::perturb) && !has_truth)
     throw InputError(file, "truth", std::string("--init ") + to_string(init) + " needs the models' true poses in the scene");
-  const SceneData data = load_scene_data(scene);
+}
+
+}  // namespace
+
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed, const LidarFitOptions& options) {
+  check_lidar_fit(scene, init, options);
+  return fit_scene_to_lidar(scene, load_scene_data(scene), init, seed, options);
+}
+
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, const SceneData& data, MatchInit init, std::uint64_t seed,
+                                              const LidarFitOptions& options) {
+  check_lidar_fit(scene, init, options);
+  const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
   const LidarInWorld lidar = lidar_in_world(scene, data);
   std::vector<LidarModelFit> out;
   for (std::size_t m = 0; m < scene.models.size(); ++m) {
@@ -118,10 +130,9 @@ std::vector<CameraAlignment> align_cameras_to_fits(const Scene& scene, const Sce
       out.push_back(std::move(a));
       continue;
     }
-    a.camera_from_lidar = a.result.camera_from_lidar;
-    a.change = extrinsic_error(a.camera_from_lidar, a.start);
+    a.change = extrinsic_error(a.result.camera_from_lidar, a.start);
     if (const auto truth = true_camera_from_lidar(c)) {
-      a.error = extrinsic_error(a.camera_from_lidar, *truth);
+      a.error = extrinsic_error(a.result.camera_from_lidar, *truth);
       a.start_error = extrinsic_error(a.start, *truth);
     }
     out.push_back(std::move(a));
@@ -135,7 +146,7 @@ Scene with_aligned_cameras(Scene scene, const std::vector<CameraAlignment>& alig
   const Rigid3 lidar_from_platform = scene.sensors[*l].sensor.sensor_from_platform;
   for (const CameraAlignment& a : alignments)
     if (a.skipped.empty() && a.sensor < scene.sensors.size())
-      scene.sensors[a.sensor].sensor.sensor_from_platform = a.camera_from_lidar * lidar_from_platform;
+      scene.sensors[a.sensor].sensor.sensor_from_platform = a.result.camera_from_lidar * lidar_from_platform;
   return scene;
 }
 

@@ -2,10 +2,10 @@
 // `modelview match` on a scene whose range sensor is a lidar (a spinning lidar or
 // unordered points: KITTI, nuScenes, PCD/PLY imports, simulated KITTI frames): every
 // model is fitted to the lidar's points alone (match/lidar_fit.h), each from its own
-// start. The cameras do not enter yet, nor do the sensors' alignment or a joint search
-// over several objects (issue 15). After the fits, each colour camera's extrinsic can
-// be aligned to the fitted vehicles' outlines (align_cameras_to_fits,
-// match/outline_alignment.h), shared by every vehicle that camera sees.
+// start. After the fits, each colour camera's extrinsic can be aligned to the fitted
+// vehicles' outlines (align_cameras_to_fits, match/outline_alignment.h), shared by
+// every vehicle that camera sees. The cameras do not enter the pose search, nor is
+// there one joint search over the poses and the extrinsic (issue 15).
 #pragma once
 
 #include <cstdint>
@@ -19,7 +19,10 @@
 
 namespace mv {
 
-// Whether the scene's first range sensor is a lidar (then match works through this).
+// The index (into scene.sensors) of the scene's first range sensor when it is a lidar
+// (a spinning lidar or unordered points), else none; has_lidar: whether there is one
+// (then match works through this).
+std::optional<std::size_t> lidar_of(const Scene& scene);
 bool has_lidar(const Scene& scene);
 
 // The first lidar's points in the world frame (metres) and the lidar's origin there.
@@ -44,6 +47,10 @@ struct LidarModelFit {
 // without a lidar or its data, or init `headings` / `truth` where there is no truth.
 std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed,
                                               const LidarFitOptions& options = {});
+// The same on the scene's data already loaded (load_scene_data), for a caller that
+// needs it again (align_cameras_to_fits).
+std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, const SceneData& data, MatchInit init, std::uint64_t seed,
+                                              const LidarFitOptions& options = {});
 
 // The scene with each model at its fitted pose (the truth kept).
 Scene with_fitted_poses(Scene scene, const std::vector<LidarModelFit>& fits);
@@ -52,8 +59,8 @@ struct CameraAlignment {
   std::string camera;                   // RigSensor::name
   std::size_t sensor = 0;               // index into scene.sensors
   std::vector<std::string> vehicles;    // the fitted models it was aligned to
-  Rigid3 start, camera_from_lidar;      // the scene's extrinsic and the aligned one
-  OutlineAlignmentResult result;
+  Rigid3 start;                         // the scene's extrinsic (camera_from_lidar)
+  OutlineAlignmentResult result;        // the aligned one: result.camera_from_lidar
   ExtrinsicError change;                // aligned against the scene's
   std::optional<ExtrinsicError> error;  // aligned against the truth's, when the scene has it
   std::optional<ExtrinsicError> start_error;  // the scene's against the truth's
