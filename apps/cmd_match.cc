@@ -38,7 +38,7 @@ MatchOptions match_options(const MatchArgs& a) {
   apply_match_option_assignments(options, a.assignments);
   if (a.init_flag->count() > 0) {
     const auto init = match_init_from_string(a.init);
-    if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose or headings; got '" + a.init + "'");
+    if (!init) throw InputError("<command line>", "--init", "expected truth, perturb, pose, headings or detect; got '" + a.init + "'");
     options.init = *init;
   }
   if (a.seed_flag->count() > 0) options.seed = a.seed;
@@ -203,7 +203,7 @@ Command add_match_command(CLI::App& modelview) {
   auto a = std::make_shared<MatchArgs>();
   CLI::App* c = modelview.add_subcommand("match", "Recover the model's pose and the sensor offsets from color, FLIR and LADAR together");
   c->add_option("scene", a->scene, "scene file with data files (docs/scene-format.md)");
-  a->init_flag = c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed) or headings")
+  a->init_flag = c->add_option("--init", a->init, "start: pose (the scene's), truth, perturb (truth moved at random, --seed), headings, or detect (no pose given: found in the range data)")
                      ->capture_default_str();
   a->seed_flag = c->add_option("--seed", a->seed, "seed for --init perturb")->capture_default_str()->check(whole_number_check());
   c->add_option("--out", a->out, "result scene file (written atomically)");

@@ -29,6 +29,7 @@ Command add_view_command(CLI::App& modelview);  // apps/cmd_view.cc
 Command add_simulate_command(CLI::App& modelview);  // apps/cmd_simulate.cc
 Command add_match_command(CLI::App& modelview);  // apps/cmd_match.cc
 Command add_import_command(CLI::App& modelview);  // apps/cmd_import.cc
+Command add_recognize_command(CLI::App& modelview);  // apps/cmd_recognize.cc
 
 // What `modelview info` prints: every sensor (intrinsics in pixels, fields of view in
 // radians and degrees as in the paper's Table 1, data file), the rig (platform_from_world,

@@ -2,6 +2,8 @@
 // write, and their refusals of bad input (exit 2, nothing overwritten).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "apps/cli_test_support.h"
 #include "scene/scene.h"
 #include "sensor/range_image.h"
@@ -260,6 +262,39 @@ TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
   const Result paper = run(dir, "match frames/scene.yaml --init truth --out p.yaml --align-cameras rotation");
   EXPECT_EQ(paper.status, 2) << paper.out;
   EXPECT_NE(paper.err.find("--align-cameras"), std::string::npos) << paper.err;
+}
+
+// `modelview recognize` on an imported KITTI-format frame: the vehicle found with no pose
+// given, named among the built-ins, and written as the result scene's model at its pose.
+TEST(SimulateCli, RecognizeNamesTheVehicleAndWritesItsPose) {
+  TempDir dir;
+  const Result sim = run(dir, "simulate --format kitti --out kitti --vehicle apc --range 14 --heading 30 --seed 5 --lidar-azimuth-step 0.2");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  dir.write("lib.yaml", "modelview_models: 1\nmodels:\n  - name: vehicle\n    source: builtin:apc\n");
+  ASSERT_EQ(run(dir, "import kitti kitti --frame 000000 --library lib.yaml --out scene/scene.yaml").status, 0);
+  const Result r = run(dir, "recognize scene/scene.yaml --models builtin:tank,builtin:apc,builtin:truck --out r.yaml --scene-out rs.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1. apc"), std::string::npos) << r.out;
+  const std::string text = slurp(dir.file("r.yaml"));
+  EXPECT_NE(text.find("modelview_recognition: 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("model: apc"), std::string::npos) << text;
+  const mv::Scene truth = mv::load_scene(dir.file("scene/scene.yaml")), found = mv::load_scene(dir.file("rs.yaml"));
+  ASSERT_EQ(found.models.size(), 1u);
+  EXPECT_EQ(found.models[0].name, "apc-0");
+  ASSERT_TRUE(truth.truth && truth.truth->world_from_model.size() == 1);
+  const mv::Rigid3& t = truth.truth->world_from_model[0];
+  const mv::Rigid3& f = found.models[0].world_from_model;
+  EXPECT_LT(std::hypot(f.translation.x() - t.translation.x(), f.translation.z() - t.translation.z()), 0.3);
+  const double turn_deg = f.rotation.angularDistance(t.rotation) * 180 / M_PI;
+  EXPECT_TRUE(turn_deg < 5 || turn_deg > 175) << turn_deg;  // a lidar may not tell front from back: "ambiguous" then
+  // Bad input: a missing model file, an output that is an input, a scene without range data.
+  expect_refused(run(dir, "recognize scene/scene.yaml --models missing.obj --out x.yaml"), "missing.obj");
+  expect_refused(run(dir, "recognize scene/scene.yaml --models builtin:apc --out scene/scene.yaml"), "--out");
+  expect_refused(run(dir, "recognize scene/scene.yaml --models builtin:nothing --out x.yaml"), "nothing");
+  ASSERT_EQ(run(dir, "simulate --out frames --range 100 --heading 30 --seed 2").status, 0);
+  dir.write("optical.yaml", "modelview_scene: 2\nsensors: []\nmodels: []\n");
+  EXPECT_EQ(run(dir, "recognize optical.yaml --models builtin:apc --out x.yaml").status, 2);
+  EXPECT_FALSE(fs::exists(dir.file("x.yaml")));
 }
 
 }  // namespace

@@ -125,10 +125,11 @@ void LidarDetectOptions::validate() const {
   if (!(min_low_fraction >= 0 && min_low_fraction <= 1)) bad("min_low_fraction", "must be in [0, 1]");
   if (min_points < 1 || min_points > 1000000) bad("min_points", "must be in [1, 1000000]");
   if (!(max_range_m > 0 && max_range_m <= 1000)) bad("max_range_m", "must be in (0, 1000] metres");
+  if (!(angular_spacing_rad >= 0 && angular_spacing_rad <= 0.05)) bad("angular_spacing_rad", "must be in [0, 0.05] radians");
 }
 
 std::vector<LidarDetection> detect_vehicles_in_lidar(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& lidar,
-                                                     const LidarDetectOptions& o) {
+                                                     const LidarDetectOptions& o, std::vector<LidarRejection>* rejected) {
   o.validate();
   std::vector<std::uint8_t> used(cloud.size(), 0);
   for (std::size_t n = 0; n < cloud.size(); ++n) {
@@ -159,8 +160,11 @@ std::vector<LidarDetection> detect_vehicles_in_lidar(const std::vector<Eigen::Ve
       const Cell c = stack.back();
       stack.pop_back();
       cluster.push_back(c);
-      for (int di = -1; di <= 1; ++di)
-        for (int dk = -1; dk <= 1; ++dk) {
+      // How far apart the sensor's returns lie here, in cells.
+      const double range = std::hypot((c.i + 0.5) * o.cell_m - lidar.x(), (c.k + 0.5) * o.cell_m - lidar.z());
+      const int reach = std::clamp(static_cast<int>(std::ceil(1.5 * range * o.angular_spacing_rad / o.cell_m)), 1, 8);
+      for (int di = -reach; di <= reach; ++di)
+        for (int dk = -reach; dk <= reach; ++dk) {
           const CellKey k = key_of(c.i + di, c.k + dk);
           if (!marked.count(k) || visited.count(k)) continue;
           visited[k] = true;
@@ -177,12 +181,29 @@ std::vector<LidarDetection> detect_vehicles_in_lidar(const std::vector<Eigen::Ve
         xz.emplace_back(cloud[n].x(), cloud[n].z()), ground_sum += g;
         if (above <= o.low_band_m) low.push_back(xz.back());
       }
-    if (static_cast<int>(xz.size()) < o.min_points || top > o.max_top_m || top < o.min_top_m) continue;
+    if (xz.empty()) continue;
     const LidarDetection d = describe(xz, top, ground_sum / static_cast<double>(xz.size()));
-    if (d.length_m < o.min_length_m || d.length_m > o.max_length_m || d.width_m < o.min_width_m || d.width_m > o.max_width_m) continue;
+    const auto reject = [&](const char* why) {
+      if (rejected && xz.size() >= 5) rejected->push_back({d, why});
+    };
+    if (static_cast<int>(xz.size()) < o.min_points) {
+      reject("points");
+      continue;
+    }
+    if (top > o.max_top_m || top < o.min_top_m) {
+      reject("top");
+      continue;
+    }
+    if (d.length_m < o.min_length_m || d.length_m > o.max_length_m || d.width_m < o.min_width_m || d.width_m > o.max_width_m) {
+      reject("footprint");
+      continue;
+    }
     // A vehicle's side reaches down to the ground along its length; a tree's low returns
     // are its trunk's.
-    if (low.size() < 2 || footprint_length(low, xz) < o.min_low_fraction * d.length_m) continue;
+    if (low.size() < 2 || footprint_length(low, xz) < o.min_low_fraction * d.length_m) {
+      reject("low band");
+      continue;
+    }
     out.push_back(d);
   }
   const auto range = [&](const LidarDetection& d) { return std::hypot(d.centre.x() - lidar.x(), d.centre.z() - lidar.z()); };

@@ -12,7 +12,8 @@
 //     cell a vehicle covers (its lowest return the vehicle's underside or nothing) takes
 //     its neighbours' ground, and a slope is followed cell by cell.
 //  2. Returns between min_height_m and max_height_m above the ground mark cell_m cells;
-//     8-connected marked cells form a cluster.
+//     8-connected marked cells form a cluster (connected over more cells where the
+//     sensor's returns lie farther apart than a cell: angular_spacing_rad).
 //  3. A cluster is kept when its returns number at least min_points, its highest
 //     return (any height) lies between min_top_m and max_top_m above the ground, its
 //     footprint (the smallest-area rectangle around its returns, directions every 0.5
@@ -24,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace mv {
@@ -40,8 +42,16 @@ struct LidarDetectOptions {
   // no higher than 2.4 m at 20 m, so a tree's canopy looks as low as a truck.)
   double low_band_m = 1.0, min_low_fraction = 0.5;
   double min_length_m = 2.0, max_length_m = 14.0;  // footprint along its principal axis
-  double min_width_m = 0.8, max_width_m = 4.0;     // and across it
+  // and across it: a vehicle seen square-on shows one side, a footprint 0.2-0.6 m wide
+  // (KITTI-format frames, seed 2: an APC at 26 m, 3.1 x 0.6 m); a tank with its gun
+  // across its hull is 4.1 m wide.
+  double min_width_m = 0.2, max_width_m = 4.5;
   int min_points = 20;
+  // The sensor's angular spacing between neighbouring returns (radians; 0: unknown).
+  // Returns farther apart than a cell do not mark neighbouring cells: the paper's LADAR
+  // (2.3 mrad) spaces them 0.45 m at 200 m. A cell at range r then joins the marked
+  // cells within ceil(1.5 r spacing / cell_m) cells of it, not only its 8 neighbours.
+  double angular_spacing_rad = 0;
   // Returns farther from the lidar (horizontally) are left out: beyond 60 m a tree's
   // trunk is one or two beams of a 64-beam lidar and the low-band test no longer tells
   // it from a vehicle's side (simulated KITTI frame: four tree candidates at 70-78 m).
@@ -62,8 +72,17 @@ struct LidarDetection {
   double ground_y = 0;                               // the ground's height there, W
 };
 
+// A cluster that was not kept, and the test it failed (for diagnosis: bench_recognize
+// --diag prints those near a missed vehicle).
+struct LidarRejection {
+  LidarDetection cluster;  // as far as it was described (centre and points always)
+  std::string reason;      // "points", "top", "footprint", "low band"
+};
+
 // Candidates (above) among `cloud_in_world`, seen from `lidar_in_world`; nearest first.
+// `rejected` (optional) receives every cluster of at least 5 returns that was not kept.
 std::vector<LidarDetection> detect_vehicles_in_lidar(const std::vector<Eigen::Vector3f>& cloud_in_world,
-                                                     const Eigen::Vector3d& lidar_in_world, const LidarDetectOptions& options = {});
+                                                     const Eigen::Vector3d& lidar_in_world, const LidarDetectOptions& options = {},
+                                                     std::vector<LidarRejection>* rejected = nullptr);
 
 }  // namespace mv

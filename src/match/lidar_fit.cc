@@ -105,9 +105,11 @@ class SurfaceSamples {
   std::array<Grid, 3> grids_;  // finest first; the last one's cell is kFar
 };
 
-// The model's ray scene and surface samples in its own frame, built once per fit;
+}  // namespace
+
+// The model's ray scene and surface samples in its own frame, built once per model;
 // points and rays are brought into it.
-struct ModelRays {
+struct LidarFitModel::ModelRays {
   const Model& model;
   RayScene scene;
   SurfaceSamples surface;
@@ -143,6 +145,9 @@ struct ModelRays {
     return points.empty() ? 1.0 : sum / static_cast<double>(points.size());
   }
 };
+
+
+namespace {
 
 Rigid3 moved(const Rigid3& start, const std::array<double, 6>& p) {
   const Eigen::Quaterniond turn = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitZ()) *
@@ -188,17 +193,52 @@ double camera_silhouette_term(const FeaturePredictor& predictor, const FitCamera
   return n ? 1 - sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+LidarFitModel::LidarFitModel(const Model& model) : rays_(std::make_unique<ModelRays>(model)) {}
+LidarFitModel::~LidarFitModel() = default;
+const Model& LidarFitModel::model() const { return rays_->model; }
+double LidarFitModel::error(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
+                            const LidarFitOptions& options, int* counted) const {
+  return rays_->error(world_from_model, points, lidar, options, counted);
+}
+
+LidarFitModel::SeeThrough LidarFitModel::see_through(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points,
+                                                     const Eigen::Vector3d& lidar, double margin_m) const {
+  const Rigid3 model_from_world = world_from_model.inverse();
+  const Eigen::Vector3d origin = model_from_world * lidar;
+  std::vector<Ray> rays(points.size());
+  std::vector<double> range(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d p = model_from_world * points[i];
+    range[i] = (p - origin).norm();
+    rays[i].origin = origin;
+    rays[i].direction = (p - origin) / std::max(range[i], 1e-9);
+  }
+  const auto hits = rays_->scene.intersect(rays);
+  SeeThrough out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!hits[i]) continue;
+    if (range[i] > hits[i]->t + margin_m) ++out.beyond;
+    else if (range[i] >= hits[i]->t - margin_m) ++out.on_surface;
+  }
+  return out;
+}
+
 double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points,
                        const Eigen::Vector3d& lidar, const LidarFitOptions& options, int* counted) {
   options.validate();
-  return ModelRays(model).error(world_from_model, points, lidar, options, counted);
+  return LidarFitModel(model).error(world_from_model, points, lidar, options, counted);
 }
 
 LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud,
                                   const Eigen::Vector3d& lidar, const LidarFitOptions& o, const std::vector<FitCamera>& cameras) {
   o.validate();
-  const ModelRays rays(model);
-  const std::vector<Eigen::Vector3d> points = lidar_region(model, start, cloud, o);
+  return fit_model_to_points(LidarFitModel(model), start, lidar_region(model, start, cloud, o), lidar, o, cameras);
+}
+
+LidarFitResult fit_model_to_points(const LidarFitModel& rays, const Rigid3& start, const std::vector<Eigen::Vector3d>& points,
+                                   const Eigen::Vector3d& lidar, const LidarFitOptions& o, const std::vector<FitCamera>& cameras) {
+  o.validate();
+  const Model& model = rays.model();
   std::unique_ptr<FeaturePredictor> predictor;
   if (o.camera_weight > 0 && !cameras.empty()) predictor = std::make_unique<FeaturePredictor>(model);
   // The lidar term, and the cameras' silhouette terms when asked for (see the header).

@@ -44,6 +44,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,37 @@ LidarFitConfidence lidar_fit_confidence(const LidarFitResult& fit, int region_po
                                         const std::function<double(const std::array<double, 6>&)>& error_at,
                                         const std::vector<LidarFitRival>& rivals = {});
 
+// A model made ready for lidar fits: its ray scene (Embree) and surface samples, in its
+// own frame, built once and used by any number of fits and threads (read-only). Keeps
+// a reference to `model`, which must outlive it.
+class LidarFitModel {
+ public:
+  explicit LidarFitModel(const Model& model);
+  ~LidarFitModel();
+  LidarFitModel(const LidarFitModel&) = delete;
+  LidarFitModel& operator=(const LidarFitModel&) = delete;
+  const Model& model() const;
+  // E (below) at `world_from_model` for `points` (world frame, metres) seen from `lidar`.
+  double error(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
+               const LidarFitOptions& options, int* counted = nullptr) const;
+
+  // Free-space evidence at a pose: of the returns in `points` (world frame, any height,
+  // the ground's too) whose rays from `lidar` meet the model, how many lie on its
+  // surface (within margin_m of where the ray meets it) and how many lie beyond it by
+  // more than margin_m (the sensor saw through where the model would be).
+  struct SeeThrough {
+    int on_surface = 0, beyond = 0;
+    double fraction() const { return on_surface + beyond ? double(beyond) / (on_surface + beyond) : 0.0; }
+  };
+  SeeThrough see_through(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
+                         double margin_m) const;
+
+  struct ModelRays;
+
+ private:
+  std::unique_ptr<ModelRays> rays_;
+};
+
 // E (above) of `model` at `world_from_model` for the points (world frame) seen from
 // `lidar_in_world`; `counted` (optional) receives the number of rays meeting the model.
 double lidar_fit_error(const Model& model, const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points_in_world,
@@ -168,6 +200,13 @@ std::vector<Eigen::Vector3d> lidar_region(const Model& model, const Rigid3& star
 LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const std::vector<Eigen::Vector3f>& cloud_in_world,
                                   const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {},
                                   const std::vector<FitCamera>& cameras = {});
+
+// The same search on region points chosen by the caller (world frame), for errors that
+// must compare across models: recognition (match/recognize.h) fits every model of a
+// library to one candidate's points.
+LidarFitResult fit_model_to_points(const LidarFitModel& model, const Rigid3& start, const std::vector<Eigen::Vector3d>& region_points,
+                                   const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {},
+                                   const std::vector<FitCamera>& cameras = {});
 
 // One camera's silhouette term (above) of `model` at `world_from_model`; NaN when no
 // silhouette sample lands on the image.

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "geometry/error.h"
+#include "match/recognize.h"
 
 namespace mv {
 
@@ -43,7 +44,8 @@ void check_lidar_fit(const Scene& scene, MatchInit init, const LidarFitOptions& 
   const std::string file = scene.path.empty() ? "<scene>" : scene.path;
   if (!lidar_of(scene)) throw InputError(file, "sensors", "has no lidar (a range sensor with lidar: or points:)");
   if (scene.models.empty()) throw InputError(file, "models", "has no model to fit");
-  if (init == MatchInit::headings) throw InputError("<command line>", "--init", "headings is for the paper's rig; a lidar fit starts from pose, truth or perturb");
+  if (init == MatchInit::headings)
+    throw InputError("<command line>", "--init", "headings is for the paper's rig; a lidar fit starts from pose, truth, perturb or detect");
   const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
   if ((init == MatchInit::truth || init == MatchInit::perturb) && !has_truth)
     throw InputError(file, "truth", std::string("--init ") + to_string(init) + " needs the models' true poses in the scene");
@@ -61,12 +63,30 @@ std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, const SceneDat
   check_lidar_fit(scene, init, options);
   const bool has_truth = scene.truth && scene.truth->world_from_model.size() == scene.models.size();
   const LidarInWorld lidar = lidar_in_world(scene, data);
+  // --init detect: the lidar's vehicle candidates, each given to one model (in the
+  // scene's order), the one its screen fits best (match/recognize.h).
+  std::vector<LidarDetection> candidates;
+  std::vector<std::size_t> taken;
+  RecognizeOptions detect_options;
+  if (init == MatchInit::detect) {
+    const Rig rig = scene.rig();
+    detect_options.detect.angular_spacing_rad = footprint_m(rig.sensor(*lidar_of(scene)).model, 1.0);
+    candidates = detect_vehicles_in_lidar(lidar.points, lidar.origin, detect_options.detect);
+  }
   std::vector<LidarModelFit> out;
   for (std::size_t m = 0; m < scene.models.size(); ++m) {
     LidarModelFit f;
     f.model = scene.models[m].name;
     if (has_truth) f.truth = scene.truth->world_from_model[m];
-    f.start = init == MatchInit::pose ? scene.models[m].world_from_model : *f.truth;
+    f.start = init == MatchInit::pose || init == MatchInit::detect ? scene.models[m].world_from_model : *f.truth;
+    if (init == MatchInit::detect) {
+      // A model left without a candidate starts from its scene pose (its verdict says
+      // how that went).
+      if (const auto found = locate_model(LidarFitModel(data.models[m]), candidates, lidar.points, lidar.origin, detect_options, taken)) {
+        f.start = found->world_from_model;
+        taken.push_back(found->candidate);
+      }
+    }
     if (init == MatchInit::perturb) {
       std::mt19937_64 rng(seed * 1000003ull + m);
       std::uniform_real_distribution<double> u(-1, 1);

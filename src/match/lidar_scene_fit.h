@@ -43,7 +43,10 @@ struct LidarModelFit {
 
 // Every model of `scene`: start from its scene pose (MatchInit::pose), its truth
 // (truth), or its truth moved by +-1 m horizontally and +-15 deg of heading at random
-// (perturb; seeded with `seed` and the model's index). Throws InputError for a scene
+// (perturb; seeded with `seed` and the model's index), or where the model's screen
+// fits best among the lidar's vehicle candidates (detect; match/recognize.h; each
+// candidate given to one model, in the scene's order; a model without one starts from
+// its scene pose). Throws InputError for a scene
 // without a lidar or its data, or init `headings` / `truth` where there is no truth.
 std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, MatchInit init, std::uint64_t seed,
                                               const LidarFitOptions& options = {});

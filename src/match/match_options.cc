@@ -81,11 +81,11 @@ MatchOptionField boolean(std::string key, Ref<bool> ref, std::string doc) {
 
 std::vector<MatchOptionField> make_fields() {
   std::vector<MatchOptionField> f;
-  f.push_back({"init", Kind::choice, 0, 0, "start: pose (the scene's), truth, perturb (truth moved at random) or headings",
+  f.push_back({"init", Kind::choice, 0, 0, "start: pose (the scene's), truth, perturb (truth moved at random), headings or detect (found in the range data)",
                [](const MatchOptions& o) { return std::string(to_string(o.init)); },
                [](MatchOptions& o, std::string_view s) {
                  const auto i = match_init_from_string(std::string(s));
-                 if (!i) throw std::invalid_argument("expected pose, truth, perturb or headings, got '" + std::string(s) + "'");
+                 if (!i) throw std::invalid_argument("expected pose, truth, perturb, headings or detect, got '" + std::string(s) + "'");
                  o.init = *i;
                }});
   f.push_back({"seed", Kind::unsigned64, 0, 0, "seed of the perturbed start",

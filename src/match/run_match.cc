@@ -1,4 +1,5 @@
 #include "match/run_match.h"
+#include "match/recognize.h"
 
 #include <chrono>
 #include <cmath>
@@ -20,12 +21,13 @@ const char* to_string(MatchInit i) {
     case MatchInit::truth: return "truth";
     case MatchInit::perturb: return "perturb";
     case MatchInit::headings: return "headings";
+    case MatchInit::detect: return "detect";
   }
   return "?";
 }
 
 std::optional<MatchInit> match_init_from_string(const std::string& s) {
-  for (MatchInit i : {MatchInit::pose, MatchInit::truth, MatchInit::perturb, MatchInit::headings})
+  for (MatchInit i : {MatchInit::pose, MatchInit::truth, MatchInit::perturb, MatchInit::headings, MatchInit::detect})
     if (s == to_string(i)) return i;
   return std::nullopt;
 }
@@ -86,6 +88,39 @@ FeaturePredictor matched_predictor(const Model& model, const Hypothesis& start, 
   return FeaturePredictor(reduced);
 }
 
+namespace {
+
+// MatchInit::detect on the paper's rig: the LADAR image back-projected (eq 16's
+// D(u, v, D)) to W, vehicle candidates detected there with the LADAR's pixel spacing,
+// and the model screened at each (match/recognize.h); the start is the base hypothesis
+// with its platform moved so that the model sits where the best screen put it (the
+// hypothesis keeps the scene's world_from_model, as the truth's does).
+Hypothesis detected_start(const Model& model, const MatchInputs& in, const Hypothesis& base) {
+  if (!base.range || !in.data.range) throw InputError(in.source, "sensors", "--init detect needs range data (a LADAR image) to detect in");
+  const RigSensor& ladar = in.rig.sensor(*base.range);
+  const Rigid3 world_from_ladar = in.rig.sensor_from_world(*base.range).inverse();
+  const RangeImage& r = *in.data.range;
+  std::vector<Eigen::Vector3f> cloud;
+  for (int v = 0; v < r.height; ++v)
+    for (int u = 0; u < r.width; ++u) {
+      const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
+      if (std::isfinite(d) && d > 0) cloud.push_back((world_from_ladar * back_project(ladar.model, Eigen::Vector2d(u, v), d)).cast<float>());
+    }
+  RecognizeOptions ro = recognize_options_for_range_noise(kPaperLadarNoiseM);
+  ro.detect.max_range_m = 1000;
+  ro.detect.angular_spacing_rad = footprint_m(ladar.model, 1.0);
+  const std::vector<LidarDetection> candidates = detect_vehicles_in_lidar(cloud, world_from_ladar.translation, ro.detect);
+  const LidarFitModel prepared(model);
+  const std::optional<LocatedModel> found = locate_model(prepared, candidates, cloud, world_from_ladar.translation, ro);
+  if (!found)
+    throw InputError(in.source, "sensors.range", "--init detect found no vehicle-sized object above the ground in the LADAR image");
+  Rig rig = in.rig;
+  rig.set_platform_from_world(in.rig.platform_from_world() * found->world_from_model * in.world_from_model.inverse());
+  return Hypothesis::from_rig(rig, base.world_from_model);
+}
+
+}  // namespace
+
 MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOptions& o, const TraceSink& sink,
                         const std::atomic<bool>* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -109,6 +144,7 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
       start = *truth;
       if (o.init == MatchInit::perturb) start = truth->moved_to(sample_perturbation(*truth, o.perturbation, o.seed));
       break;
+    case MatchInit::detect: start = detected_start(model, in, base); break;
   }
   if (!start.color && !start.thermal && !start.range) throw InputError(src, "sensors", "the rig has no sensor");
 

@@ -11,7 +11,10 @@
 //   truth     the scene's ground truth (scene.truth) — a search from there should stay;
 //   perturb   the truth moved by a seeded random perturbation (PerturbationRanges);
 //   headings  recognition from a detection: the scene's pose with `headings` evenly
-//             spaced headings about the model's up axis; the best result wins.
+//             spaced headings about the model's up axis; the best result wins;
+//   detect    no pose given: vehicle candidates detected in the range data (LADAR
+//             back-projected, or a lidar's points) and the model screened at each
+//             (match/recognize.h, locate_model); the search starts from the best.
 // Everything is deterministic for a given seed. Frames and units: match/hypothesis.h.
 #pragma once
 
@@ -34,7 +37,7 @@
 
 namespace mv {
 
-enum class MatchInit { pose, truth, perturb, headings };
+enum class MatchInit { pose, truth, perturb, headings, detect };
 const char* to_string(MatchInit i);
 std::optional<MatchInit> match_init_from_string(const std::string& s);
 

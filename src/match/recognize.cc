@@ -1,0 +1,296 @@
+#include "match/recognize.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <iomanip>
+#include <numeric>
+#include <sstream>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "geometry/error.h"
+
+namespace mv {
+
+void RecognizeOptions::validate() const {
+  const auto bad = [](const std::string& key, const std::string& problem) { throw InputError("<recognize>", key, problem); };
+  detect.validate();
+  fit.validate();
+  if (!(region_margin_m >= 0 && region_margin_m <= 10)) bad("region_margin_m", "must be in [0, 10] m");
+  if (screen_points < 20) bad("screen_points", "must be at least 20");
+  if (refine_points < 20) bad("refine_points", "must be at least 20");
+  if (screen_heading_scan_deg.empty()) bad("screen_heading_scan_deg", "needs at least one turn (0: the hypothesis itself)");
+  for (const double t : screen_heading_scan_deg)
+    if (!(std::abs(t) <= 90)) bad("screen_heading_scan_deg", "each turn must be within +-90 degrees");
+  if (screen_tau_m.empty()) bad("screen_tau_m", "needs at least one tau");
+  for (const double t : screen_tau_m)
+    if (!(t > 0 && t <= 10)) bad("screen_tau_m", "each tau must be in (0, 10] m");
+  if (!(screen_floor_m > 0 && screen_floor_m <= 1)) bad("screen_floor_m", "must be in (0, 1] m");
+  if (!(screen_floor_deg > 0 && screen_floor_deg <= 10)) bad("screen_floor_deg", "must be in (0, 10] degrees");
+  if (!(max_error > 0 && max_error <= 1)) bad("max_error", "must be in (0, 1]");
+  if (!(max_see_through >= 0 && max_see_through <= 1)) bad("max_see_through", "must be in [0, 1]");
+  if (!(see_through_margin_m > 0 && see_through_margin_m <= 5)) bad("see_through_margin_m", "must be in (0, 5] m");
+  if (!(max_shift_m >= 0 && max_shift_m <= 10)) bad("max_shift_m", "must be in [0, 10] m");
+  if (refine < 1) bad("refine", "must be at least 1");
+  if (top_k < 1) bad("top_k", "must be at least 1");
+  if (threads < 0 || threads > 1024) bad("threads", "must be in [0, 1024] (0: all cores)");
+}
+
+RecognizeOptions recognize_options_for_range_noise(double sigma_m) {
+  RecognizeOptions o;
+  const double scale = std::max(1.0, 1.5 * sigma_m / o.fit.tau_m);
+  o.fit.tau_m *= scale;
+  for (double& t : o.fit.tau_schedule_m) t *= scale;
+  for (double& t : o.screen_tau_m) t *= scale;
+  return o;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The identity's noise (recognize.h, step 5): E sqrt(2 / N), at least 1e-6.
+double error_noise(double error, int points) { return std::max(1e-6, error * std::sqrt(2.0 / std::max(1, points))); }
+
+// Every k-th of `points`, k the least that leaves at most `most`.
+std::vector<Eigen::Vector3d> every_kth(const std::vector<Eigen::Vector3d>& points, int most) {
+  const std::size_t step = std::max<std::size_t>(1, (points.size() + most - 1) / static_cast<std::size_t>(most));
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < points.size(); i += step) out.push_back(points[i]);
+  return out;
+}
+
+}  // namespace
+
+Rigid3 start_at_candidate(const Model& model, const LidarDetection& d, double heading, const Eigen::Vector3d& origin, double max_shift_m) {
+  const Eigen::Vector3d lo = model.bbox_min(), hi = model.bbox_max(), centre = (lo + hi) / 2;
+  // The footprint's axes (W, x-z): along its long side and across it.
+  const Eigen::Vector3d along(std::cos(d.heading_rad), 0, -std::sin(d.heading_rad)), across(-along.z(), 0, along.x());
+  // The model's extent along each: its length along the long side when it is turned
+  // along it (within 45 degrees), else its width.
+  const double turn = std::abs(std::remainder(heading - d.heading_rad, M_PI));
+  const bool lengthwise = turn < M_PI / 4;
+  const double model_along = lengthwise ? hi.x() - lo.x() : hi.z() - lo.z();
+  const double model_across = lengthwise ? hi.z() - lo.z() : hi.x() - lo.x();
+  Eigen::Vector3d view = d.centre - origin;
+  view.y() = 0;
+  const auto away = [&](const Eigen::Vector3d& axis, double model_extent, double seen_extent) {
+    const double s = view.dot(axis) >= 0 ? 1.0 : -1.0;
+    return axis * (s * std::clamp((model_extent - seen_extent) / 2, 0.0, max_shift_m));
+  };
+  Eigen::Vector3d target = d.centre + away(along, model_along, d.length_m) + away(across, model_across, d.width_m);
+  target.y() = d.ground_y + (centre.y() - lo.y());
+  const Eigen::Quaterniond rotation(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()));
+  return Rigid3(rotation, target - rotation * centre);
+}
+
+std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& d, const std::vector<Eigen::Vector3f>& cloud, double half_diagonal_m,
+                                              double height_m, const RecognizeOptions& o) {
+  const double radius = half_diagonal_m + o.region_margin_m, r2 = radius * radius;
+  const double low = d.ground_y + o.fit.ground_clearance_m, high = d.ground_y + height_m + o.region_margin_m;
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3f& p : cloud) {
+    const double dx = p.x() - d.centre.x(), dz = p.z() - d.centre.z();
+    if (dx * dx + dz * dz > r2 || p.y() < low || p.y() > high) continue;
+    out.push_back(p.cast<double>());
+  }
+  return out;
+}
+
+LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetection& d, const std::vector<Eigen::Vector3d>& region,
+                                   const Eigen::Vector3d& origin, const RecognizeOptions& o) {
+  const std::vector<Eigen::Vector3d> subset = every_kth(region, o.screen_points);
+  LidarFitOptions screen = o.fit;
+  screen.tau_m = o.screen_tau_m.back();
+  screen.tau_schedule_m.assign(o.screen_tau_m.begin(), o.screen_tau_m.end() - 1);
+  screen.rival_headings.clear();
+  for (int i = 0; i < 6; ++i) screen.floor_steps[i] = i < 3 ? o.screen_floor_m : o.screen_floor_deg * M_PI / 180;
+  screen.heading_restarts.clear();
+  const std::vector<double>& headings = d.heading_hypotheses;
+  // Each heading hypothesis has its own start (the shift depends on how the model is
+  // turned), so each is its own fit; the best is kept.
+  LidarFitResult best;
+  bool have = false;
+  LidarFitOptions coarsest = screen;
+  coarsest.tau_m = o.screen_tau_m.front();
+  for (std::size_t k = 0; k < std::max<std::size_t>(1, headings.size()); ++k) {
+    // The footprint's heading can be 20-25 deg off a vehicle's (a tank's gun, an SUV's
+    // mirrors and wheels; KITTI-format frames, seed 2), farther than the fit's first
+    // step reaches: the start is the best of a scan about the hypothesis at the
+    // coarsest tau, a few error evaluations.
+    Rigid3 start;
+    double start_error = 2;
+    for (const double turn_deg : o.screen_heading_scan_deg) {
+      const double h = (headings.empty() ? d.heading_rad : headings[k]) + turn_deg * M_PI / 180;
+      const Rigid3 pose = start_at_candidate(model.model(), d, h, origin, o.max_shift_m);
+      const double e = model.error(pose, subset, origin, coarsest);
+      if (e < start_error) start_error = e, start = pose;
+    }
+    const LidarFitResult r = fit_model_to_points(model, start, subset, origin, screen);
+    if (!have || r.error < best.error) best = r, have = true;
+  }
+  return best;
+}
+
+std::optional<LocatedModel> locate_model(const LidarFitModel& model, const std::vector<LidarDetection>& candidates,
+                                         const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& origin,
+                                         const RecognizeOptions& o, const std::vector<std::size_t>& taken) {
+  o.validate();
+  const Eigen::Vector3d size = model.model().bbox_max() - model.model().bbox_min();
+  std::optional<LocatedModel> best;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (std::find(taken.begin(), taken.end(), c) != taken.end()) continue;
+    const auto region = candidate_region(candidates[c], cloud, std::hypot(size.x(), size.z()) / 2, size.y(), o);
+    const LidarFitResult r = screen_at_candidate(model, candidates[c], region, origin, o);
+    if (!best || r.error < best->error) best = LocatedModel{r.world_from_model, r.error, c};
+  }
+  return best;
+}
+
+namespace {
+
+// Stage 5 (recognize.h): the candidate's verdict from its ranked hypotheses.
+void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
+  if (c.ranked.empty()) {
+    c.verdict = MatchVerdict::no_match;
+    c.reason = "no model was fitted";
+    return;
+  }
+  const RecognitionHypothesis& best = c.ranked.front();
+  c.identity_margin = std::numeric_limits<double>::infinity();
+  if (c.ranked.size() > 1 && c.ranked[1].refined)
+    c.identity_margin = (c.ranked[1].error - best.error) / error_noise(best.error, c.region_points);
+  if (best.see_through > o.max_see_through) {
+    c.verdict = MatchVerdict::no_match;
+    std::ostringstream s;
+    s << "the sensor sees through the best model (" << best.name << "): " << std::setprecision(2) << 100 * best.see_through
+      << "% of the returns meeting it lie beyond it";
+    c.reason = s.str();
+  } else if (best.fit.confidence.verdict == MatchVerdict::no_match) {
+    c.verdict = MatchVerdict::no_match;
+    c.reason = best.name + ": " + best.fit.confidence.reason;
+  } else if (best.error > o.max_error) {
+    c.verdict = MatchVerdict::no_match;
+    std::ostringstream s;
+    s << "the best model (" << best.name << ") leaves error " << std::setprecision(3) << best.error << " > max_error " << o.max_error;
+    c.reason = s.str();
+  } else if (best.fit.confidence.verdict == MatchVerdict::ambiguous) {
+    c.verdict = MatchVerdict::ambiguous;
+    c.reason = best.name + ": " + best.fit.confidence.reason;
+  } else if (c.identity_margin < 1) {
+    c.verdict = MatchVerdict::ambiguous;
+    c.reason = best.name + " and " + c.ranked[1].name + " fit within the error's noise";
+  } else {
+    c.verdict = MatchVerdict::matched;
+  }
+}
+
+}  // namespace
+
+Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& origin,
+                                const std::vector<LibraryModel>& library, const RecognizeOptions& o) {
+  o.validate();
+  if (library.empty()) throw InputError("<recognize>", "models", "the library has no model");
+  for (const LibraryModel& m : library)
+    if (!m.model || m.model->faces.empty()) throw InputError("<recognize>", "models", "model '" + m.name + "' has no faces");
+  std::unique_ptr<tbb::global_control> limit;
+  if (o.threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+  Recognition out;
+  auto t0 = std::chrono::steady_clock::now();
+  // Each model's ray scene and surface samples, once (in parallel).
+  std::vector<std::unique_ptr<LidarFitModel>> prepared(library.size());
+  tbb::parallel_for(std::size_t{0}, library.size(), [&](std::size_t m) { prepared[m] = std::make_unique<LidarFitModel>(*library[m].model); });
+  double half_diagonal = 0, height = 0;
+  for (const LibraryModel& m : library) {
+    const Eigen::Vector3d size = m.model->bbox_max() - m.model->bbox_min();
+    half_diagonal = std::max(half_diagonal, std::hypot(size.x(), size.z()) / 2);
+    height = std::max(height, size.y());
+  }
+  out.seconds_prepare = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<LidarDetection> detections = detect_vehicles_in_lidar(cloud, origin, o.detect);
+  out.seconds_detect = seconds_since(t0);
+
+  // Stage 2: every (candidate, model) pair.
+  t0 = std::chrono::steady_clock::now();
+  const std::size_t nd = detections.size(), nm = library.size();
+  std::vector<std::vector<Eigen::Vector3d>> regions(nd);
+  for (std::size_t d = 0; d < nd; ++d) regions[d] = candidate_region(detections[d], cloud, half_diagonal, height, o);
+  std::vector<LidarFitResult> screened(nd * nm);
+  tbb::parallel_for(std::size_t{0}, nd * nm, [&](std::size_t k) {
+    const std::size_t d = k / nm, m = k % nm;
+    screened[k] = screen_at_candidate(*prepared[m], detections[d], regions[d], origin, o);
+  });
+  out.fits += static_cast<int>(nd * nm);
+  out.seconds_screen = seconds_since(t0);
+
+  // Stage 3: each candidate's best screened models, fully.
+  t0 = std::chrono::steady_clock::now();
+  const std::size_t refine = std::min<std::size_t>(static_cast<std::size_t>(o.refine), nm);
+  std::vector<std::vector<std::size_t>> order(nd);
+  for (std::size_t d = 0; d < nd; ++d) {
+    order[d].resize(nm);
+    std::iota(order[d].begin(), order[d].end(), std::size_t{0});
+    std::stable_sort(order[d].begin(), order[d].end(),
+                     [&](std::size_t a, std::size_t b) { return screened[d * nm + a].error < screened[d * nm + b].error; });
+  }
+  std::vector<std::vector<Eigen::Vector3d>> refine_regions(nd);
+  for (std::size_t d = 0; d < nd; ++d) refine_regions[d] = every_kth(regions[d], o.refine_points);
+  std::vector<LidarFitResult> refined(nd * refine);
+  tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
+    const std::size_t d = k / refine, m = order[d][k % refine];
+    refined[k] = fit_model_to_points(*prepared[m], screened[d * nm + m].world_from_model, refine_regions[d], origin, o.fit);
+  });
+  // The free-space evidence of each refined pose, on every return near the candidate.
+  std::vector<double> see_through(nd * refine, 0);
+  tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
+    const std::size_t d = k / refine, m = order[d][k % refine];
+    RecognizeOptions everything = o;
+    everything.fit.ground_clearance_m = -1;  // the ground's returns too
+    const auto near = candidate_region(detections[d], cloud, half_diagonal, height, everything);
+    see_through[k] = prepared[m]->see_through(refined[k].world_from_model, near, origin, o.see_through_margin_m).fraction();
+  });
+  out.fits += static_cast<int>(nd * refine);
+  out.seconds_refine = seconds_since(t0);
+
+  for (std::size_t d = 0; d < nd; ++d) {
+    RecognizedCandidate c;
+    c.detection = detections[d];
+    c.region_points = static_cast<int>(regions[d].size());
+    std::vector<RecognitionHypothesis> full, rest;
+    for (std::size_t r = 0; r < nm; ++r) {
+      const std::size_t m = order[d][r];
+      RecognitionHypothesis h;
+      h.model = m;
+      h.name = library[m].name;
+      h.refined = r < refine;
+      h.fit = h.refined ? refined[d * refine + r] : screened[d * nm + m];
+      if (h.refined) h.see_through = see_through[d * refine + r];
+      h.world_from_model = h.fit.world_from_model;
+      h.error = h.fit.error;
+      (h.refined ? full : rest).push_back(std::move(h));
+    }
+    std::stable_sort(full.begin(), full.end(), [&](const auto& a, const auto& b) {
+      const bool seen_a = a.see_through > o.max_see_through, seen_b = b.see_through > o.max_see_through;
+      return seen_a != seen_b ? seen_b : a.error < b.error;
+    });
+    for (auto& h : full) c.ranked.push_back(std::move(h));
+    for (auto& h : rest) c.ranked.push_back(std::move(h));
+    decide(c, o);
+    if (c.ranked.size() > static_cast<std::size_t>(o.top_k)) c.ranked.resize(static_cast<std::size_t>(o.top_k));
+    out.candidates.push_back(std::move(c));
+  }
+  for (const RecognizedCandidate& c : out.candidates)
+    if (c.verdict == MatchVerdict::matched) out.verdict = MatchVerdict::matched;
+    else if (c.verdict == MatchVerdict::ambiguous && out.verdict == MatchVerdict::no_match) out.verdict = MatchVerdict::ambiguous;
+  return out;
+}
+
+}  // namespace mv

@@ -1,0 +1,157 @@
+// match/recognize.h
+// Model-based recognition from range points (issue 16): which model of a library stands
+// at each vehicle candidate, where, how it is turned, and how sure that is. Works on
+// points in the world frame W (metres, +y up; a lidar's sweep, or a LADAR image
+// back-projected), seen from one origin; match/recognize_scene.h brings a scene's range
+// sensor to that.
+//
+//  1. Candidates: detect_vehicles_in_lidar (match/lidar_detect.h).
+//  2. Screen: every (candidate, model) pair. The model stands on the candidate's ground
+//     with its near faces on the cluster's (the cluster is the sides the sensor sees),
+//     at each of the candidate's heading hypotheses (each started from the best of a
+//     scan of turns about it), and is fitted (match/lidar_fit.h)
+//     to at most screen_points of the candidate's region with the coarse taus only and
+//     coarse floor steps. The pairs run in parallel (oneTBB); each model's ray scene and
+//     surface samples are built once (LidarFitModel).
+//  3. Refine: each candidate's `refine` best screened models are fitted again from
+//     their screened poses, fully: at most refine_points of the region, every tau, the
+//     rival heading, the fit's confidence.
+//  4. Rank: the refined models by their error (those the sensor sees through, below:
+//     max_see_through), then the others by their screen error.
+//     The region of a candidate is the same for every model (see RecognizeOptions), so
+//     the errors compare: a model larger than the vehicle has the vehicle's returns
+//     inside it (the sensor sees through it: cost up to 1), a smaller one leaves returns
+//     unexplained (cost unexplained_cost).
+//  5. The candidate's verdict: "no match" when its best model's fit is "no match", its
+//     error exceeds RecognizeOptions::max_error or the sensor sees through it (clutter
+//     the detector let through); "ambiguous"
+//     when that fit is ambiguous (pose) or the runner-up's error is within the error's
+//     noise E sqrt(2 / N) of the best (identity); else "matched".
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/rigid3.h"
+#include "match/confidence.h"
+#include "match/lidar_detect.h"
+#include "match/lidar_fit.h"
+#include "model/model.h"
+
+namespace mv {
+
+struct RecognizeOptions {
+  LidarDetectOptions detect;
+  LidarFitOptions fit;  // the refine stage's fit, and the verdict's rules (min_points, max_error, sigmas)
+  // The region: returns within (the library's largest horizontal half-diagonal +
+  // region_margin_m) of the candidate's centre, from fit.ground_clearance_m above its
+  // ground to the tallest model's height + region_margin_m.
+  double region_margin_m = 1.0;
+  int screen_points = 400;       // region points the screen fits to (every k-th)
+  int refine_points = 1500;      // and the refine stage (a near vehicle has 5,000)
+  // Turns about each heading hypothesis whose error (at the coarsest screen tau) picks
+  // the screen's start, degrees.
+  std::vector<double> screen_heading_scan_deg = {-30, -20, -10, 0, 10, 20, 30};
+  std::vector<double> screen_tau_m = {1.0, 0.3};
+  double screen_floor_m = 0.05, screen_floor_deg = 1.0;
+  double max_shift_m = 2.0;      // the start's move from the cluster's centre to the model's, at most
+  int refine = 3;                // models per candidate refined fully (1 .. library size)
+  // A candidate whose best refined error exceeds this is "no match". On simulated
+  // KITTI-format frames (lidar noise of a few cm, tau 0.2 m) vehicles fit their own model
+  // with errors 0.04-0.08 and trees and rocks the detector lets through fit the best model
+  // with 0.19-0.37 (seed 1, bench_recognize --rig kitti).
+  double max_error = 0.15;
+  // Free space: a model whose pose the sensor sees through (LidarFitModel::see_through:
+  // of the candidate's returns, the ground's included, whose rays meet the model, the
+  // share lying beyond it by more than see_through_margin_m) above max_see_through is
+  // ranked below every model that is not, and a best model above it is "no match". A
+  // 7 m truck laid over a 2 m bush explains the bush's 34 returns (error 0.086) but
+  // hides ground the lidar saw.
+  double max_see_through = 0.2;
+  double see_through_margin_m = 0.5;
+  int top_k = 3;                 // hypotheses kept per candidate
+  // Threads for the screen and refine stages (0: all cores).
+  int threads = 0;
+  // Throws InputError("<recognize>", key, ...).
+  void validate() const;
+};
+
+// The paper's LADAR range noise: 1 ft (paper section 3.2; sim/options.h ladar_sigma_m).
+inline constexpr double kPaperLadarNoiseM = 0.3048;
+
+// Options for a range sensor whose noise is `sigma_m` (1-sigma, metres): the fit's tau
+// max(0.2, 1.5 sigma) and the coarser taus and the screen's scaled with it, so that a
+// vehicle fits its model with the same error whatever the noise (E depends on s / tau)
+// and max_error keeps its meaning. sigma_m <= 0.13 m leaves the defaults.
+RecognizeOptions recognize_options_for_range_noise(double sigma_m);
+
+struct RecognitionHypothesis {
+  std::size_t model = 0;     // index into the library
+  std::string name;          // the library's name for it
+  Rigid3 world_from_model;   // W, metres
+  double error = 1;          // the fit's E (refined: at fit.tau_m; screened only: at the last screen tau)
+  bool refined = false;
+  double see_through = 0;    // refined only: the share of the returns meeting the model that lie beyond it
+  LidarFitResult fit;        // the whole fit (refined ones carry the confidence)
+};
+
+struct RecognizedCandidate {
+  LidarDetection detection;
+  std::vector<RecognitionHypothesis> ranked;  // best first, at most top_k
+  int region_points = 0;
+  MatchVerdict verdict = MatchVerdict::no_match;
+  std::string reason;        // for "no match" and "ambiguous", in words
+  // The runner-up's error above the best's, in units of the error's noise E sqrt(2/N)
+  // (both refined); infinity with one model.
+  double identity_margin = 0;
+};
+
+struct Recognition {
+  std::vector<RecognizedCandidate> candidates;  // nearest first (as detected)
+  // "matched" when any candidate is matched, else "ambiguous" when any is, else "no match".
+  MatchVerdict verdict = MatchVerdict::no_match;
+  double seconds_prepare = 0, seconds_detect = 0, seconds_screen = 0, seconds_refine = 0;
+  int fits = 0;              // model fits run (screen and refine)
+};
+
+struct LibraryModel {
+  std::string name;
+  const Model* model = nullptr;  // not owned; must outlive the call
+};
+
+// Recognition (above) among `cloud_in_world` seen from `origin_in_world`. Throws
+// InputError("<recognize>", ...) for an empty library or invalid options.
+Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud_in_world, const Eigen::Vector3d& origin_in_world,
+                                const std::vector<LibraryModel>& library, const RecognizeOptions& options = {});
+
+// The start of `model` at a candidate with heading `heading_rad` (W, about +y): its
+// bounding box on the candidate's ground, its centre moved from the cluster's away from
+// the sensor until its near faces meet the cluster's (at most max_shift_m).
+Rigid3 start_at_candidate(const Model& model, const LidarDetection& candidate, double heading_rad, const Eigen::Vector3d& origin_in_world,
+                          double max_shift_m);
+
+// A candidate's region (above) for a library whose largest horizontal half-diagonal is
+// `half_diagonal_m` and tallest model `height_m`.
+std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
+                                              double half_diagonal_m, double height_m, const RecognizeOptions& options);
+
+// The screen's fit of one model at one candidate (stage 2), from every heading hypothesis.
+LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetection& candidate, const std::vector<Eigen::Vector3d>& region,
+                                   const Eigen::Vector3d& origin_in_world, const RecognizeOptions& options);
+
+// Where one known model stands among `cloud_in_world` (`match --init detect`): the
+// candidate and screened pose (stage 2) with the lowest error over every candidate not
+// in `taken` (candidate indices), or none when nothing was detected. `candidate`
+// (optional) receives the chosen candidate's index.
+struct LocatedModel {
+  Rigid3 world_from_model;
+  double error = 1;
+  std::size_t candidate = 0;
+};
+std::optional<LocatedModel> locate_model(const LidarFitModel& model, const std::vector<LidarDetection>& candidates,
+                                         const std::vector<Eigen::Vector3f>& cloud_in_world, const Eigen::Vector3d& origin_in_world,
+                                         const RecognizeOptions& options, const std::vector<std::size_t>& taken = {});
+
+}  // namespace mv

@@ -1,0 +1,140 @@
+#include "match/recognize_scene.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "cad/brlcad_model.h"
+#include "geometry/error.h"
+#include "model/builtin.h"
+
+namespace mv {
+
+namespace fs = std::filesystem;
+
+LidarInWorld range_points_in_world(const Scene& scene, const SceneData& data) {
+  if (lidar_of(scene)) return lidar_in_world(scene, data);
+  const std::string file = scene.path.empty() ? "<scene>" : scene.path;
+  const Rig rig = scene.rig();
+  for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
+    const RigSensor& s = rig.sensor(i);
+    if (s.kind != SensorKind::range || !s.is_pinhole()) continue;
+    const auto range = data.ranges.find(s.name);
+    if (range == data.ranges.end()) throw InputError(file, "sensors", "the range sensor '" + s.name + "' has no data");
+    const Rigid3 world_from_sensor = rig.sensor_from_world(i).inverse();
+    LidarInWorld out;
+    out.origin = world_from_sensor.translation;
+    const RangeImage& r = range->second;
+    for (int v = 0; v < r.height; ++v)
+      for (int u = 0; u < r.width; ++u) {
+        const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
+        if (!(std::isfinite(d) && d > 0)) continue;
+        out.points.push_back((world_from_sensor * back_project(s.model, Eigen::Vector2d(u, v), d)).cast<float>());
+      }
+    return out;
+  }
+  throw InputError(file, "sensors", "has no range sensor (a LADAR or a lidar) to recognise from");
+}
+
+namespace {
+
+bool is_model_file(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  static const std::set<std::string> known = {".obj", ".ply", ".stl", ".off", ".gltf", ".glb", ".asc", ".dae", ".fbx", ".3ds"};
+  return known.contains(e);
+}
+
+// Each entry's name unique: a repeated name gets -2, -3, ...
+void unique_names(std::vector<ModelEntry>& entries) {
+  std::map<std::string, int> seen;
+  for (ModelEntry& e : entries) {
+    const int n = ++seen[e.name];
+    if (n > 1) e.name += "-" + std::to_string(n);
+  }
+}
+
+ModelEntry entry_for_file(const std::string& path) {
+  ModelEntry e;
+  e.name = fs::path(path).stem().string();
+  e.source = fs::absolute(path).lexically_normal().string();
+  e.import = import_defaults_for(path);
+  return e;
+}
+
+}  // namespace
+
+std::vector<ModelEntry> model_library_entries(const std::string& spec) {
+  if (spec.empty()) throw InputError("<command line>", "--models", "names no library");
+  std::vector<ModelEntry> out;
+  std::error_code ec;
+  if (spec.find(',') == std::string::npos && !spec.starts_with("builtin:")) {
+    const fs::path p(spec);
+    if (fs::is_directory(p, ec)) {
+      std::vector<fs::path> files;
+      for (const auto& f : fs::directory_iterator(p, ec))
+        if (f.is_regular_file(ec) && is_model_file(f.path())) files.push_back(f.path());
+      std::sort(files.begin(), files.end());
+      for (const fs::path& f : files) out.push_back(entry_for_file(f.string()));
+      if (out.empty()) throw InputError(spec, "models", "the folder holds no model file (.obj, .ply, .stl, .off, .gltf, .glb, .asc, ...)");
+      unique_names(out);
+      return out;
+    }
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".yaml" || ext == ".yml") return load_model_library(spec);
+  }
+  // A list: files and builtin:NAME.
+  std::size_t at = 0;
+  while (at <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', at), spec.size());
+    const std::string item = spec.substr(at, comma - at);
+    at = comma + 1;
+    if (item.empty()) continue;
+    if (item.starts_with("builtin:")) {
+      const std::string name = item.substr(8);
+      const auto names = builtin_model_names();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw InputError(spec, "models", "unknown built-in model '" + name + "'");
+      ModelEntry e;
+      e.name = name;
+      e.source = item;
+      out.push_back(e);
+      continue;
+    }
+    if (!fs::is_regular_file(item, ec)) throw InputError(item, "models", "is not a model file (or a folder, or a .yaml library)");
+    out.push_back(entry_for_file(item));
+  }
+  if (out.empty()) throw InputError(spec, "models", "names no model");
+  unique_names(out);
+  return out;
+}
+
+std::vector<Model> load_library_models(const std::vector<ModelEntry>& entries, const std::string& spec) {
+  std::vector<Model> models;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const ModelEntry& e = entries[i];
+    try {
+      Model m = e.source.starts_with("builtin:") ? builtin_model(std::string_view(e.source).substr(8)) : load_model_file(e.source, e.import);
+      m.name = e.name;
+      models.push_back(std::move(m));
+    } catch (const InputError& err) {
+      throw InputError(spec, "models[" + std::to_string(i) + "].source", err.what());
+    }
+  }
+  return models;
+}
+
+Recognition recognize_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
+                            const std::vector<Model>& models, const RecognizeOptions& options) {
+  options.validate();
+  const LidarInWorld points = range_points_in_world(scene, data);
+  std::vector<LibraryModel> library;
+  for (std::size_t i = 0; i < models.size() && i < entries.size(); ++i) library.push_back({entries[i].name, &models[i]});
+  return recognize_in_points(points.points, points.origin, library, options);
+}
+
+}  // namespace mv

@@ -1,0 +1,120 @@
+// match/recognize_test.cc
+#include "match/recognize.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "geometry/error.h"
+#include "io/kitti_scene.h"
+#include "model/builtin.h"
+#include "sim/kitti_frame.h"
+
+namespace mv {
+namespace {
+
+struct Frame {
+  KittiSimFrame frame;
+  std::vector<Eigen::Vector3f> cloud;  // W
+};
+
+Frame simulate(const std::vector<std::pair<const char*, KittiPlacement>>& vehicles, std::uint64_t seed) {
+  KittiSimOptions o;
+  o.sim.seed = seed;
+  o.lidar.azimuth_step_deg = 0.18;
+  o.lidar.footprint_rays = 1;
+  o.sim.vehicles.clear();
+  o.placements.clear();
+  for (const auto& [name, place] : vehicles) {
+    SimVehicle v;
+    v.builtin = name;
+    o.sim.vehicles.push_back(v);
+    o.placements.push_back(place);
+  }
+  Frame f{simulate_kitti_frame(o, load_vehicle_models(o.sim)), {}};
+  for (const Eigen::Vector3f& p : f.frame.cloud.points) f.cloud.push_back((world_from_velo() * p.cast<double>()).cast<float>());
+  return f;
+}
+
+struct Library {
+  std::vector<Model> models;
+  std::vector<LibraryModel> entries;
+};
+
+Library builtins() {
+  Library l;
+  for (const std::string& n : builtin_model_names()) l.models.push_back(builtin_model(n));
+  for (std::size_t i = 0; i < l.models.size(); ++i) l.entries.push_back({builtin_model_names()[i], &l.models[i]});
+  return l;
+}
+
+// The candidate nearest a true pose (horizontal distance of the centres), or null.
+const RecognizedCandidate* nearest(const Recognition& r, const Rigid3& truth, double within_m) {
+  const RecognizedCandidate* best = nullptr;
+  double d_best = within_m;
+  for (const RecognizedCandidate& c : r.candidates) {
+    const double d = std::hypot(c.detection.centre.x() - truth.translation.x(), c.detection.centre.z() - truth.translation.z());
+    if (d < d_best) d_best = d, best = &c;
+  }
+  return best;
+}
+
+// Each vehicle the lidar sees well is found and named as the model it is, at its pose
+// within the lidar fit's success rule (0.3 m, 5 degrees, or the same turned 180
+// degrees: a verdict of "ambiguous" says so), with no pose given. The library is every
+// built-in, so each vehicle has the other two as distractors.
+TEST(Recognize, NamesEachVehicleAtItsPose) {
+  const Frame f = simulate({{"apc", {14, 4, 0.6, ""}}, {"truck", {20, -5, 2.2, ""}}}, 31);
+  const Library lib = builtins();
+  const Recognition r = recognize_in_points(f.cloud, Eigen::Vector3d::Zero(), lib.entries);
+  int named = 0;
+  for (const RecognizedCandidate& c : r.candidates) named += c.verdict != MatchVerdict::no_match;
+  EXPECT_EQ(named, 2);  // the two vehicles, and no tree or rock
+  for (const KittiVehicleTruth& v : f.frame.vehicles) {
+    ASSERT_GE(v.lidar_points, 300u) << v.name;
+    const RecognizedCandidate* c = nearest(r, v.world_from_model, 2.0);
+    ASSERT_NE(c, nullptr) << v.name;
+    ASSERT_FALSE(c->ranked.empty());
+    EXPECT_EQ(c->ranked.front().name, v.name);
+    EXPECT_NE(c->verdict, MatchVerdict::no_match) << c->reason;
+    const GroundPoseError e = ground_pose_error(c->ranked.front().world_from_model, v.world_from_model);
+    EXPECT_LT(e.centre_m, 0.3) << v.name;
+    EXPECT_TRUE(e.heading_deg < 5 || (e.heading_deg > 175 && c->verdict == MatchVerdict::ambiguous)) << v.name << " " << e.heading_deg;
+  }
+  EXPECT_NE(r.verdict, MatchVerdict::no_match);
+}
+
+// The same frame without the vehicles' returns (its trees, rocks and ground only): no
+// vehicle is named.
+TEST(Recognize, AFrameWithoutVehiclesIsNoMatch) {
+  const Frame f = simulate({{"apc", {14, 4, 0.6, ""}}, {"truck", {20, -5, 2.2, ""}}}, 31);
+  std::vector<Eigen::Vector3f> clutter;
+  for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+    bool vehicle = false;
+    for (std::size_t k = 0; k < f.frame.vehicles.size(); ++k) vehicle |= f.frame.cloud_object_ids[i] == static_cast<int>(k) + 1;
+    if (!vehicle) clutter.push_back(f.cloud[i]);
+  }
+  ASSERT_LT(clutter.size() + 600, f.cloud.size());  // the vehicles' returns are gone
+  const Library lib = builtins();
+  const Recognition r = recognize_in_points(clutter, Eigen::Vector3d::Zero(), lib.entries);
+  EXPECT_EQ(r.verdict, MatchVerdict::no_match);
+  for (const RecognizedCandidate& c : r.candidates) EXPECT_EQ(c.verdict, MatchVerdict::no_match) << c.reason;
+}
+
+TEST(Recognize, BadInputIsAnInputError) {
+  const Library lib = builtins();
+  EXPECT_THROW(recognize_in_points({}, Eigen::Vector3d::Zero(), {}), InputError);
+  RecognizeOptions o;
+  o.refine = 0;
+  EXPECT_THROW(recognize_in_points({}, Eigen::Vector3d::Zero(), lib.entries, o), InputError);
+  o = {};
+  o.screen_tau_m.clear();
+  EXPECT_THROW(o.validate(), InputError);
+  // Junk points: no candidate, no crash.
+  const std::vector<Eigen::Vector3f> junk(50, Eigen::Vector3f(NAN, 1, INFINITY));
+  EXPECT_TRUE(recognize_in_points(junk, Eigen::Vector3d::Zero(), lib.entries).candidates.empty());
+}
+
+}  // namespace
+}  // namespace mv
