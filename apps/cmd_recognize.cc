@@ -22,8 +22,16 @@ namespace {
 struct RecognizeArgs {
   std::string scene, models, out, scene_out;
   int top = RecognizeOptions{}.top_k, refine = RecognizeOptions{}.refine, threads = 0;
-  double max_range_m = LidarDetectOptions{}.max_range_m;
+  double max_range_m = 0;    // 0: the sensor's (a lidar's LidarDetectOptions default, a LADAR's 1000 m)
+  double range_noise_m = -1; // < 0: the sensor's (the paper's LADAR 1 ft, a lidar the defaults)
 };
+
+// Whether the scene's range sensor is a pinhole (the paper's LADAR) rather than a lidar.
+bool has_ladar_image(const Scene& scene) {
+  for (const SensorEntry& s : scene.sensors)
+    if (s.sensor.kind == SensorKind::range) return s.sensor.is_pinhole();
+  return false;
+}
 
 void emit_vector(YAML::Emitter& y, const Eigen::Vector3d& v) {
   y << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
@@ -75,6 +83,7 @@ std::string result_yaml(const std::string& scene_path, const std::string& librar
       if (h.refined) {
         const LidarFitConfidence& k = h.fit.confidence;
         y << YAML::Key << "fit_verdict" << YAML::Value << to_string(k.verdict);
+        y << YAML::Key << "see_through" << YAML::Value << h.see_through;
         y << YAML::Key << "sigma" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x_m" << YAML::Value;
         emit_number(y, k.sigma[0]);
         y << YAML::Key << "z_m" << YAML::Value;
@@ -115,13 +124,14 @@ int run(const RecognizeArgs& a) {
   if (a.out.empty()) throw InputError("<command line>", "--out", "is required");
   require_output_extension(a.out, {".yaml", ".yml"}, "--out");
   if (!a.scene_out.empty()) require_output_extension(a.scene_out, {".yaml", ".yml"}, "--scene-out");
-  RecognizeOptions options;
+  const Scene scene = load_scene(a.scene);
+  const bool ladar = has_ladar_image(scene);
+  RecognizeOptions options = recognize_options_for_range_noise(a.range_noise_m >= 0 ? a.range_noise_m : ladar ? kPaperLadarNoiseM : 0);
   options.top_k = a.top;
   options.refine = a.refine;
   options.threads = a.threads;
-  options.detect.max_range_m = a.max_range_m;
+  options.detect.max_range_m = a.max_range_m > 0 ? a.max_range_m : ladar ? 1000 : LidarDetectOptions{}.max_range_m;
   options.validate();
-  const Scene scene = load_scene(a.scene);
   const std::vector<ModelEntry> entries = model_library_entries(a.models);
   std::vector<std::string> inputs = scene.input_files();
   inputs.push_back(a.scene);
@@ -155,6 +165,7 @@ int run(const RecognizeArgs& a) {
     for (std::size_t i = 0; i < c.ranked.size(); ++i) {
       const RecognitionHypothesis& h = c.ranked[i];
       std::cout << "    " << i + 1 << ". " << h.name << std::setprecision(3) << ": error " << h.error << (h.refined ? "" : " (screened)");
+      if (h.refined) std::cout << ", sensor sees through " << std::setprecision(0) << 100 * h.see_through << "%";
       if (h.refined)
         std::cout << std::setprecision(2) << ", 1-sigma x " << h.fit.confidence.sigma[0] << " m, z " << h.fit.confidence.sigma[2]
                   << " m, heading " << h.fit.confidence.sigma[3] << " deg, fit " << to_string(h.fit.confidence.verdict);
@@ -180,9 +191,13 @@ Command add_recognize_command(CLI::App& modelview) {
   c->add_option("--top", a->top, "hypotheses kept per candidate")->capture_default_str()->check(CLI::Range(1, 1000));
   c->add_option("--refine", a->refine, "models per candidate fitted fully after the screen")->capture_default_str()->check(CLI::Range(1, 1000));
   c->add_option("--threads", a->threads, "threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
-  c->add_option("--max-range", a->max_range_m, "candidates farther than this from the sensor (horizontally, metres) are left out")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 10000.0));
+  c->add_option("--max-range", a->max_range_m,
+                "candidates farther than this from the sensor (horizontally, metres) are left out (default: 60 for a lidar, 1000 for a LADAR)")
+      ->check(CLI::Range(1.0, 1000.0));
+  c->add_option("--range-noise", a->range_noise_m,
+                "the range sensor's 1-sigma noise, metres: the fit's tau becomes max(0.2, 1.5 sigma) (default: 0.3048 for a LADAR "
+                "image, as the paper's; a lidar's few cm leave the defaults)")
+      ->check(CLI::Range(0.0, 5.0));
   return {c, [a] { return run(*a); }};
 }
 

@@ -16,7 +16,9 @@
 // candidate not "no match" that is no vehicle), top-1 identification and the confusion
 // matrix (--confusion FILE.png), pose success of the identified model (0.3 m and 5 deg,
 // 180 deg turns counted apart), "no match" on empty frames, and time per frame by stage.
-//   bench_recognize [--rig paper|kitti] [--frames N] [--seed S] [--empty-every K]
+//   --rig real: the shared KITTI frames and nuScenes sample, every labelled vehicle: found
+//       or not, the best model's class (car / van / truck) against the label's.
+//   bench_recognize [--rig paper|kitti|real] [--frames N] [--seed S] [--empty-every K]
 //                   [--library 8|12] [--only F] [--diag 1] [--confusion FILE.png] [--threads T]
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -25,6 +27,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
 #include <map>
 #include <numbers>
 #include <random>
@@ -38,6 +42,9 @@
 #include "sensor/rig.h"
 #include "geometry/sensor_model.h"
 #include "io/kitti_scene.h"
+#include "io/nuscenes_scene.h"
+#include "match/lidar_scene_fit.h"
+#include "scene/scene.h"
 #include "match/recognize.h"
 #include "model/builtin.h"
 #include "sim/kitti_frame.h"
@@ -54,6 +61,8 @@ struct Args {
   std::string rig = "paper", confusion;
   int frames = 24, seed = 1, empty_every = 6, library = 12, only = -1, threads = 0;
   bool diag = false;
+  double max_screen_error = -1, max_see_through = -1, max_error = -1;  // < 0: RecognizeOptions' own
+  bool free_space = true;
 };
 
 Args parse(int argc, char** argv) {
@@ -69,12 +78,16 @@ Args parse(int argc, char** argv) {
     else if (k == "--diag") a.diag = v == "1";
     else if (k == "--confusion") a.confusion = v;
     else if (k == "--threads") a.threads = std::stoi(v);
+    else if (k == "--max-screen-error") a.max_screen_error = std::stod(v);
+    else if (k == "--max-see-through") a.max_see_through = std::stod(v);
+    else if (k == "--max-error") a.max_error = std::stod(v);
+    else if (k == "--free-space") a.free_space = v == "1";
     else {
       std::fprintf(stderr, "bench_recognize: unknown option %s\n", k.c_str());
       std::exit(2);
     }
   }
-  if (a.rig != "paper" && a.rig != "kitti") std::fprintf(stderr, "bench_recognize: --rig paper|kitti\n"), std::exit(2);
+  if (a.rig != "paper" && a.rig != "kitti" && a.rig != "real") std::fprintf(stderr, "bench_recognize: --rig paper|kitti|real\n"), std::exit(2);
   return a;
 }
 
@@ -221,6 +234,109 @@ void write_confusion_png(const std::string& path, const std::vector<std::string>
   cv::imwrite(path, img);
 }
 
+// A library model's class, as KITTI and nuScenes label vehicles.
+std::string class_of(const std::string& model) {
+  for (const char* car : {"sedan", "suv", "gclass", "hmmwv"})
+    if (model == car) return "car";
+  if (model == "van") return "van";
+  for (const char* truck : {"man", "mtv", "milktruck", "truck"})
+    if (model == truck) return "truck";
+  return "military";  // m113, apc, tank: none on these roads
+}
+
+// A label's class from an imported box's name ("0_Truck", "5_bus", "8_construction_vehicle").
+std::string label_class(const std::string& box) {
+  std::string c = box.substr(box.find('_') + 1);
+  std::transform(c.begin(), c.end(), c.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  if (c == "car" || c == "van" || c == "bus") return c;
+  return "truck";  // truck, tram, trailer, construction_vehicle
+}
+
+// The shared KITTI frames and nuScenes sample: every labelled vehicle, whether a
+// candidate was found at it and which class the best model's is.
+int run_real(const Args& a, const std::vector<LibraryModel>& library, const RecognizeOptions& ro) {
+  namespace fs = std::filesystem;
+  const fs::path shared = fs::path(MODELVIEW_SHARED_DIR) / "data";
+  if (!fs::exists(shared / "kitti-object-vis")) {
+    std::printf("shared data absent: nothing to measure\n");
+    return 0;
+  }
+  const fs::path work = fs::temp_directory_path() / ("mv_bench_recognize_" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  std::vector<std::pair<std::string, std::string>> scenes;
+  for (const char* frame : {"000000", "000001", "000002"}) {
+    if (!fs::exists(shared / "kitti-object-vis/training/velodyne" / (std::string(frame) + ".bin"))) continue;
+    const std::string path = (work / (std::string("kitti-") + frame + ".yaml")).string();
+    import_kitti_frame((shared / "kitti-object-vis").string(), frame, path);
+    scenes.push_back({std::string("KITTI ") + frame, path});
+  }
+  const std::string nu = (work / "nuscenes.yaml").string();
+  import_nuscenes_sample((shared / "nuscenes-sample/sample_info.json").string(), nu);
+  scenes.push_back({"nuScenes", nu});
+  std::printf("| frame | vehicle (label) | range m | lidar returns within its box | found (fit within 1 m / cluster within 2.5 m) | best model | class agrees | verdict |\n"
+              "|---|---|---|---|---|---|---|---|\n");
+  int vehicles = 0, found = 0, agree = 0, named = 0;
+  double seconds = 0;
+  for (const auto& [name, path] : scenes) {
+    const Scene scene = load_scene(path);
+    const SceneData data = load_scene_data(scene);
+    const LidarInWorld points = lidar_in_world(scene, data);
+    RecognizeOptions o = ro;
+    o.detect.angular_spacing_rad = footprint_m(scene.rig().sensor(*lidar_of(scene)).model, 1.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Recognition r = recognize_in_points(points.points, points.origin, library, o);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<bool> used(r.candidates.size(), false);
+    for (std::size_t m = 0; m < scene.models.size(); ++m) {
+      const Rigid3& t = scene.models[m].world_from_model;
+      const Eigen::Vector3d size = data.models[m].bbox_max() - data.models[m].bbox_min();
+      int inside = 0;
+      for (const Eigen::Vector3f& p : points.points) {
+        const Eigen::Vector3d q = t.inverse() * p.cast<double>();
+        inside += (q - (data.models[m].bbox_min() + data.models[m].bbox_max()) / 2).cwiseAbs().cwiseProduct(size.cwiseInverse()).maxCoeff() <= 0.5;
+      }
+      ++vehicles;
+      int hit = -1;
+      for (std::size_t c = 0; c < r.candidates.size(); ++c) {
+        const RecognizedCandidate& k = r.candidates[c];
+        const double cluster = std::hypot(k.detection.centre.x() - t.translation.x(), k.detection.centre.z() - t.translation.z());
+        const double fitted = k.ranked.empty() ? 1e9 : ground_pose_error(k.ranked.front().world_from_model, t).centre_m;
+        if (!used[c] && (fitted < 1 || cluster < 2.5)) {
+          hit = static_cast<int>(c);
+          used[c] = true;
+          break;
+        }
+      }
+      const double range = std::hypot(t.translation.x() - points.origin.x(), t.translation.z() - points.origin.z());
+      std::string best = "-", agrees = "-", verdict = "-";
+      if (hit >= 0) {
+        ++found;
+        const RecognizedCandidate& k = r.candidates[static_cast<std::size_t>(hit)];
+        verdict = to_string(k.verdict);
+        if (!k.reason.empty()) verdict += ": " + k.reason;
+        if (!k.ranked.empty() && k.verdict == MatchVerdict::no_match) best = "(" + k.ranked.front().name + ")";
+        if (!k.ranked.empty() && k.verdict != MatchVerdict::no_match) {
+          ++named;
+          best = k.ranked.front().name;
+          const bool same = class_of(best) == label_class(scene.models[m].name);
+          agree += same;
+          agrees = same ? "yes" : "no";
+        }
+      }
+      std::printf("| %s | %s | %.0f | %d | %s | %s | %s | %s |\n", name.c_str(), scene.models[m].name.c_str(), range, inside,
+                  hit < 0 ? "no" : "yes", best.c_str(), agrees.c_str(), verdict.c_str());
+    }
+    int alarms = 0;
+    for (std::size_t c = 0; c < r.candidates.size(); ++c) alarms += !used[c] && r.candidates[c].verdict != MatchVerdict::no_match;
+    std::printf("| %s | candidates not at a labelled vehicle and not \"no match\": %d (of %zu) | | | | | | |\n", name.c_str(), alarms,
+                r.candidates.size());
+  }
+  std::printf("labelled vehicles %d: found %d, named %d, class agrees %d; %.1f s recognising (%zu frames)\n", vehicles, found, named, agree,
+              seconds, scenes.size());
+  fs::remove_all(work);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -242,12 +358,17 @@ int main(int argc, char** argv) {
   // them from a scene); the lidar: the defaults.
   RecognizeOptions ro = a.rig == "paper" ? recognize_options_for_range_noise(kPaperLadarNoiseM) : RecognizeOptions{};
   ro.threads = a.threads;
+  if (a.max_screen_error > 0) ro.max_screen_error = a.max_screen_error;
+  if (a.max_see_through >= 0) ro.max_see_through = a.max_see_through;
+  if (a.max_error > 0) ro.max_error = a.max_error;
+  ro.free_space = a.free_space;
   if (a.rig == "paper") {
     ro.detect.max_range_m = 1000;
     ro.detect.angular_spacing_rad = footprint_m(fort_carson_rig().sensor(2).model, 1.0);
   } else {
     ro.detect.angular_spacing_rad = LidarOptions{}.azimuth_step_deg * kPi / 180;
   }
+  if (a.rig == "real") return run_real(a, library, ro);
   std::printf("bench_recognize: rig %s, %d frames (seed %d, every %d-th empty), library of %zu models (%zu in frames)\n",
               a.rig.c_str(), a.frames, a.seed, a.empty_every, lib.size(), in_frames.size());
 

@@ -37,6 +37,7 @@ void LidarFitOptions::validate() const {
   if (min_points < 0) bad("min_points", "must be >= 0");
   if (!(max_error > 0 && max_error <= 1)) bad("max_error", "must be in (0, 1]");
   if (!(max_centre_sigma_m > 0)) bad("max_centre_sigma_m", "must be positive");
+  if (!(free_space_margin_m > 0 && free_space_margin_m <= 5)) bad("free_space_margin_m", "must be in (0, 5] m");
   if (!(max_heading_sigma_deg > 0)) bad("max_heading_sigma_deg", "must be positive");
 }
 
@@ -236,14 +237,18 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
 }
 
 LidarFitResult fit_model_to_points(const LidarFitModel& rays, const Rigid3& start, const std::vector<Eigen::Vector3d>& points,
-                                   const Eigen::Vector3d& lidar, const LidarFitOptions& o, const std::vector<FitCamera>& cameras) {
+                                   const Eigen::Vector3d& lidar, const LidarFitOptions& o, const std::vector<FitCamera>& cameras,
+                                   const std::vector<Eigen::Vector3d>& free_space) {
   o.validate();
   const Model& model = rays.model();
   std::unique_ptr<FeaturePredictor> predictor;
   if (o.camera_weight > 0 && !cameras.empty()) predictor = std::make_unique<FeaturePredictor>(model);
   // The lidar term, and the cameras' silhouette terms when asked for (see the header).
   const auto total = [&](const Rigid3& pose, const LidarFitOptions& stage, int* counted) {
-    const double lidar_term = rays.error(pose, points, lidar, stage, counted);
+    double lidar_term = rays.error(pose, points, lidar, stage, counted);
+    // Free-space returns the model hides add the omission penalty each (header).
+    if (!free_space.empty() && !points.empty())
+      lidar_term += rays.see_through(pose, free_space, lidar, o.free_space_margin_m).beyond / static_cast<double>(points.size());
     if (!predictor) return lidar_term;
     double sum = lidar_term, weight = 1;
     for (const FitCamera& c : cameras) {

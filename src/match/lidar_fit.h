@@ -101,6 +101,8 @@ struct LidarFitOptions {
   // above max_error; "ambiguous" where a centre sigma (x, z) exceeds max_centre_sigma_m
   // or the heading's exceeds max_heading_sigma_deg (each half the label benchmark's
   // success rule, 0.3 m and 5 deg), or a rival fits as well; "matched" otherwise.
+  // fit_model_to_points' free-space returns: beyond the model by more than this.
+  double free_space_margin_m = 0.5;
   int min_points = 10;
   double max_error = 0.6;
   double max_centre_sigma_m = 0.15;
@@ -204,9 +206,14 @@ LidarFitResult fit_model_to_lidar(const Model& model, const Rigid3& start, const
 // The same search on region points chosen by the caller (world frame), for errors that
 // must compare across models: recognition (match/recognize.h) fits every model of a
 // library to one candidate's points.
+// `free_space` (optional, world frame): returns that only say where the model is not,
+// such as the ground around a candidate: each one lying more than
+// options.free_space_margin_m beyond where its ray meets the model (the sensor saw
+// through the model) adds 1 / region_points.size() to E. They let the search refuse
+// poses that hide ground the sensor saw, which the region (above the ground) cannot.
 LidarFitResult fit_model_to_points(const LidarFitModel& model, const Rigid3& start, const std::vector<Eigen::Vector3d>& region_points,
                                    const Eigen::Vector3d& lidar_in_world, const LidarFitOptions& options = {},
-                                   const std::vector<FitCamera>& cameras = {});
+                                   const std::vector<FitCamera>& cameras = {}, const std::vector<Eigen::Vector3d>& free_space = {});
 
 // One camera's silhouette term (above) of `model` at `world_from_model`; NaN when no
 // silhouette sample lands on the image.

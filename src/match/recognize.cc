@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -33,8 +34,9 @@ void RecognizeOptions::validate() const {
   if (!(screen_floor_m > 0 && screen_floor_m <= 1)) bad("screen_floor_m", "must be in (0, 1] m");
   if (!(screen_floor_deg > 0 && screen_floor_deg <= 10)) bad("screen_floor_deg", "must be in (0, 10] degrees");
   if (!(max_error > 0 && max_error <= 1)) bad("max_error", "must be in (0, 1]");
+  if (!(size_slack_m >= 0 && size_slack_m <= 20)) bad("size_slack_m", "must be in [0, 20] m");
+  if (!(max_screen_error > 0 && max_screen_error <= 1)) bad("max_screen_error", "must be in (0, 1]");
   if (!(max_see_through >= 0 && max_see_through <= 1)) bad("max_see_through", "must be in [0, 1]");
-  if (!(see_through_margin_m > 0 && see_through_margin_m <= 5)) bad("see_through_margin_m", "must be in (0, 5] m");
   if (!(max_shift_m >= 0 && max_shift_m <= 10)) bad("max_shift_m", "must be in [0, 10] m");
   if (refine < 1) bad("refine", "must be at least 1");
   if (top_k < 1) bad("top_k", "must be at least 1");
@@ -47,6 +49,7 @@ RecognizeOptions recognize_options_for_range_noise(double sigma_m) {
   o.fit.tau_m *= scale;
   for (double& t : o.fit.tau_schedule_m) t *= scale;
   for (double& t : o.screen_tau_m) t *= scale;
+  o.fit.free_space_margin_m = std::max(o.fit.free_space_margin_m, 3 * sigma_m);
   return o;
 }
 
@@ -104,9 +107,23 @@ std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& d, const std
   return out;
 }
 
+std::vector<Eigen::Vector3d> candidate_ground(const LidarDetection& d, const std::vector<Eigen::Vector3f>& cloud, double half_diagonal_m,
+                                              const RecognizeOptions& o) {
+  const double radius = half_diagonal_m + o.region_margin_m, r2 = radius * radius;
+  const double low = d.ground_y - 1.0, high = d.ground_y + o.fit.ground_clearance_m;
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3f& p : cloud) {
+    const double dx = p.x() - d.centre.x(), dz = p.z() - d.centre.z();
+    if (dx * dx + dz * dz > r2 || !(p.y() >= low && p.y() < high)) continue;
+    out.push_back(p.cast<double>());
+  }
+  return out;
+}
+
 LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetection& d, const std::vector<Eigen::Vector3d>& region,
-                                   const Eigen::Vector3d& origin, const RecognizeOptions& o) {
+                                   const std::vector<Eigen::Vector3d>& ground, const Eigen::Vector3d& origin, const RecognizeOptions& o) {
   const std::vector<Eigen::Vector3d> subset = every_kth(region, o.screen_points);
+  const std::vector<Eigen::Vector3d> free_space = every_kth(ground, o.screen_points);
   LidarFitOptions screen = o.fit;
   screen.tau_m = o.screen_tau_m.back();
   screen.tau_schedule_m.assign(o.screen_tau_m.begin(), o.screen_tau_m.end() - 1);
@@ -133,7 +150,7 @@ LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetect
       const double e = model.error(pose, subset, origin, coarsest);
       if (e < start_error) start_error = e, start = pose;
     }
-    const LidarFitResult r = fit_model_to_points(model, start, subset, origin, screen);
+    const LidarFitResult r = fit_model_to_points(model, start, subset, origin, screen, {}, free_space);
     if (!have || r.error < best.error) best = r, have = true;
   }
   return best;
@@ -147,8 +164,9 @@ std::optional<LocatedModel> locate_model(const LidarFitModel& model, const std::
   std::optional<LocatedModel> best;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (std::find(taken.begin(), taken.end(), c) != taken.end()) continue;
-    const auto region = candidate_region(candidates[c], cloud, std::hypot(size.x(), size.z()) / 2, size.y(), o);
-    const LidarFitResult r = screen_at_candidate(model, candidates[c], region, origin, o);
+    const double half_diagonal = std::hypot(size.x(), size.z()) / 2;
+    const auto region = candidate_region(candidates[c], cloud, half_diagonal, size.y(), o);
+    const LidarFitResult r = screen_at_candidate(model, candidates[c], region, candidate_ground(candidates[c], cloud, half_diagonal, o), origin, o);
     if (!best || r.error < best->error) best = LocatedModel{r.world_from_model, r.error, c};
   }
   return best;
@@ -165,7 +183,8 @@ void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
   }
   const RecognitionHypothesis& best = c.ranked.front();
   c.identity_margin = std::numeric_limits<double>::infinity();
-  if (c.ranked.size() > 1 && c.ranked[1].refined)
+  // Against the runner-up the sensor does not see through (ranked before any it does).
+  if (c.ranked.size() > 1 && c.ranked[1].refined && c.ranked[1].see_through <= o.max_see_through)
     c.identity_margin = (c.ranked[1].error - best.error) / error_noise(best.error, c.region_points);
   if (best.see_through > o.max_see_through) {
     c.verdict = MatchVerdict::no_match;
@@ -221,14 +240,27 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   // Stage 2: every (candidate, model) pair.
   t0 = std::chrono::steady_clock::now();
   const std::size_t nd = detections.size(), nm = library.size();
-  std::vector<std::vector<Eigen::Vector3d>> regions(nd);
-  for (std::size_t d = 0; d < nd; ++d) regions[d] = candidate_region(detections[d], cloud, half_diagonal, height, o);
+  std::vector<std::vector<Eigen::Vector3d>> regions(nd), grounds(nd);
+  for (std::size_t d = 0; d < nd; ++d) {
+    regions[d] = candidate_region(detections[d], cloud, half_diagonal, height, o);
+    grounds[d] = candidate_ground(detections[d], cloud, half_diagonal, o);
+  }
+  const std::vector<std::vector<Eigen::Vector3d>> no_ground(nd);
+  const auto& fit_grounds = o.free_space ? grounds : no_ground;
   std::vector<LidarFitResult> screened(nd * nm);
+  // A model smaller than what the sensor saw of the candidate is not screened there.
+  const auto fits_in = [&](std::size_t d, std::size_t m) {
+    const Eigen::Vector3d size = library[m].model->bbox_max() - library[m].model->bbox_min();
+    return detections[d].length_m <= std::max(size.x(), size.z()) + o.size_slack_m && detections[d].height_m <= size.y() + o.size_slack_m;
+  };
+  std::atomic<int> screens{0};
   tbb::parallel_for(std::size_t{0}, nd * nm, [&](std::size_t k) {
     const std::size_t d = k / nm, m = k % nm;
-    screened[k] = screen_at_candidate(*prepared[m], detections[d], regions[d], origin, o);
+    if (!fits_in(d, m)) return;  // left at error 1, ranked last
+    screened[k] = screen_at_candidate(*prepared[m], detections[d], regions[d], fit_grounds[d], origin, o);
+    ++screens;
   });
-  out.fits += static_cast<int>(nd * nm);
+  out.fits += screens.load();
   out.seconds_screen = seconds_since(t0);
 
   // Stage 3: each candidate's best screened models, fully.
@@ -242,22 +274,32 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
                      [&](std::size_t a, std::size_t b) { return screened[d * nm + a].error < screened[d * nm + b].error; });
   }
   std::vector<std::vector<Eigen::Vector3d>> refine_regions(nd);
-  for (std::size_t d = 0; d < nd; ++d) refine_regions[d] = every_kth(regions[d], o.refine_points);
+  std::vector<std::vector<Eigen::Vector3d>> refine_grounds(nd);
+  for (std::size_t d = 0; d < nd; ++d) {
+    refine_regions[d] = every_kth(regions[d], o.refine_points);
+    refine_grounds[d] = every_kth(fit_grounds[d], o.refine_points);
+  }
   std::vector<LidarFitResult> refined(nd * refine);
+  std::vector<bool> worth(nd);  // the candidate's best screen is good enough to refine
+  for (std::size_t d = 0; d < nd; ++d) worth[d] = screened[d * nm + order[d][0]].error <= o.max_screen_error;
+  std::atomic<int> refines{0};
   tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
     const std::size_t d = k / refine, m = order[d][k % refine];
-    refined[k] = fit_model_to_points(*prepared[m], screened[d * nm + m].world_from_model, refine_regions[d], origin, o.fit);
+    if (!worth[d] || screened[d * nm + m].evaluations == 0) return;
+    ++refines;
+    refined[k] = fit_model_to_points(*prepared[m], screened[d * nm + m].world_from_model, refine_regions[d], origin, o.fit, {},
+                                     refine_grounds[d]);
   });
   // The free-space evidence of each refined pose, on every return near the candidate.
   std::vector<double> see_through(nd * refine, 0);
   tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
     const std::size_t d = k / refine, m = order[d][k % refine];
-    RecognizeOptions everything = o;
-    everything.fit.ground_clearance_m = -1;  // the ground's returns too
-    const auto near = candidate_region(detections[d], cloud, half_diagonal, height, everything);
-    see_through[k] = prepared[m]->see_through(refined[k].world_from_model, near, origin, o.see_through_margin_m).fraction();
+    if (!worth[d] || refined[k].evaluations == 0) return;
+    std::vector<Eigen::Vector3d> near = regions[d];
+    near.insert(near.end(), grounds[d].begin(), grounds[d].end());
+    see_through[k] = prepared[m]->see_through(refined[k].world_from_model, near, origin, o.fit.free_space_margin_m).fraction();
   });
-  out.fits += static_cast<int>(nd * refine);
+  out.fits += refines.load();
   out.seconds_refine = seconds_since(t0);
 
   for (std::size_t d = 0; d < nd; ++d) {
@@ -267,10 +309,11 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
     std::vector<RecognitionHypothesis> full, rest;
     for (std::size_t r = 0; r < nm; ++r) {
       const std::size_t m = order[d][r];
+      if (screened[d * nm + m].evaluations == 0) continue;  // not screened: too small for what was seen
       RecognitionHypothesis h;
       h.model = m;
       h.name = library[m].name;
-      h.refined = r < refine;
+      h.refined = r < refine && worth[d];
       h.fit = h.refined ? refined[d * refine + r] : screened[d * nm + m];
       if (h.refined) h.see_through = see_through[d * refine + r];
       h.world_from_model = h.fit.world_from_model;
@@ -284,6 +327,13 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
     for (auto& h : full) c.ranked.push_back(std::move(h));
     for (auto& h : rest) c.ranked.push_back(std::move(h));
     decide(c, o);
+    if (!worth[d] && !c.ranked.empty()) {
+      c.verdict = MatchVerdict::no_match;
+      std::ostringstream s;
+      s << "the best screen (" << c.ranked.front().name << ") leaves error " << std::setprecision(3) << c.ranked.front().error
+        << " > max_screen_error " << o.max_screen_error;
+      c.reason = s.str();
+    }
     if (c.ranked.size() > static_cast<std::size_t>(o.top_k)) c.ranked.resize(static_cast<std::size_t>(o.top_k));
     out.candidates.push_back(std::move(c));
   }

@@ -6,14 +6,15 @@
 // sensor to that.
 //
 //  1. Candidates: detect_vehicles_in_lidar (match/lidar_detect.h).
-//  2. Screen: every (candidate, model) pair. The model stands on the candidate's ground
+//  2. Screen: every (candidate, model) pair whose sizes allow it (size_slack_m). The model stands on the candidate's ground
 //     with its near faces on the cluster's (the cluster is the sides the sensor sees),
 //     at each of the candidate's heading hypotheses (each started from the best of a
 //     scan of turns about it), and is fitted (match/lidar_fit.h)
 //     to at most screen_points of the candidate's region with the coarse taus only and
 //     coarse floor steps. The pairs run in parallel (oneTBB); each model's ray scene and
 //     surface samples are built once (LidarFitModel).
-//  3. Refine: each candidate's `refine` best screened models are fitted again from
+//  3. Refine: each candidate's `refine` best screened models (when the best screen
+//     error is at most max_screen_error; else the candidate is "no match") are fitted again from
 //     their screened poses, fully: at most refine_points of the region, every tau, the
 //     rival heading, the fit's confidence.
 //  4. Rank: the refined models by their error (those the sensor sees through, below:
@@ -58,19 +59,27 @@ struct RecognizeOptions {
   double screen_floor_m = 0.05, screen_floor_deg = 1.0;
   double max_shift_m = 2.0;      // the start's move from the cluster's centre to the model's, at most
   int refine = 3;                // models per candidate refined fully (1 .. library size)
+  // A model is not screened at a candidate it cannot be: the cluster (the sides seen) is
+  // longer than the model's length by more than size_slack_m, or its top higher than
+  // the model's height by more than that.
+  double size_slack_m = 1.0;
+  // A candidate whose best screen error exceeds this is "no match" without a refine
+  // (the screen's error at its coarser tau is below the refined one's for the same pose).
+  double max_screen_error = 0.3;
   // A candidate whose best refined error exceeds this is "no match". On simulated
   // KITTI-format frames (lidar noise of a few cm, tau 0.2 m) vehicles fit their own model
   // with errors 0.04-0.08 and trees and rocks the detector lets through fit the best model
   // with 0.19-0.37 (seed 1, bench_recognize --rig kitti).
   double max_error = 0.15;
-  // Free space: a model whose pose the sensor sees through (LidarFitModel::see_through:
-  // of the candidate's returns, the ground's included, whose rays meet the model, the
-  // share lying beyond it by more than see_through_margin_m) above max_see_through is
-  // ranked below every model that is not, and a best model above it is "no match". A
-  // 7 m truck laid over a 2 m bush explains the bush's 34 returns (error 0.086) but
-  // hides ground the lidar saw.
+  // Free space: the candidate's ground returns (below its region) go to every fit as
+  // free-space returns (fit_model_to_points), at most screen_points / refine_points of
+  // them. After the refine, a model whose pose the sensor sees through
+  // (LidarFitModel::see_through over all the candidate's returns, margin
+  // fit.free_space_margin_m) more than max_see_through is ranked below every model that
+  // is not, and a best model above it is "no match": a 7 m truck laid over a 2 m bush
+  // explains the bush's 34 returns (error 0.086) but hides ground the lidar saw (88%).
   double max_see_through = 0.2;
-  double see_through_margin_m = 0.5;
+  bool free_space = true;        // false: the fits get no free-space returns (the verdict's check stays)
   int top_k = 3;                 // hypotheses kept per candidate
   // Threads for the screen and refine stages (0: all cores).
   int threads = 0;
@@ -84,7 +93,8 @@ inline constexpr double kPaperLadarNoiseM = 0.3048;
 // Options for a range sensor whose noise is `sigma_m` (1-sigma, metres): the fit's tau
 // max(0.2, 1.5 sigma) and the coarser taus and the screen's scaled with it, so that a
 // vehicle fits its model with the same error whatever the noise (E depends on s / tau)
-// and max_error keeps its meaning. sigma_m <= 0.13 m leaves the defaults.
+// and max_error keeps its meaning; the free-space margin at least 3 sigma. sigma_m <= 0.13 m
+// leaves the defaults.
 RecognizeOptions recognize_options_for_range_noise(double sigma_m);
 
 struct RecognitionHypothesis {
@@ -137,9 +147,15 @@ Rigid3 start_at_candidate(const Model& model, const LidarDetection& candidate, d
 std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
                                               double half_diagonal_m, double height_m, const RecognizeOptions& options);
 
+// A candidate's ground returns (below its region, within its radius, down to 1 m below
+// its ground): the free-space returns of its fits.
+std::vector<Eigen::Vector3d> candidate_ground(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
+                                              double half_diagonal_m, const RecognizeOptions& options);
+
 // The screen's fit of one model at one candidate (stage 2), from every heading hypothesis.
 LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetection& candidate, const std::vector<Eigen::Vector3d>& region,
-                                   const Eigen::Vector3d& origin_in_world, const RecognizeOptions& options);
+                                   const std::vector<Eigen::Vector3d>& ground, const Eigen::Vector3d& origin_in_world,
+                                   const RecognizeOptions& options);
 
 // Where one known model stands among `cloud_in_world` (`match --init detect`): the
 // candidate and screened pose (stage 2) with the lowest error over every candidate not

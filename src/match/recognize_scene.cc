@@ -132,9 +132,19 @@ Recognition recognize_scene(const Scene& scene, const SceneData& data, const std
                             const std::vector<Model>& models, const RecognizeOptions& options) {
   options.validate();
   const LidarInWorld points = range_points_in_world(scene, data);
+  // The detector's cluster reach from the range sensor's own pixel spacing, unless given.
+  RecognizeOptions o = options;
+  if (o.detect.angular_spacing_rad == 0) {
+    const Rig rig = scene.rig();
+    for (std::size_t i = 0; i < rig.sensors().size(); ++i)
+      if (rig.sensor(i).kind == SensorKind::range) {
+        o.detect.angular_spacing_rad = std::min(0.05, footprint_m(rig.sensor(i).model, 1.0));
+        break;
+      }
+  }
   std::vector<LibraryModel> library;
   for (std::size_t i = 0; i < models.size() && i < entries.size(); ++i) library.push_back({entries[i].name, &models[i]});
-  return recognize_in_points(points.points, points.origin, library, options);
+  return recognize_in_points(points.points, points.origin, library, o);
 }
 
 }  // namespace mv

@@ -32,7 +32,8 @@ std::vector<ModelEntry> model_library_entries(const std::string& spec);
 std::vector<Model> load_library_models(const std::vector<ModelEntry>& entries, const std::string& spec);
 
 // Recognition on the scene's range data with `library` (entries and their loaded models,
-// in the same order).
+// in the same order). options.detect.angular_spacing_rad 0 takes the range sensor's own
+// pixel spacing (footprint_m at 1 m).
 Recognition recognize_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
                             const std::vector<Model>& models, const RecognizeOptions& options = {});
 
