@@ -24,6 +24,7 @@ struct RecognizeArgs {
   int top = RecognizeOptions{}.top_k, refine = RecognizeOptions{}.refine, threads = 0;
   double max_range_m = 0;    // 0: the sensor's (a lidar's LidarDetectOptions default, a LADAR's 1000 m)
   double range_noise_m = -1; // < 0: the sensor's (the paper's LADAR 1 ft, a lidar the defaults)
+  bool cameras = false;
 };
 
 // Whether the scene's range sensor is a pinhole (the paper's LADAR) rather than a lidar.
@@ -84,6 +85,7 @@ std::string result_yaml(const std::string& scene_path, const std::string& librar
         const LidarFitConfidence& k = h.fit.confidence;
         y << YAML::Key << "fit_verdict" << YAML::Value << to_string(k.verdict);
         y << YAML::Key << "see_through" << YAML::Value << h.see_through;
+        if (!std::isnan(h.camera_term)) y << YAML::Key << "camera_term" << YAML::Value << h.camera_term;
         y << YAML::Key << "sigma" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x_m" << YAML::Value;
         emit_number(y, k.sigma[0]);
         y << YAML::Key << "z_m" << YAML::Value;
@@ -148,7 +150,7 @@ int run(const RecognizeArgs& a) {
   const std::vector<Model> models = load_library_models(entries, a.models);
   const SceneData data = load_scene_data(scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Recognition r = recognize_scene(scene, data, entries, models, options);
+  const Recognition r = recognize_scene(scene, data, entries, models, options, a.cameras);
   write_file_atomically(a.out, result_yaml(a.scene, a.models, entries, r));
   if (!a.scene_out.empty()) save_scene(recognised_scene(scene, entries, r), a.scene_out);
 
@@ -166,6 +168,7 @@ int run(const RecognizeArgs& a) {
       const RecognitionHypothesis& h = c.ranked[i];
       std::cout << "    " << i + 1 << ". " << h.name << std::setprecision(3) << ": error " << h.error << (h.refined ? "" : " (screened)");
       if (h.refined) std::cout << ", sensor sees through " << std::setprecision(0) << 100 * h.see_through << "%";
+      if (h.refined && !std::isnan(h.camera_term)) std::cout << std::setprecision(2) << ", camera term " << h.camera_term;
       if (h.refined)
         std::cout << std::setprecision(2) << ", 1-sigma x " << h.fit.confidence.sigma[0] << " m, z " << h.fit.confidence.sigma[2]
                   << " m, heading " << h.fit.confidence.sigma[3] << " deg, fit " << to_string(h.fit.confidence.verdict);
@@ -194,6 +197,8 @@ Command add_recognize_command(CLI::App& modelview) {
   c->add_option("--max-range", a->max_range_m,
                 "candidates farther than this from the sensor (horizontally, metres) are left out (default: 60 for a lidar, 1000 for a LADAR)")
       ->check(CLI::Range(1.0, 1000.0));
+  c->add_flag("--cameras", a->cameras,
+              "confirm each candidate with the colour cameras: no match when their edges do not follow the best model's outline");
   c->add_option("--range-noise", a->range_noise_m,
                 "the range sensor's 1-sigma noise, metres: the fit's tau becomes max(0.2, 1.5 sigma) (default: 0.3048 for a LADAR "
                 "image, as the paper's; a lidar's few cm leave the defaults)")

@@ -3,7 +3,7 @@
 //   --rig paper: the paper's rig (Fort Carson LADAR, 120 x 24 px), one vehicle per frame
 //       from the in-frame set in turn, 60-200 m, any heading, 08:00 / 12:00 / 16:00 in
 //       turn, terrain and clutter as simulated; every --empty-every'th frame has its
-//       vehicle lifted 10 m, out of the LADAR's view (a frame with no vehicle).
+//       vehicle's returns taken out (a frame with no vehicle; where it stood, no return).
 //   --rig kitti: KITTI-format frames (HDL-64E-like lidar), 1-3 vehicles from the in-frame
 //       set 8-45 m ahead within +-35 deg, any heading, 07:00-17:00, trees and rocks; every
 //       --empty-every'th frame has its vehicles' returns taken out.
@@ -11,7 +11,8 @@
 // here: apc, tank), the library those 8 and 4 distractors no frame holds (gclass, man,
 // milk truck, built-in truck); --library 8 uses the 8 alone. Each frame has its own
 // seeded generator (seed * 1000 + frame).
-// Reported: detection rate (a vehicle is found when a candidate's best fitted pose lies
+// Reported: detection rate over the vehicles with at least --min-returns returns (50
+// for the lidar, 20 for the LADAR; the others are counted apart) (a vehicle is found when a candidate's best fitted pose lies
 // within 1 m of it, or its cluster's centre within 2.5 m), false alarms per frame (a
 // candidate not "no match" that is no vehicle), top-1 identification and the confusion
 // matrix (--confusion FILE.png), pose success of the identified model (0.3 m and 5 deg,
@@ -63,6 +64,8 @@ struct Args {
   bool diag = false;
   double max_screen_error = -1, max_see_through = -1, max_error = -1;  // < 0: RecognizeOptions' own
   bool free_space = true;
+  bool cameras = false;  // --cameras 1: the paper rig's colour camera confirms
+  int min_returns = -1;  // vehicles with fewer returns are not counted (-1: 50 lidar, 20 LADAR)
 };
 
 Args parse(int argc, char** argv) {
@@ -82,6 +85,8 @@ Args parse(int argc, char** argv) {
     else if (k == "--max-see-through") a.max_see_through = std::stod(v);
     else if (k == "--max-error") a.max_error = std::stod(v);
     else if (k == "--free-space") a.free_space = v == "1";
+    else if (k == "--cameras") a.cameras = v == "1";
+    else if (k == "--min-returns") a.min_returns = std::stoi(v);
     else {
       std::fprintf(stderr, "bench_recognize: unknown option %s\n", k.c_str());
       std::exit(2);
@@ -123,6 +128,7 @@ struct TrueVehicle {
 };
 
 struct BenchFrame {
+  std::vector<FitCamera> cameras;      // the paper rig's colour camera (--cameras 1)
   std::vector<Eigen::Vector3f> cloud;  // W
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::vector<TrueVehicle> vehicles;
@@ -144,7 +150,6 @@ BenchFrame paper_frame(const std::vector<LibraryEntry>& lib, const std::vector<s
   o.time_hours = hours[(static_cast<std::size_t>(i) / in_frames.size()) % 3];
   BenchFrame f;
   f.empty = a.empty_every > 0 && i % a.empty_every == a.empty_every - 1;
-  if (f.empty) o.vehicles[0].height_above_ground_m = 10;  // the validator's most: out of the LADAR's 3.4 deg from 60 m on
   f.hours = o.time_hours;
   const SimFrame s = simulate_frame(o);
   const Rigid3 world_from_ladar = s.rig.sensor_from_world(s.range_sensor).inverse();
@@ -156,10 +161,17 @@ BenchFrame paper_frame(const std::vector<LibraryEntry>& lib, const std::vector<s
     for (int uu = 0; uu < r.width; ++uu) {
       const float d = r.range_m[static_cast<std::size_t>(v) * r.width + uu];
       if (!(std::isfinite(d) && d > 0)) continue;
+      const bool vehicle = s.range.mask.at<std::uint8_t>(v, uu) == 1;
+      if (f.empty && vehicle) continue;
       f.cloud.push_back((world_from_ladar * back_project(ladar.model, Eigen::Vector2d(uu, v), d)).cast<float>());
-      returns += s.range.mask.at<std::uint8_t>(v, uu) == 1;
+      returns += vehicle;
     }
   if (!f.empty) f.vehicles.push_back({m, s.world_from_model[0], o.range_m, returns});
+  if (a.cameras) {
+    OpticalTermOptions optical;
+    optical.gradient_upsample = 1;
+    f.cameras.push_back({s.rig.sensor(s.color_sensor).pinhole(), s.rig.sensor_from_world(s.color_sensor), make_gradient_image(s.color.rgb, optical)});
+  }
   return f;
 }
 
@@ -275,6 +287,8 @@ int run_real(const Args& a, const std::vector<LibraryModel>& library, const Reco
   scenes.push_back({"nuScenes", nu});
   std::printf("| frame | vehicle (label) | range m | lidar returns within its box | found (fit within 1 m / cluster within 2.5 m) | best model | class agrees | verdict |\n"
               "|---|---|---|---|---|---|---|---|\n");
+  const int min_returns = a.min_returns >= 0 ? a.min_returns : a.rig == "paper" ? 20 : 50;
+  int hidden = 0;
   int vehicles = 0, found = 0, agree = 0, named = 0;
   double seconds = 0;
   for (const auto& [name, path] : scenes) {
@@ -374,6 +388,8 @@ int main(int argc, char** argv) {
 
   const std::size_t none = lib.size();  // the confusion matrix's "not found / no match" column
   std::vector<std::vector<int>> confusion(lib.size(), std::vector<int>(lib.size() + 1, 0));
+  const int min_returns = a.min_returns >= 0 ? a.min_returns : a.rig == "paper" ? 20 : 50;
+  int hidden = 0;
   int vehicles = 0, found = 0, named = 0, posed = 0, flipped = 0, alarms = 0, frames_full = 0, empty = 0, empty_said = 0;
   std::map<int, std::array<int, 3>> band;  // range band -> vehicles, found, named
   std::vector<double> seconds;
@@ -382,7 +398,7 @@ int main(int argc, char** argv) {
     if (a.only >= 0 && i != a.only) continue;
     const BenchFrame f = a.rig == "paper" ? paper_frame(lib, in_frames, i, a) : kitti_frame(lib, in_frames, i, a);
     const auto t0 = std::chrono::steady_clock::now();
-    const Recognition r = recognize_in_points(f.cloud, f.origin, library, ro);
+    const Recognition r = recognize_in_points(f.cloud, f.origin, library, ro, f.cameras);
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     s_prepare += r.seconds_prepare, s_detect += r.seconds_detect, s_screen += r.seconds_screen, s_refine += r.seconds_refine;
     std::vector<bool> used(r.candidates.size(), false);
@@ -393,6 +409,11 @@ int main(int argc, char** argv) {
       ++frames_full;
     }
     for (const TrueVehicle& v : f.vehicles) {
+      if (v.returns < min_returns) {  // hidden: not counted (the sensor cannot see it)
+        ++hidden;
+        if (a.diag) std::printf("  frame %d: %s at %.0f m (%d returns): hidden, not counted\n", i, lib[v.model].name.c_str(), v.range_m, v.returns);
+        continue;
+      }
       ++vehicles;
       const int b = a.rig == "paper" ? (v.range_m < 100 ? 60 : v.range_m < 150 ? 100 : 150) : (v.range_m < 20 ? 5 : v.range_m < 35 ? 20 : 35);
       auto& bb = band[b];
@@ -422,15 +443,31 @@ int main(int argc, char** argv) {
         }
       }
       ++confusion[v.model][said];
+      if (a.diag && hit < 0 && a.only >= 0) {
+        // The returns around it by height above its true bottom (0.5 m bins) and by range.
+        const Eigen::Vector3d t = v.world_from_model.translation;
+        const double bottom = (v.world_from_model * models[v.model].bbox_min()).y();
+        std::map<int, int> by_height;
+        for (const Eigen::Vector3f& p : f.cloud)
+          if (std::hypot(p.x() - t.x(), p.z() - t.z()) < 8) ++by_height[static_cast<int>(std::floor((p.y() - bottom) / 0.5))];
+        if (FILE* dump = std::fopen("/tmp/s18/near.csv", "w")) {
+          for (const Eigen::Vector3f& p : f.cloud)
+            if (std::hypot(p.x() - t.x(), p.z() - t.z()) < 8) std::fprintf(dump, "%.3f,%.3f,%.3f\n", p.x(), p.y() - bottom, p.z());
+          std::fclose(dump);
+        }
+        std::printf("    returns within 8 m of it by height above its bottom (0.5 m bins):");
+        for (const auto& [b, n] : by_height) std::printf(" %.1f:%d", b * 0.5, n);
+        std::printf("\n");
+      }
       if (a.diag && hit < 0) {
         // Why: the clusters near it that the detector did not keep.
         std::vector<LidarRejection> rejected;
         detect_vehicles_in_lidar(f.cloud, f.origin, ro.detect, &rejected);
         for (const LidarRejection& j : rejected) {
           const Eigen::Vector3d t = v.world_from_model.translation;
-          if (std::hypot(j.cluster.centre.x() - t.x(), j.cluster.centre.z() - t.z()) > 6) continue;
-          std::printf("    rejected near it (%s): (%.1f, %.1f) %.1f x %.1f m, top %.1f m, %d returns\n", j.reason.c_str(), j.cluster.centre.x(),
-                      j.cluster.centre.z(), j.cluster.length_m, j.cluster.width_m, j.cluster.height_m, j.cluster.points);
+          if (std::hypot(j.cluster.centre.x() - t.x(), j.cluster.centre.z() - t.z()) > 6 && j.cluster.points < 100) continue;
+          std::printf("    rejected near it (%s): (%.1f, %.1f) %.1f x %.1f m, top %.1f m, ground %.2f m (its bottom %.2f), %d returns\n", j.reason.c_str(), j.cluster.centre.x(),
+                      j.cluster.centre.z(), j.cluster.length_m, j.cluster.width_m, j.cluster.height_m, j.cluster.ground_y, (v.world_from_model * models[v.model].bbox_min()).y(), j.cluster.points);
         }
       }
       if (a.diag && hit >= 0 && said != v.model) {
@@ -464,7 +501,8 @@ int main(int argc, char** argv) {
                     k.detection.centre.x(), k.detection.centre.z(), k.detection.length_m, k.detection.width_m, k.detection.height_m,
                     k.detection.points, to_string(k.verdict));
         for (const RecognitionHypothesis& h : k.ranked)
-          std::printf("  %s %.3f%s", h.name.c_str(), h.error, h.refined ? (" see-through " + std::to_string(int(100 * h.see_through)) + "%").c_str() : "s");
+          std::printf("  %s %.3f%s", h.name.c_str(), h.error,
+                      h.refined ? (" see-through " + std::to_string(int(100 * h.see_through)) + "% camera " + std::to_string(h.camera_term).substr(0, 4)).c_str() : "s");
         std::printf("%s%s\n", k.reason.empty() ? "" : "; ", k.reason.c_str());
       }
     }
@@ -472,6 +510,7 @@ int main(int argc, char** argv) {
   }
   std::sort(seconds.begin(), seconds.end());
   const auto pct = [](int n, int d) { return d ? 100.0 * n / d : 0.0; };
+  std::printf("vehicles with %d returns or more: %d (%d with fewer not counted)\n", min_returns, vehicles, hidden);
   std::printf("vehicles %d: detected %d (%.1f%%), named right %d (%.1f%%), pose within 0.3 m / 5 deg %d (%.1f%% of named; %d more turned 180 deg)\n",
               vehicles, found, pct(found, vehicles), named, pct(named, vehicles), posed, pct(posed, named), flipped);
   std::printf("false alarms: %d in %d frames (%.3f per frame); empty frames: %d, 'no match' on %d (%.1f%%)\n", alarms,

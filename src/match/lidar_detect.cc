@@ -30,7 +30,8 @@ Cell cell_of(double x, double z, double size) {
 // The ground's height per ground cell (lidar_detect.h, step 1).
 class Ground {
  public:
-  Ground(const std::vector<Eigen::Vector3f>& cloud, const std::vector<std::uint8_t>& used, double cell) : cell_(cell) {
+  Ground(const std::vector<Eigen::Vector3f>& cloud, const std::vector<std::uint8_t>& used, double cell, double quantile)
+      : cell_(cell), quantile_(quantile) {
     for (std::size_t n = 0; n < cloud.size(); ++n) {
       if (!used[n]) continue;
       const Cell c = cell_of(cloud[n].x(), cloud[n].z(), cell_);
@@ -38,7 +39,7 @@ class Ground {
       if (!fresh) it->second = std::min(it->second, cloud[n].y());
     }
   }
-  // The median lowest return over the 5 x 5 cells around (x, z); NaN when none has returns.
+  // The quantile_ of the lowest returns over the 5 x 5 cells around (x, z); NaN when none has returns.
   double height(double x, double z) const {
     const Cell c = cell_of(x, z, cell_);
     const auto cached = median_.find(key_of(c.i, c.k));
@@ -49,15 +50,16 @@ class Ground {
         if (const auto it = lowest_.find(key_of(c.i + di, c.k + dk)); it != lowest_.end()) v.push_back(it->second);
     double h = std::nan("");
     if (!v.empty()) {
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      h = v[v.size() / 2];
+      const std::size_t at = static_cast<std::size_t>(quantile_ * static_cast<double>(v.size() - 1) + 0.5);
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(at), v.end());
+      h = v[at];
     }
     median_.emplace(key_of(c.i, c.k), h);
     return h;
   }
 
  private:
-  double cell_;
+  double cell_, quantile_;
   std::unordered_map<CellKey, float> lowest_;
   mutable std::unordered_map<CellKey, double> median_;
 };
@@ -92,7 +94,9 @@ LidarDetection describe(const std::vector<Eigen::Vector2d>& xz, double top, doub
   d.height_m = top;
   d.ground_y = ground_y;
   d.heading_hypotheses = {d.heading_rad, d.heading_rad + kPi};
-  if (d.width_m > 0.8 * d.length_m) d.heading_hypotheses.insert(d.heading_hypotheses.end(), {d.heading_rad + kPi / 2, d.heading_rad + 1.5 * kPi});
+  // Across too when the footprint is nearly square, or shorter than most vehicles (a
+  // front or back seen with little side: its long side is the vehicle's width).
+  if (d.width_m > 0.6 * d.length_m || d.length_m < 3.5) d.heading_hypotheses.insert(d.heading_hypotheses.end(), {d.heading_rad + kPi / 2, d.heading_rad + 1.5 * kPi});
   d.points = static_cast<int>(xz.size());
   return d;
 }
@@ -115,6 +119,7 @@ double footprint_length(const std::vector<Eigen::Vector2d>& points, const std::v
 void LidarDetectOptions::validate() const {
   auto bad = [](const std::string& key, const std::string& why) { throw InputError("<lidar detect>", key, why); };
   if (!(ground_cell_m >= 0.5 && ground_cell_m <= 10)) bad("ground_cell_m", "must be in [0.5, 10] metres");
+  if (!(ground_quantile >= 0 && ground_quantile <= 1)) bad("ground_quantile", "must be in [0, 1]");
   if (!(cell_m >= 0.05 && cell_m <= 2)) bad("cell_m", "must be in [0.05, 2] metres");
   if (!(min_height_m >= 0 && min_height_m < max_height_m && max_height_m <= 10)) bad("min_height_m", "needs 0 <= min < max <= 10 metres");
   if (!(max_top_m >= max_height_m && max_top_m <= 20)) bad("max_top_m", "must be in [max_height_m, 20] metres");
@@ -136,7 +141,7 @@ std::vector<LidarDetection> detect_vehicles_in_lidar(const std::vector<Eigen::Ve
     const Eigen::Vector3f& p = cloud[n];
     used[n] = p.allFinite() && std::hypot(p.x() - lidar.x(), p.z() - lidar.z()) <= o.max_range_m;
   }
-  const Ground ground(cloud, used, o.ground_cell_m);
+  const Ground ground(cloud, used, o.ground_cell_m, o.ground_quantile);
   // Marked cells and, per cell, its returns (every height: the top test needs them).
   std::unordered_map<CellKey, std::vector<std::size_t>> returns;
   std::unordered_map<CellKey, Cell> marked;

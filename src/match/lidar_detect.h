@@ -8,7 +8,7 @@
 // +x, pi/2 along -z.
 //
 //  1. The ground: the lowest return of every ground_cell_m square (x-z); a cell's ground
-//     height is the median of those lowest returns over its 5 x 5 neighbourhood, so a
+//     height is a low quantile (ground_quantile) of those lowest returns over its 5 x 5 neighbourhood, so a
 //     cell a vehicle covers (its lowest return the vehicle's underside or nothing) takes
 //     its neighbours' ground, and a slope is followed cell by cell.
 //  2. Returns between min_height_m and max_height_m above the ground mark cell_m cells;
@@ -21,7 +21,8 @@
 //     the returns' principal extent (a vehicle's side, not a tree's trunk).
 //  4. Its hypotheses: the rectangle's long side's heading and that turned by pi (a
 //     lidar does not tell front from back); when the footprint is nearly square (width
-//     > 0.8 x length) also the two across it.
+//     > 0.6 x length) or short (< 3.5 m: a front or back seen with little side) also
+//     the two across it.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +33,9 @@ namespace mv {
 
 struct LidarDetectOptions {
   double ground_cell_m = 2.0;
+  // A cell's ground: this quantile of the lowest returns of the 5 x 5 cells around it
+  // (0.5: the median; 0.2 made a simulated KITTI frame's trees pass as vehicles).
+  double ground_quantile = 0.5;
   double cell_m = 0.25;
   double min_height_m = 0.3, max_height_m = 3.0;  // the returns that mark a cell, above the ground
   double max_top_m = 4.5;                          // a cluster's highest return at most this above the ground
@@ -67,7 +71,7 @@ struct LidarDetection {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double length_m = 0, width_m = 0, height_m = 0;    // extent along, across, and the top above the ground
   double heading_rad = 0;                            // of the footprint's long side, in [0, pi)
-  std::vector<double> heading_hypotheses;            // radians, [0, 2 pi)
+  std::vector<double> heading_hypotheses;            // radians (2, or 4 for a square or short footprint)
   int points = 0;                                    // returns in the cluster
   double ground_y = 0;                               // the ground's height there, W
 };

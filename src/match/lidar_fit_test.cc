@@ -172,6 +172,43 @@ TEST(LidarFit, ConfidenceSigmasMatchTheScatterOfFitsToNoisySweeps) {
 // The cameras' silhouette term: an image of the model's projection (white on black,
 // every triangle filled by hand) scores low at the truth and high half a metre off, and
 // with it the fit still lands on the truth.
+// Free space (LidarFitModel::see_through): the sweep of an APC and its ground. At the
+// truth every return whose ray meets the model lies on it; a tank (larger) laid over the
+// APC's returns hides ground the lidar saw, and that ground, given to the fit as
+// free-space returns, raises the tank's error by exactly the hidden returns' count over
+// the region's.
+TEST(LidarFit, FreeSpaceReturnsTellAModelTheSensorSeesThrough) {
+  const Model apc = builtin_model("apc"), tank = builtin_model("tank");
+  const Rigid3 truth = standing(apc, 15, 3, 0.4);
+  const std::vector<Eigen::Vector3f> sweep = cast_sweep(apc, truth, 0, 3);
+  std::vector<Eigen::Vector3d> all, ground, region;
+  for (const Eigen::Vector3f& p : sweep) {
+    all.push_back(p.cast<double>());
+    if (std::hypot(p.x() - 15, p.z() - 3) > 8) continue;
+    (p.y() < 0.25 ? ground : region).push_back(p.cast<double>());
+  }
+  ASSERT_GT(ground.size(), 100u);
+  ASSERT_GT(region.size(), 200u);
+  const Eigen::Vector3d lidar(0, 1.7, 0);
+  const LidarFitModel on_apc(apc), on_tank(tank);
+  const LidarFitModel::SeeThrough at_truth = on_apc.see_through(truth, all, lidar, 0.3);
+  EXPECT_GT(at_truth.on_surface, 200);
+  EXPECT_EQ(at_truth.beyond, 0);
+  const Rigid3 tank_there = standing(tank, 15, 3, 0.4);
+  const LidarFitModel::SeeThrough hidden = on_tank.see_through(tank_there, ground, lidar, 0.3);
+  EXPECT_GT(hidden.beyond, 20);
+  EXPECT_GT(on_tank.see_through(tank_there, all, lidar, 0.3).fraction(), 0.05);
+  // As free-space returns in a fit's error: + beyond / region points, nothing for the APC.
+  LidarFitOptions o;
+  o.free_space_margin_m = 0.3;
+  o.max_evaluations = 1;  // the error at the start only
+  o.rival_headings.clear();
+  const double plain = on_tank.error(tank_there, region, lidar, o);
+  const LidarFitResult with_ground = fit_model_to_points(on_tank, tank_there, region, lidar, o, {}, ground);
+  EXPECT_NEAR(with_ground.start_error, plain + double(hidden.beyond) / region.size(), 1e-9);
+  EXPECT_NEAR(fit_model_to_points(on_apc, truth, region, lidar, o, {}, ground).start_error, on_apc.error(truth, region, lidar, o), 1e-9);
+}
+
 TEST(LidarFit, CameraSilhouetteTermScoresTheProjection) {
   const Model apc = builtin_model("apc");
   const Rigid3 truth = standing(apc, 20, 2, 0.4);

@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "predict/features.h"
 
 namespace mv {
 
@@ -34,6 +35,7 @@ void RecognizeOptions::validate() const {
   if (!(screen_floor_m > 0 && screen_floor_m <= 1)) bad("screen_floor_m", "must be in (0, 1] m");
   if (!(screen_floor_deg > 0 && screen_floor_deg <= 10)) bad("screen_floor_deg", "must be in (0, 10] degrees");
   if (!(max_error > 0 && max_error <= 1)) bad("max_error", "must be in (0, 1]");
+  if (!(max_camera_term > 0 && max_camera_term <= 1)) bad("max_camera_term", "must be in (0, 1]");
   if (!(size_slack_m >= 0 && size_slack_m <= 20)) bad("size_slack_m", "must be in [0, 20] m");
   if (!(max_screen_error > 0 && max_screen_error <= 1)) bad("max_screen_error", "must be in (0, 1]");
   if (!(max_see_through >= 0 && max_see_through <= 1)) bad("max_see_through", "must be in [0, 1]");
@@ -192,6 +194,12 @@ void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
     s << "the sensor sees through the best model (" << best.name << "): " << std::setprecision(2) << 100 * best.see_through
       << "% of the returns meeting it lie beyond it";
     c.reason = s.str();
+  } else if (best.camera_term > o.max_camera_term) {  // false when NaN (no camera sees it)
+    c.verdict = MatchVerdict::no_match;
+    std::ostringstream s;
+    s << "the colour images show no edges along the best model's (" << best.name << ") outline (camera term " << std::setprecision(2)
+      << best.camera_term << " > " << o.max_camera_term << ")";
+    c.reason = s.str();
   } else if (best.fit.confidence.verdict == MatchVerdict::no_match) {
     c.verdict = MatchVerdict::no_match;
     c.reason = best.name + ": " + best.fit.confidence.reason;
@@ -214,7 +222,8 @@ void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
 }  // namespace
 
 Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& origin,
-                                const std::vector<LibraryModel>& library, const RecognizeOptions& o) {
+                                const std::vector<LibraryModel>& library, const RecognizeOptions& o,
+                                const std::vector<FitCamera>& cameras) {
   o.validate();
   if (library.empty()) throw InputError("<recognize>", "models", "the library has no model");
   for (const LibraryModel& m : library)
@@ -300,6 +309,24 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
     see_through[k] = prepared[m]->see_through(refined[k].world_from_model, near, origin, o.fit.free_space_margin_m).fraction();
   });
   out.fits += refines.load();
+  // The cameras' confirmation of each refined pose: one predictor per model, built when
+  // first needed (sequential: the predictor is not shared between threads).
+  std::vector<double> camera_term(nd * refine, std::numeric_limits<double>::quiet_NaN());
+  if (!cameras.empty()) {
+    std::vector<std::unique_ptr<FeaturePredictor>> predictors(nm);
+    for (std::size_t k = 0; k < nd * refine; ++k) {
+      const std::size_t d = k / refine, m = order[d][k % refine];
+      if (!worth[d] || refined[k].evaluations == 0) continue;
+      if (!predictors[m]) predictors[m] = std::make_unique<FeaturePredictor>(*library[m].model);
+      double sum = 0;
+      int seen = 0;
+      for (const FitCamera& c : cameras) {
+        const double e = camera_silhouette_term(*predictors[m], c, refined[k].world_from_model);
+        if (!std::isnan(e)) sum += e, ++seen;
+      }
+      if (seen) camera_term[k] = sum / seen;
+    }
+  }
   out.seconds_refine = seconds_since(t0);
 
   for (std::size_t d = 0; d < nd; ++d) {
@@ -315,7 +342,7 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
       h.name = library[m].name;
       h.refined = r < refine && worth[d];
       h.fit = h.refined ? refined[d * refine + r] : screened[d * nm + m];
-      if (h.refined) h.see_through = see_through[d * refine + r];
+      if (h.refined) h.see_through = see_through[d * refine + r], h.camera_term = camera_term[d * refine + r];
       h.world_from_model = h.fit.world_from_model;
       h.error = h.fit.error;
       (h.refined ? full : rest).push_back(std::move(h));

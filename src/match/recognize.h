@@ -24,13 +24,15 @@
 //     inside it (the sensor sees through it: cost up to 1), a smaller one leaves returns
 //     unexplained (cost unexplained_cost).
 //  5. The candidate's verdict: "no match" when its best model's fit is "no match", its
-//     error exceeds RecognizeOptions::max_error or the sensor sees through it (clutter
-//     the detector let through); "ambiguous"
+//     error exceeds RecognizeOptions::max_error, the sensor sees through it, or the
+//     colour cameras (when given) see no edges along its outline (clutter the detector
+//     let through); "ambiguous"
 //     when that fit is ambiguous (pose) or the runner-up's error is within the error's
 //     noise E sqrt(2 / N) of the best (identity); else "matched".
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +82,11 @@ struct RecognizeOptions {
   // explains the bush's 34 returns (error 0.086) but hides ground the lidar saw (88%).
   double max_see_through = 0.2;
   bool free_space = true;        // false: the fits get no free-space returns (the verdict's check stays)
+  // The cameras' confirmation (recognize_in_points' `cameras`): a best model whose
+  // outline, at its refined pose, the colour images' edges do not follow (the mean of
+  // camera_silhouette_term over the cameras that see it, 0 all along edges, 1 none)
+  // more than max_camera_term is "no match".
+  double max_camera_term = 0.75;
   int top_k = 3;                 // hypotheses kept per candidate
   // Threads for the screen and refine stages (0: all cores).
   int threads = 0;
@@ -104,6 +111,7 @@ struct RecognitionHypothesis {
   double error = 1;          // the fit's E (refined: at fit.tau_m; screened only: at the last screen tau)
   bool refined = false;
   double see_through = 0;    // refined only: the share of the returns meeting the model that lie beyond it
+  double camera_term = std::numeric_limits<double>::quiet_NaN();  // refined only, with cameras: their silhouette term
   LidarFitResult fit;        // the whole fit (refined ones carry the confidence)
 };
 
@@ -131,10 +139,12 @@ struct LibraryModel {
   const Model* model = nullptr;  // not owned; must outlive the call
 };
 
-// Recognition (above) among `cloud_in_world` seen from `origin_in_world`. Throws
+// Recognition (above) among `cloud_in_world` seen from `origin_in_world`, confirmed by
+// `cameras` (colour images, their gradients; optional). Throws
 // InputError("<recognize>", ...) for an empty library or invalid options.
 Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud_in_world, const Eigen::Vector3d& origin_in_world,
-                                const std::vector<LibraryModel>& library, const RecognizeOptions& options = {});
+                                const std::vector<LibraryModel>& library, const RecognizeOptions& options = {},
+                                const std::vector<FitCamera>& cameras = {});
 
 // The start of `model` at a candidate with heading `heading_rad` (W, about +y): its
 // bounding box on the candidate's ground, its centre moved from the cluster's away from

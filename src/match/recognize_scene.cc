@@ -129,7 +129,7 @@ std::vector<Model> load_library_models(const std::vector<ModelEntry>& entries, c
 }
 
 Recognition recognize_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
-                            const std::vector<Model>& models, const RecognizeOptions& options) {
+                            const std::vector<Model>& models, const RecognizeOptions& options, bool use_cameras) {
   options.validate();
   const LidarInWorld points = range_points_in_world(scene, data);
   // The detector's cluster reach from the range sensor's own pixel spacing, unless given.
@@ -144,7 +144,20 @@ Recognition recognize_scene(const Scene& scene, const SceneData& data, const std
   }
   std::vector<LibraryModel> library;
   for (std::size_t i = 0; i < models.size() && i < entries.size(); ++i) library.push_back({entries[i].name, &models[i]});
-  return recognize_in_points(points.points, points.origin, library, o);
+  // The colour cameras with images, to confirm the candidates (RecognizeOptions::max_camera_term).
+  std::vector<FitCamera> cameras;
+  if (use_cameras) {
+    const Rig rig = scene.rig();
+    OpticalTermOptions optical;
+    optical.gradient_upsample = 1;
+    for (std::size_t i = 0; i < rig.sensors().size(); ++i) {
+      const RigSensor& s = rig.sensor(i);
+      const auto image = data.images.find(s.name);
+      if (s.kind != SensorKind::color || !s.is_pinhole() || image == data.images.end()) continue;
+      cameras.push_back({s.pinhole(), rig.sensor_from_world(i), make_gradient_image(image->second, optical)});
+    }
+  }
+  return recognize_in_points(points.points, points.origin, library, o, cameras);
 }
 
 }  // namespace mv

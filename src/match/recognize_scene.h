@@ -33,8 +33,9 @@ std::vector<Model> load_library_models(const std::vector<ModelEntry>& entries, c
 
 // Recognition on the scene's range data with `library` (entries and their loaded models,
 // in the same order). options.detect.angular_spacing_rad 0 takes the range sensor's own
-// pixel spacing (footprint_m at 1 m).
+// pixel spacing (footprint_m at 1 m). use_cameras: every colour camera with an image
+// confirms the candidates (RecognizeOptions::max_camera_term).
 Recognition recognize_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
-                            const std::vector<Model>& models, const RecognizeOptions& options = {});
+                            const std::vector<Model>& models, const RecognizeOptions& options = {}, bool use_cameras = false);
 
 }  // namespace mv
