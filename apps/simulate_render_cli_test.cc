@@ -265,8 +265,9 @@ TEST(SimulateCli, MatchAlignsTheCameraToTheFittedVehiclesOutlines) {
 }
 
 // `modelview recognize` on an imported KITTI-format frame: the vehicle found with no pose
-// given, named among the built-ins, and written as the result scene's model at its pose.
-TEST(SimulateCli, RecognizeNamesTheVehicleAndWritesItsPose) {
+// given, named among the built-ins, and written as the result scene's model at its pose;
+// `match --init detect` on it and on a paper-rig frame.
+TEST(SimulateCli, RecognizeNamesTheVehicleAndWritesItsPoseAndMatchDetectsIt) {
   TempDir dir;
   const Result sim = run(dir, "simulate --format kitti --out kitti --vehicle apc --range 14 --heading 30 --seed 5 --lidar-azimuth-step 0.2");
   ASSERT_EQ(sim.status, 0) << sim.err;
@@ -287,10 +288,24 @@ TEST(SimulateCli, RecognizeNamesTheVehicleAndWritesItsPose) {
   EXPECT_LT(std::hypot(f.translation.x() - t.translation.x(), f.translation.z() - t.translation.z()), 0.3);
   const double turn_deg = f.rotation.angularDistance(t.rotation) * 180 / M_PI;
   EXPECT_TRUE(turn_deg < 5 || turn_deg > 175) << turn_deg;  // a lidar may not tell front from back: "ambiguous" then
+  // match --init detect on the same frame: the scene's model fitted where it was found.
+  const Result detect = run(dir, "match scene/scene.yaml --init detect --out detected.yaml");
+  ASSERT_EQ(detect.status, 0) << detect.err;
+  const std::size_t centre = detect.out.find("against the truth: centre ");
+  ASSERT_NE(centre, std::string::npos) << detect.out;
+  EXPECT_LT(std::stod(detect.out.substr(centre + 26)), 0.3) << detect.out;
   // Bad input: a missing model file, an output that is an input, a scene without range data.
   expect_refused(run(dir, "recognize scene/scene.yaml --models missing.obj --out x.yaml"), "missing.obj");
   expect_refused(run(dir, "recognize scene/scene.yaml --models builtin:apc --out scene/scene.yaml"), "--out");
   expect_refused(run(dir, "recognize scene/scene.yaml --models builtin:nothing --out x.yaml"), "nothing");
+  // The paper's rig, no pose given: the APC found in the LADAR image, then coregistered
+  // with colour, FLIR and LADAR from there.
+  ASSERT_EQ(run(dir, "simulate --out paper --vehicle apc --range 90 --seed 4").status, 0);
+  const Result paper = run(dir, "match paper/scene.yaml --init detect --out paper-fit.yaml");
+  ASSERT_EQ(paper.status, 0) << paper.err;
+  const std::size_t position = paper.out.find("against the truth: position ");
+  ASSERT_NE(position, std::string::npos) << paper.out;
+  EXPECT_LT(std::stod(paper.out.substr(position + 28)), 0.3) << paper.out;
   ASSERT_EQ(run(dir, "simulate --out frames --range 100 --heading 30 --seed 2").status, 0);
   dir.write("optical.yaml", "modelview_scene: 2\nsensors: []\nmodels: []\n");
   EXPECT_EQ(run(dir, "recognize optical.yaml --models builtin:apc --out x.yaml").status, 2);

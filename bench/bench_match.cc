@@ -718,7 +718,9 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
     const Model& model = bf.model;
     const MatchInputs& in = bf.inputs;
     MatchOptions mo = settings.base;
-    mo.init = MatchInit::perturb;
+    // The truth perturbed, unless the options ask for another start (--set init=detect:
+    // no pose given, the vehicle found in the LADAR image first).
+    if (mo.init == MatchInit::pose) mo.init = MatchInit::perturb;
     mo.seed = seed * 1000 + static_cast<std::uint64_t>(i);
     for (std::size_t v = 0; v < variants.size(); ++v) {
       Outcome o;
@@ -739,7 +741,16 @@ int accuracy(const BenchSettings& settings, int frames, std::uint64_t seed) {
           fm[kFlirDx] = fm[kFlirDy] = true;
           m.free = fm;
         }
-        const MatchResult r = match_frame(model, in, m);
+        MatchResult r;
+        try {
+          r = match_frame(model, in, m);
+        } catch (const InputError& e) {  // --set init=detect: nothing detected; a failure
+          o.success = false;
+          o.e.position_m = o.e.heading_deg = 1e9;
+          o.reason = e.what();
+          variants[v].runs.push_back(o);
+          continue;
+        }
         o.e = *r.errors;
         o.seconds = r.seconds;
         o.success = success(o.e, variants[v].judges_flir, variants[v].judges_ladar);

@@ -17,6 +17,8 @@
 // candidate not "no match" that is no vehicle), top-1 identification and the confusion
 // matrix (--confusion FILE.png), pose success of the identified model (0.3 m and 5 deg,
 // 180 deg turns counted apart), "no match" on empty frames, and time per frame by stage.
+//       --coregister K: each candidate's K best hypotheses then coregistered with colour,
+//       FLIR and LADAR and ranked by the match's total error (match/recognize_frame.h).
 //   --rig real: the shared KITTI frames and nuScenes sample, every labelled vehicle: found
 //       or not, the best model's class (car / van / truck) against the label's.
 //   bench_recognize [--rig paper|kitti|real] [--frames N] [--seed S] [--empty-every K]
@@ -47,6 +49,8 @@
 #include "match/lidar_scene_fit.h"
 #include "scene/scene.h"
 #include "match/recognize.h"
+#include "match/recognize_frame.h"
+#include "testing/sim_match_inputs.h"
 #include "model/builtin.h"
 #include "sim/kitti_frame.h"
 #include "sim/simulate.h"
@@ -66,6 +70,7 @@ struct Args {
   bool free_space = true;
   bool cameras = false;  // --cameras 1: the paper rig's colour camera confirms
   int min_returns = -1;  // vehicles with fewer returns are not counted (-1: 50 lidar, 20 LADAR)
+  int coregister = 0;    // --rig paper: each candidate's K best coregistered with every sensor (0: range only)
 };
 
 Args parse(int argc, char** argv) {
@@ -87,6 +92,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--free-space") a.free_space = v == "1";
     else if (k == "--cameras") a.cameras = v == "1";
     else if (k == "--min-returns") a.min_returns = std::stoi(v);
+    else if (k == "--coregister") a.coregister = std::stoi(v);
     else {
       std::fprintf(stderr, "bench_recognize: unknown option %s\n", k.c_str());
       std::exit(2);
@@ -128,6 +134,7 @@ struct TrueVehicle {
 };
 
 struct BenchFrame {
+  std::optional<MatchInputs> inputs;   // the paper rig's frame for the coregistration (--coregister K)
   std::vector<FitCamera> cameras;      // the paper rig's colour camera (--cameras 1)
   std::vector<Eigen::Vector3f> cloud;  // W
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -167,6 +174,15 @@ BenchFrame paper_frame(const std::vector<LibraryEntry>& lib, const std::vector<s
       returns += vehicle;
     }
   if (!f.empty) f.vehicles.push_back({m, s.world_from_model[0], o.range_m, returns});
+  if (a.coregister > 0) {
+    f.inputs = match_inputs_from_sim(s);
+    if (f.empty) {  // the LADAR's vehicle returns taken out here too
+      RangeImage& range = *f.inputs->data.range;
+      for (int v = 0; v < range.height; ++v)
+        for (int uu = 0; uu < range.width; ++uu)
+          if (s.range.mask.at<std::uint8_t>(v, uu) == 1) range.range_m[static_cast<std::size_t>(v) * range.width + uu] = NAN;
+    }
+  }
   if (a.cameras) {
     OpticalTermOptions optical;
     optical.gradient_upsample = 1;
@@ -398,7 +414,38 @@ int main(int argc, char** argv) {
     if (a.only >= 0 && i != a.only) continue;
     const BenchFrame f = a.rig == "paper" ? paper_frame(lib, in_frames, i, a) : kitti_frame(lib, in_frames, i, a);
     const auto t0 = std::chrono::steady_clock::now();
-    const Recognition r = recognize_in_points(f.cloud, f.origin, library, ro, f.cameras);
+    Recognition r;
+    if (f.inputs) {
+      // Range-only recognition, then each candidate's best hypotheses coregistered with
+      // every sensor and ranked by the match's total error (match/recognize_frame.h).
+      FrameRecognitionOptions fo;
+      fo.recognize = ro;
+      fo.coregister = a.coregister;
+      const FrameRecognition fr = recognize_frame(*f.inputs, library, fo);
+      r = fr.range;
+      for (std::size_t c = 0; c < r.candidates.size(); ++c) {
+        const auto& list = fr.coregistered[c];
+        if (list.empty()) continue;
+        // The coregistered ranking replaces the range ranking's head.
+        std::vector<RecognitionHypothesis> head;
+        for (const CoregisteredHypothesis& ch : list) {
+          RecognitionHypothesis h;
+          h.model = ch.model, h.name = ch.name, h.world_from_model = ch.world_from_model, h.error = ch.total, h.refined = true;
+          head.push_back(h);
+        }
+        r.candidates[c].ranked = head;
+        r.candidates[c].verdict = fr.verdicts[c];
+        if (a.diag) std::printf("    candidate %zu coregistered: best %s total %.3f (%s)\n", c, list.front().name.c_str(), list.front().total,
+                                to_string(list.front().result.confidence.verdict));
+      }
+      r.seconds_refine += fr.seconds_coregister;
+      r.verdict = MatchVerdict::no_match;
+      for (const RecognizedCandidate& k : r.candidates)
+        if (k.verdict == MatchVerdict::matched) r.verdict = MatchVerdict::matched;
+        else if (k.verdict == MatchVerdict::ambiguous && r.verdict == MatchVerdict::no_match) r.verdict = MatchVerdict::ambiguous;
+    } else {
+      r = recognize_in_points(f.cloud, f.origin, library, ro, f.cameras);
+    }
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     s_prepare += r.seconds_prepare, s_detect += r.seconds_detect, s_screen += r.seconds_screen, s_refine += r.seconds_refine;
     std::vector<bool> used(r.candidates.size(), false);

@@ -4,7 +4,7 @@ find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_library(mv_match STATIC hypothesis.cc match_error.cc search.cc trace.cc run_match.cc match_stages.cc image_alignment.cc match_options.cc confidence.cc lidar_fit.cc lidar_scene_fit.cc outline_alignment.cc lidar_detect.cc recognize.cc recognize_scene.cc
+add_library(mv_match STATIC hypothesis.cc match_error.cc search.cc trace.cc run_match.cc match_stages.cc image_alignment.cc match_options.cc confidence.cc lidar_fit.cc lidar_scene_fit.cc outline_alignment.cc lidar_detect.cc recognize.cc recognize_scene.cc recognize_frame.cc
             ground_contact.cc flir_from_scene.cc ladar_from_scene.cc silhouette_region.cc visibility_cache.cc)
 target_include_directories(mv_match PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mv_match

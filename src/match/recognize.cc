@@ -55,6 +55,12 @@ RecognizeOptions recognize_options_for_range_noise(double sigma_m) {
   return o;
 }
 
+RecognizeOptions paper_rig_recognize_options() {
+  RecognizeOptions o = recognize_options_for_range_noise(kPaperLadarNoiseM);
+  o.detect.max_range_m = 1000;
+  return o;
+}
+
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -104,6 +104,10 @@ inline constexpr double kPaperLadarNoiseM = 0.3048;
 // leaves the defaults.
 RecognizeOptions recognize_options_for_range_noise(double sigma_m);
 
+// The paper's rig (a LADAR image: 1 ft of noise, vehicles 60-200 m away): the options
+// for its noise and a detection range of 1000 m.
+RecognizeOptions paper_rig_recognize_options();
+
 struct RecognitionHypothesis {
   std::size_t model = 0;     // index into the library
   std::string name;          // the library's name for it

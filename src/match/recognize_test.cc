@@ -1,5 +1,6 @@
 // match/recognize_test.cc
 #include "match/recognize.h"
+#include "match/recognize_frame.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,8 @@
 #include "io/kitti_scene.h"
 #include "model/builtin.h"
 #include "sim/kitti_frame.h"
+#include "sim/simulate.h"
+#include "testing/sim_match_inputs.h"
 
 namespace mv {
 namespace {
@@ -114,6 +117,34 @@ TEST(Recognize, BadInputIsAnInputError) {
   // Junk points: no candidate, no crash.
   const std::vector<Eigen::Vector3f> junk(50, Eigen::Vector3f(NAN, 1, INFINITY));
   EXPECT_TRUE(recognize_in_points(junk, Eigen::Vector3d::Zero(), lib.entries).candidates.empty());
+}
+
+// The paper's rig: a tank at 70 m among the simulator's terrain and clutter, found in the
+// LADAR image, its two best range hypotheses coregistered with colour, FLIR and LADAR:
+// the tank is named, at its pose within the coregistration's success rule (0.5 m, 3 deg),
+// and no other candidate is named.
+TEST(Recognize, OnThePapersRigTheCoregistrationNamesTheVehicle) {
+  SimOptions o;
+  o.vehicles[0].builtin = "tank";
+  o.range_m = 70;
+  o.heading_rad = 0.9;
+  o.seed = 12;
+  const SimFrame f = simulate_frame(o);
+  const Library lib = builtins();
+  FrameRecognitionOptions fo;
+  fo.coregister = 2;
+  const FrameRecognition r = recognize_frame(match_inputs_from_sim(f), lib.entries, fo);
+  const CoregisteredHypothesis* named = nullptr;
+  for (std::size_t c = 0; c < r.range.candidates.size(); ++c)
+    if (!r.coregistered[c].empty() && r.verdicts[c] != MatchVerdict::no_match) {
+      ASSERT_EQ(named, nullptr) << "a second candidate named: " << r.coregistered[c].front().name;
+      named = &r.coregistered[c].front();
+    }
+  ASSERT_NE(named, nullptr) << r.range.candidates.size() << " candidates";
+  EXPECT_EQ(named->name, "tank");
+  const GroundPoseError e = ground_pose_error(named->world_from_model, f.world_from_model[0]);
+  EXPECT_LT(e.centre_m, 0.5);
+  EXPECT_LT(e.heading_deg, 3.0);
 }
 
 }  // namespace

@@ -106,8 +106,7 @@ Hypothesis detected_start(const Model& model, const MatchInputs& in, const Hypot
       const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
       if (std::isfinite(d) && d > 0) cloud.push_back((world_from_ladar * back_project(ladar.model, Eigen::Vector2d(u, v), d)).cast<float>());
     }
-  RecognizeOptions ro = recognize_options_for_range_noise(kPaperLadarNoiseM);
-  ro.detect.max_range_m = 1000;
+  RecognizeOptions ro = paper_rig_recognize_options();
   ro.detect.angular_spacing_rad = footprint_m(ladar.model, 1.0);
   const std::vector<LidarDetection> candidates = detect_vehicles_in_lidar(cloud, world_from_ladar.translation, ro.detect);
   const LidarFitModel prepared(model);

@@ -1,0 +1,72 @@
+#include "match/recognize_frame.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "geometry/error.h"
+
+namespace mv {
+
+void FrameRecognitionOptions::validate() const {
+  recognize.validate();
+  if (coregister < 1) throw InputError("<recognize>", "coregister", "must be at least 1");
+  if (!(max_total > 0 && max_total <= 1)) throw InputError("<recognize>", "max_total", "must be in (0, 1]");
+}
+
+FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<LibraryModel>& library, const FrameRecognitionOptions& o) {
+  o.validate();
+  std::optional<std::size_t> ladar;
+  for (std::size_t i = 0; i < in.rig.sensors().size(); ++i)
+    if (in.rig.sensor(i).kind == SensorKind::range && in.rig.sensor(i).is_pinhole()) ladar = i;
+  if (!ladar || !in.data.range) throw InputError(in.source, "sensors", "recognition on the paper's rig needs a LADAR image");
+  const RigSensor& sensor = in.rig.sensor(*ladar);
+  const Rigid3 world_from_ladar = in.rig.sensor_from_world(*ladar).inverse();
+  const RangeImage& r = *in.data.range;
+  std::vector<Eigen::Vector3f> cloud;
+  for (int v = 0; v < r.height; ++v)
+    for (int u = 0; u < r.width; ++u) {
+      const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
+      if (std::isfinite(d) && d > 0) cloud.push_back((world_from_ladar * back_project(sensor.model, Eigen::Vector2d(u, v), d)).cast<float>());
+    }
+  RecognizeOptions ro = o.recognize;
+  if (ro.detect.angular_spacing_rad == 0) ro.detect.angular_spacing_rad = std::min(0.05, footprint_m(sensor.model, 1.0));
+  FrameRecognition out;
+  out.range = recognize_in_points(cloud, world_from_ladar.translation, library, ro);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Rigid3& platform_from_world = in.rig.platform_from_world();
+  for (const RecognizedCandidate& c : out.range.candidates) {
+    std::vector<CoregisteredHypothesis> list;
+    if (c.verdict != MatchVerdict::no_match)
+      for (std::size_t k = 0; k < c.ranked.size() && k < static_cast<std::size_t>(o.coregister); ++k) {
+        const RecognitionHypothesis& h = c.ranked[k];
+        if (h.see_through > ro.max_see_through) continue;  // the range data already refuse it
+        // The start: the platform moved so that the model sits at the hypothesis's pose
+        // (the inputs' world_from_model kept, as the truth's is).
+        MatchInputs at = in;
+        at.rig.set_platform_from_world(platform_from_world * h.world_from_model * in.world_from_model.inverse());
+        MatchOptions mo = o.match;
+        mo.init = MatchInit::pose;
+        CoregisteredHypothesis ch;
+        ch.model = h.model;
+        ch.name = h.name;
+        try {
+          ch.result = match_frame(*library[h.model].model, at, mo);
+        } catch (const InputError&) {
+          continue;  // outside every sensor's view from there
+        }
+        ch.total = ch.result.search.terms.total;
+        ch.world_from_model = platform_from_world.inverse() * ch.result.rig.platform_from_world() * in.world_from_model;
+        list.push_back(std::move(ch));
+      }
+    std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.total < b.total; });
+    out.verdicts.push_back(list.empty()                     ? c.verdict
+                           : list.front().total > o.max_total ? MatchVerdict::no_match
+                                                              : list.front().result.confidence.verdict);
+    out.coregistered.push_back(std::move(list));
+  }
+  out.seconds_coregister = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace mv
