@@ -14,6 +14,7 @@
 #include "apps/commands.h"
 #include "geometry/error.h"
 #include "geometry/file_io.h"
+#include "match/recognize_frame.h"
 #include "match/recognize_scene.h"
 
 namespace mv::app {
@@ -25,6 +26,7 @@ struct RecognizeArgs {
   double max_range_m = 0;    // 0: the sensor's (a lidar's LidarDetectOptions default, a LADAR's 1000 m)
   double range_noise_m = -1; // < 0: the sensor's (the paper's LADAR 1 ft, a lidar the defaults)
   bool cameras = false;
+  int coregister = FrameRecognitionOptions{}.coregister;
 };
 
 // Whether the scene's range sensor is a pinhole (the paper's LADAR) rather than a lidar.
@@ -81,7 +83,8 @@ std::string result_yaml(const std::string& scene_path, const std::string& librar
       y << YAML::Key << "world_from_model" << YAML::Value;
       emit_pose(y, h.world_from_model);
       y << YAML::Key << "error" << YAML::Value << h.error << YAML::Key << "refined" << YAML::Value << h.refined;
-      if (h.refined) {
+      if (h.coregistered) y << YAML::Key << "coregistered" << YAML::Value << true;
+      if (h.refined && !h.coregistered) {
         const LidarFitConfidence& k = h.fit.confidence;
         y << YAML::Key << "fit_verdict" << YAML::Value << to_string(k.verdict);
         y << YAML::Key << "see_through" << YAML::Value << h.see_through;
@@ -150,7 +153,19 @@ int run(const RecognizeArgs& a) {
   const std::vector<Model> models = load_library_models(entries, a.models);
   const SceneData data = load_scene_data(scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Recognition r = recognize_scene(scene, data, entries, models, options, a.cameras);
+  // The paper's rig: the range candidates' best hypotheses coregistered with every
+  // sensor and ranked by the match's error (match/recognize_frame.h); a lidar: range only.
+  Recognition r;
+  if (ladar && a.coregister > 0) {
+    std::vector<LibraryModel> library;
+    for (std::size_t i = 0; i < models.size(); ++i) library.push_back({entries[i].name, &models[i]});
+    FrameRecognitionOptions fo;
+    fo.recognize = options;
+    fo.coregister = a.coregister;
+    r = ranked_by_coregistration(recognize_frame(match_inputs(scene, data), library, fo));
+  } else {
+    r = recognize_scene(scene, data, entries, models, options, a.cameras);
+  }
   write_file_atomically(a.out, result_yaml(a.scene, a.models, entries, r));
   if (!a.scene_out.empty()) save_scene(recognised_scene(scene, entries, r), a.scene_out);
 
@@ -166,7 +181,12 @@ int run(const RecognizeArgs& a) {
     std::cout << "\n";
     for (std::size_t i = 0; i < c.ranked.size(); ++i) {
       const RecognitionHypothesis& h = c.ranked[i];
-      std::cout << "    " << i + 1 << ". " << h.name << std::setprecision(3) << ": error " << h.error << (h.refined ? "" : " (screened)");
+      std::cout << "    " << i + 1 << ". " << h.name << std::setprecision(3) << ": error " << h.error
+                << (h.coregistered ? " (colour, FLIR and LADAR coregistered)" : h.refined ? "" : " (screened)");
+      if (h.coregistered) {
+        std::cout << "\n";
+        continue;
+      }
       if (h.refined) std::cout << ", sensor sees through " << std::setprecision(0) << 100 * h.see_through << "%";
       if (h.refined && !std::isnan(h.camera_term)) std::cout << std::setprecision(2) << ", camera term " << h.camera_term;
       if (h.refined)
@@ -197,6 +217,11 @@ Command add_recognize_command(CLI::App& modelview) {
   c->add_option("--max-range", a->max_range_m,
                 "candidates farther than this from the sensor (horizontally, metres) are left out (default: 60 for a lidar, 1000 for a LADAR)")
       ->check(CLI::Range(1.0, 1000.0));
+  c->add_option("--coregister", a->coregister,
+                "a LADAR scene: each candidate's K best range hypotheses coregistered with colour, FLIR and LADAR and ranked by the "
+                "match's error (0: range only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   c->add_flag("--cameras", a->cameras,
               "confirm each candidate with the colour cameras: no match when their edges do not follow the best model's outline");
   c->add_option("--range-noise", a->range_noise_m,

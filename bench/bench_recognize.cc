@@ -422,27 +422,12 @@ int main(int argc, char** argv) {
       fo.recognize = ro;
       fo.coregister = a.coregister;
       const FrameRecognition fr = recognize_frame(*f.inputs, library, fo);
-      r = fr.range;
-      for (std::size_t c = 0; c < r.candidates.size(); ++c) {
-        const auto& list = fr.coregistered[c];
-        if (list.empty()) continue;
-        // The coregistered ranking replaces the range ranking's head.
-        std::vector<RecognitionHypothesis> head;
-        for (const CoregisteredHypothesis& ch : list) {
-          RecognitionHypothesis h;
-          h.model = ch.model, h.name = ch.name, h.world_from_model = ch.world_from_model, h.error = ch.total, h.refined = true;
-          head.push_back(h);
-        }
-        r.candidates[c].ranked = head;
-        r.candidates[c].verdict = fr.verdicts[c];
-        if (a.diag) std::printf("    candidate %zu coregistered: best %s total %.3f (%s)\n", c, list.front().name.c_str(), list.front().total,
-                                to_string(list.front().result.confidence.verdict));
-      }
-      r.seconds_refine += fr.seconds_coregister;
-      r.verdict = MatchVerdict::no_match;
-      for (const RecognizedCandidate& k : r.candidates)
-        if (k.verdict == MatchVerdict::matched) r.verdict = MatchVerdict::matched;
-        else if (k.verdict == MatchVerdict::ambiguous && r.verdict == MatchVerdict::no_match) r.verdict = MatchVerdict::ambiguous;
+      r = ranked_by_coregistration(fr);
+      if (a.diag)
+        for (std::size_t c = 0; c < fr.coregistered.size(); ++c)
+          if (!fr.coregistered[c].empty())
+            std::printf("    candidate %zu coregistered: best %s total %.3f (%s)\n", c, fr.coregistered[c].front().name.c_str(),
+                        fr.coregistered[c].front().total, to_string(fr.coregistered[c].front().result.confidence.verdict));
     } else {
       r = recognize_in_points(f.cloud, f.origin, library, ro, f.cameras);
     }

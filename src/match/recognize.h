@@ -114,6 +114,7 @@ struct RecognitionHypothesis {
   Rigid3 world_from_model;   // W, metres
   double error = 1;          // the fit's E (refined: at fit.tau_m; screened only: at the last screen tau)
   bool refined = false;
+  bool coregistered = false; // error is the multisensor match's total (match/recognize_frame.h); `fit` unset
   double see_through = 0;    // refined only: the share of the returns meeting the model that lie beyond it
   double camera_term = std::numeric_limits<double>::quiet_NaN();  // refined only, with cameras: their silhouette term
   LidarFitResult fit;        // the whole fit (refined ones carry the confidence)

@@ -69,4 +69,28 @@ FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<Librar
   return out;
 }
 
+Recognition ranked_by_coregistration(const FrameRecognition& fr) {
+  Recognition r = fr.range;
+  for (std::size_t c = 0; c < r.candidates.size() && c < fr.coregistered.size(); ++c) {
+    const auto& list = fr.coregistered[c];
+    if (list.empty()) continue;
+    std::vector<RecognitionHypothesis> ranked;
+    for (const CoregisteredHypothesis& ch : list) {
+      RecognitionHypothesis h;
+      h.model = ch.model, h.name = ch.name, h.world_from_model = ch.world_from_model, h.error = ch.total, h.refined = true, h.coregistered = true;
+      ranked.push_back(h);
+    }
+    r.candidates[c].ranked = std::move(ranked);
+    r.candidates[c].verdict = fr.verdicts[c];
+    if (fr.verdicts[c] == MatchVerdict::no_match) r.candidates[c].reason = "the coregistration's total error is above max_total";
+    else r.candidates[c].reason = list.front().result.confidence.reason;
+  }
+  r.seconds_refine += fr.seconds_coregister;
+  r.verdict = MatchVerdict::no_match;
+  for (const RecognizedCandidate& k : r.candidates)
+    if (k.verdict == MatchVerdict::matched) r.verdict = MatchVerdict::matched;
+    else if (k.verdict == MatchVerdict::ambiguous && r.verdict == MatchVerdict::no_match) r.verdict = MatchVerdict::ambiguous;
+  return r;
+}
+
 }  // namespace mv

@@ -47,6 +47,11 @@ struct FrameRecognition {
   double seconds_coregister = 0;
 };
 
+// The range recognition with each coregistered candidate's ranked list replaced by its
+// coregistered hypotheses (error: the match's total; refined) and its verdict by the
+// coregistration's, and the frame's verdict from those.
+Recognition ranked_by_coregistration(const FrameRecognition& recognition);
+
 // `inputs`: the frame (its rig, colour, FLIR and LADAR data; world_from_model is only the
 // frame W's anchor, as for match_frame). Throws InputError for a frame without LADAR
 // data or an empty library.

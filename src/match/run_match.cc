@@ -226,16 +226,29 @@ MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOpti
   if (o.model >= scene.models.size() || o.model >= data.models.size())
     throw InputError(src, "models", "no model " + std::to_string(o.model) + " (the scene has " +
                                         std::to_string(scene.models.size()) + ")");
+  MatchResult r = match_frame(data.models[o.model], match_inputs(scene, data, o.model), o, sink, cancel);
+  r.scene = scene;
+  // A record the input scene carried is this run's no longer: replaced, or dropped when cancelled.
+  r.scene.match.reset();
+  if (!r.search.cancelled) r.scene.match = match_record(r, scene.models[o.model].name);
+  r.scene.platform_from_world = r.rig.platform_from_world();
+  for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
+    r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;
+    r.scene.sensors[i].sensor.model = r.rig.sensor(i).model;
+  }
+  return r;
+}
+
+MatchInputs match_inputs(const Scene& scene, const SceneData& data, std::size_t model) {
   MatchInputs in;
-  in.source = src;
+  in.source = scene.path.empty() ? "<scene>" : scene.path;
   in.rig = scene.rig();
-  in.world_from_model = scene.models[o.model].world_from_model;
-  if (scene.truth) {
+  in.world_from_model = model < scene.models.size() ? scene.models[model].world_from_model : Rigid3();
+  if (scene.truth && model < scene.models.size()) {
     // Express the true object pose with the scene's world_from_model, so one hypothesis
     // frame serves both: platform_from_model_true = truth.pfw * truth.wfm.
     Rig t = in.rig;
-    const Rigid3 wfm_true = o.model < scene.truth->world_from_model.size() ? scene.truth->world_from_model[o.model]
-                                                                           : in.world_from_model;
+    const Rigid3 wfm_true = model < scene.truth->world_from_model.size() ? scene.truth->world_from_model[model] : in.world_from_model;
     t.set_platform_from_world(scene.truth->platform_from_world * wfm_true * in.world_from_model.inverse());
     for (const auto& [name, sfp] : scene.truth->sensor_from_platform)
       if (auto i = t.find(name)) t.set_sensor_from_platform(*i, sfp);
@@ -247,18 +260,7 @@ MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOpti
     if (auto it = data.images.find(scene.sensors[*i].sensor.name); it != data.images.end()) in.data.thermal = it->second;
   if (auto i = first_of(scene, SensorKind::range))
     if (auto it = data.ranges.find(scene.sensors[*i].sensor.name); it != data.ranges.end()) in.data.range = it->second;
-
-  MatchResult r = match_frame(data.models[o.model], in, o, sink, cancel);
-  r.scene = scene;
-  // A record the input scene carried is this run's no longer: replaced, or dropped when cancelled.
-  r.scene.match.reset();
-  if (!r.search.cancelled) r.scene.match = match_record(r, scene.models[o.model].name);
-  r.scene.platform_from_world = r.rig.platform_from_world();
-  for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
-    r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;
-    r.scene.sensors[i].sensor.model = r.rig.sensor(i).model;
-  }
-  return r;
+  return in;
 }
 
 MatchResult run_match(const Scene& scene, const MatchOptions& options, const TraceSink& sink,

@@ -230,6 +230,11 @@ MatchRecord match_record(const MatchResult& result, const std::string& model_nam
 
 // The same from a scene and its loaded data (scene/scene.h load_scene_data). Throws
 // InputError(scene.path, "models", "the scene has no model to match") and the above.
+// The matcher's inputs from a scene: its rig, the first colour, FLIR and range sensors'
+// data, model `model`'s pose as W's anchor (identity when the scene has no such model)
+// and the truth, when the scene has it, expressed with that pose.
+MatchInputs match_inputs(const Scene& scene, const SceneData& data, std::size_t model = 0);
+
 MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOptions& options,
                       const TraceSink& sink = {}, const std::atomic<bool>* cancel = nullptr);
 // Loads the scene's data files first.
