@@ -55,6 +55,16 @@ RecognizeOptions recognize_options_for_range_noise(double sigma_m) {
   return o;
 }
 
+std::vector<Eigen::Vector3f> range_image_points(const SensorModel& sensor, const Rigid3& world_from_sensor, const RangeImage& r) {
+  std::vector<Eigen::Vector3f> out;
+  for (int v = 0; v < r.height; ++v)
+    for (int u = 0; u < r.width; ++u) {
+      const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
+      if (std::isfinite(d) && d > 0) out.push_back((world_from_sensor * back_project(sensor, Eigen::Vector2d(u, v), d)).cast<float>());
+    }
+  return out;
+}
+
 RecognizeOptions paper_rig_recognize_options() {
   RecognizeOptions o = recognize_options_for_range_noise(kPaperLadarNoiseM);
   o.detect.max_range_m = 1000;

@@ -38,6 +38,8 @@
 #include <vector>
 
 #include "geometry/rigid3.h"
+#include "geometry/sensor_model.h"
+#include "sensor/range_image.h"
 #include "match/confidence.h"
 #include "match/lidar_detect.h"
 #include "match/lidar_fit.h"
@@ -93,6 +95,10 @@ struct RecognizeOptions {
   // Throws InputError("<recognize>", key, ...).
   void validate() const;
 };
+
+// Every pixel of `image` with a return, back-projected along its ray (eq 16's D(u, v, D))
+// and brought to W by `world_from_sensor`: a LADAR image as the points recognition takes.
+std::vector<Eigen::Vector3f> range_image_points(const SensorModel& sensor, const Rigid3& world_from_sensor, const RangeImage& image);
 
 // The paper's LADAR range noise: 1 ft (paper section 3.2; sim/options.h ladar_sigma_m).
 inline constexpr double kPaperLadarNoiseM = 0.3048;

@@ -22,13 +22,7 @@ FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<Librar
   if (!ladar || !in.data.range) throw InputError(in.source, "sensors", "recognition on the paper's rig needs a LADAR image");
   const RigSensor& sensor = in.rig.sensor(*ladar);
   const Rigid3 world_from_ladar = in.rig.sensor_from_world(*ladar).inverse();
-  const RangeImage& r = *in.data.range;
-  std::vector<Eigen::Vector3f> cloud;
-  for (int v = 0; v < r.height; ++v)
-    for (int u = 0; u < r.width; ++u) {
-      const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
-      if (std::isfinite(d) && d > 0) cloud.push_back((world_from_ladar * back_project(sensor.model, Eigen::Vector2d(u, v), d)).cast<float>());
-    }
+  const std::vector<Eigen::Vector3f> cloud = range_image_points(sensor.model, world_from_ladar, *in.data.range);
   RecognizeOptions ro = o.recognize;
   if (ro.detect.angular_spacing_rad == 0) ro.detect.angular_spacing_rad = std::min(0.05, footprint_m(sensor.model, 1.0));
   FrameRecognition out;

@@ -27,13 +27,7 @@ LidarInWorld range_points_in_world(const Scene& scene, const SceneData& data) {
     const Rigid3 world_from_sensor = rig.sensor_from_world(i).inverse();
     LidarInWorld out;
     out.origin = world_from_sensor.translation;
-    const RangeImage& r = range->second;
-    for (int v = 0; v < r.height; ++v)
-      for (int u = 0; u < r.width; ++u) {
-        const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
-        if (!(std::isfinite(d) && d > 0)) continue;
-        out.points.push_back((world_from_sensor * back_project(s.model, Eigen::Vector2d(u, v), d)).cast<float>());
-      }
+    out.points = range_image_points(s.model, world_from_sensor, range->second);
     return out;
   }
   throw InputError(file, "sensors", "has no range sensor (a LADAR or a lidar) to recognise from");

@@ -99,13 +99,7 @@ Hypothesis detected_start(const Model& model, const MatchInputs& in, const Hypot
   if (!base.range || !in.data.range) throw InputError(in.source, "sensors", "--init detect needs range data (a LADAR image) to detect in");
   const RigSensor& ladar = in.rig.sensor(*base.range);
   const Rigid3 world_from_ladar = in.rig.sensor_from_world(*base.range).inverse();
-  const RangeImage& r = *in.data.range;
-  std::vector<Eigen::Vector3f> cloud;
-  for (int v = 0; v < r.height; ++v)
-    for (int u = 0; u < r.width; ++u) {
-      const float d = r.range_m[static_cast<std::size_t>(v) * r.width + u];
-      if (std::isfinite(d) && d > 0) cloud.push_back((world_from_ladar * back_project(ladar.model, Eigen::Vector2d(u, v), d)).cast<float>());
-    }
+  const std::vector<Eigen::Vector3f> cloud = range_image_points(ladar.model, world_from_ladar, *in.data.range);
   RecognizeOptions ro = paper_rig_recognize_options();
   ro.detect.angular_spacing_rad = footprint_m(ladar.model, 1.0);
   const std::vector<LidarDetection> candidates = detect_vehicles_in_lidar(cloud, world_from_ladar.translation, ro.detect);
