@@ -235,7 +235,65 @@ void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
   }
 }
 
+// What the stages (recognize.h, steps 1-5) leave, candidate-major, for each candidate's ranking.
+struct StageResults {
+  std::vector<LidarDetection> detections;
+  std::vector<std::vector<Eigen::Vector3d>> regions;
+  std::vector<std::vector<std::size_t>> order;   // per candidate, the models by screen error
+  std::vector<LidarFitResult> screened;          // `models` per candidate
+  std::vector<LidarFitResult> refined;           // `refine` per candidate, in `order`
+  std::vector<double> see_through, camera_term;  // as refined
+  std::vector<bool> worth;                       // the best screen was good enough to refine
+  std::size_t models = 0, refine = 0;
+};
+
+// Candidate d's ranked hypotheses (step 4) and verdict (step 6).
+RecognizedCandidate assemble(const StageResults& st, std::size_t d, const std::vector<LibraryModel>& library, const RecognizeOptions& o) {
+  const std::size_t nm = st.models, refine = st.refine;
+  RecognizedCandidate c;
+  c.detection = st.detections[d];
+  c.region_points = static_cast<int>(st.regions[d].size());
+  std::vector<RecognitionHypothesis> full, rest;
+  for (std::size_t r = 0; r < nm; ++r) {
+    const std::size_t m = st.order[d][r];
+    if (st.screened[d * nm + m].evaluations == 0) continue;  // not screened: too small for what was seen
+    RecognitionHypothesis h;
+    h.model = m;
+    h.name = library[m].name;
+    h.refined = r < refine && st.worth[d];
+    h.fit = h.refined ? st.refined[d * refine + r] : st.screened[d * nm + m];
+    if (h.refined) h.see_through = st.see_through[d * refine + r], h.camera_term = st.camera_term[d * refine + r];
+    h.world_from_model = h.fit.world_from_model;
+    h.error = h.fit.error;
+    (h.refined ? full : rest).push_back(std::move(h));
+  }
+  std::stable_sort(full.begin(), full.end(), [&](const auto& a, const auto& b) {
+    const bool seen_a = a.see_through > o.max_see_through, seen_b = b.see_through > o.max_see_through;
+    return seen_a != seen_b ? seen_b : a.error < b.error;
+  });
+  for (auto& h : full) c.ranked.push_back(std::move(h));
+  for (auto& h : rest) c.ranked.push_back(std::move(h));
+  decide(c, o);
+  if (!st.worth[d] && !c.ranked.empty()) {
+    c.verdict = MatchVerdict::no_match;
+    std::ostringstream s;
+    s << "the best screen (" << c.ranked.front().name << ") leaves error " << std::setprecision(3) << c.ranked.front().error
+      << " > max_screen_error " << o.max_screen_error;
+    c.reason = s.str();
+  }
+  if (c.ranked.size() > static_cast<std::size_t>(o.top_k)) c.ranked.resize(static_cast<std::size_t>(o.top_k));
+  return c;
+}
+
 }  // namespace
+
+MatchVerdict frame_verdict(const std::vector<RecognizedCandidate>& candidates) {
+  MatchVerdict v = MatchVerdict::no_match;
+  for (const RecognizedCandidate& c : candidates)
+    if (c.verdict == MatchVerdict::matched) v = MatchVerdict::matched;
+    else if (c.verdict == MatchVerdict::ambiguous && v == MatchVerdict::no_match) v = MatchVerdict::ambiguous;
+  return v;
+}
 
 Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& origin,
                                 const std::vector<LibraryModel>& library, const RecognizeOptions& o,
@@ -259,20 +317,26 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   }
   out.seconds_prepare = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  const std::vector<LidarDetection> detections = detect_vehicles_in_lidar(cloud, origin, o.detect);
+  StageResults st;
+  st.detections = detect_vehicles_in_lidar(cloud, origin, o.detect);
+  const std::vector<LidarDetection>& detections = st.detections;
   out.seconds_detect = seconds_since(t0);
 
   // Stage 2: every (candidate, model) pair.
   t0 = std::chrono::steady_clock::now();
   const std::size_t nd = detections.size(), nm = library.size();
-  std::vector<std::vector<Eigen::Vector3d>> regions(nd), grounds(nd);
+  st.models = nm;
+  std::vector<std::vector<Eigen::Vector3d>>& regions = st.regions;
+  regions.resize(nd);
+  std::vector<std::vector<Eigen::Vector3d>> grounds(nd);
   for (std::size_t d = 0; d < nd; ++d) {
     regions[d] = candidate_region(detections[d], cloud, half_diagonal, height, o);
     grounds[d] = candidate_ground(detections[d], cloud, half_diagonal, o);
   }
   const std::vector<std::vector<Eigen::Vector3d>> no_ground(nd);
   const auto& fit_grounds = o.free_space ? grounds : no_ground;
-  std::vector<LidarFitResult> screened(nd * nm);
+  std::vector<LidarFitResult>& screened = st.screened;
+  screened.resize(nd * nm);
   // A model smaller than what the sensor saw of the candidate is not screened there.
   const auto fits_in = [&](std::size_t d, std::size_t m) {
     const Eigen::Vector3d size = library[m].model->bbox_max() - library[m].model->bbox_min();
@@ -290,8 +354,9 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
 
   // Stage 3: each candidate's best screened models, fully.
   t0 = std::chrono::steady_clock::now();
-  const std::size_t refine = std::min<std::size_t>(static_cast<std::size_t>(o.refine), nm);
-  std::vector<std::vector<std::size_t>> order(nd);
+  const std::size_t refine = st.refine = std::min<std::size_t>(static_cast<std::size_t>(o.refine), nm);
+  std::vector<std::vector<std::size_t>>& order = st.order;
+  order.resize(nd);
   for (std::size_t d = 0; d < nd; ++d) {
     order[d].resize(nm);
     std::iota(order[d].begin(), order[d].end(), std::size_t{0});
@@ -304,8 +369,10 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
     refine_regions[d] = every_kth(regions[d], o.refine_points);
     refine_grounds[d] = every_kth(fit_grounds[d], o.refine_points);
   }
-  std::vector<LidarFitResult> refined(nd * refine);
-  std::vector<bool> worth(nd);  // the candidate's best screen is good enough to refine
+  std::vector<LidarFitResult>& refined = st.refined;
+  refined.resize(nd * refine);
+  std::vector<bool>& worth = st.worth;  // the candidate's best screen is good enough to refine
+  worth.resize(nd);
   for (std::size_t d = 0; d < nd; ++d) worth[d] = screened[d * nm + order[d][0]].error <= o.max_screen_error;
   std::atomic<int> refines{0};
   tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
@@ -316,7 +383,8 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
                                      refine_grounds[d]);
   });
   // The free-space evidence of each refined pose, on every return near the candidate.
-  std::vector<double> see_through(nd * refine, 0);
+  std::vector<double>& see_through = st.see_through;
+  see_through.assign(nd * refine, 0);
   tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
     const std::size_t d = k / refine, m = order[d][k % refine];
     if (!worth[d] || refined[k].evaluations == 0) return;
@@ -327,7 +395,8 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   out.fits += refines.load();
   // The cameras' confirmation of each refined pose: one predictor per model, built when
   // first needed (sequential: the predictor is not shared between threads).
-  std::vector<double> camera_term(nd * refine, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double>& camera_term = st.camera_term;
+  camera_term.assign(nd * refine, std::numeric_limits<double>::quiet_NaN());
   if (!cameras.empty()) {
     std::vector<std::unique_ptr<FeaturePredictor>> predictors(nm);
     for (std::size_t k = 0; k < nd * refine; ++k) {
@@ -345,44 +414,8 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   }
   out.seconds_refine = seconds_since(t0);
 
-  for (std::size_t d = 0; d < nd; ++d) {
-    RecognizedCandidate c;
-    c.detection = detections[d];
-    c.region_points = static_cast<int>(regions[d].size());
-    std::vector<RecognitionHypothesis> full, rest;
-    for (std::size_t r = 0; r < nm; ++r) {
-      const std::size_t m = order[d][r];
-      if (screened[d * nm + m].evaluations == 0) continue;  // not screened: too small for what was seen
-      RecognitionHypothesis h;
-      h.model = m;
-      h.name = library[m].name;
-      h.refined = r < refine && worth[d];
-      h.fit = h.refined ? refined[d * refine + r] : screened[d * nm + m];
-      if (h.refined) h.see_through = see_through[d * refine + r], h.camera_term = camera_term[d * refine + r];
-      h.world_from_model = h.fit.world_from_model;
-      h.error = h.fit.error;
-      (h.refined ? full : rest).push_back(std::move(h));
-    }
-    std::stable_sort(full.begin(), full.end(), [&](const auto& a, const auto& b) {
-      const bool seen_a = a.see_through > o.max_see_through, seen_b = b.see_through > o.max_see_through;
-      return seen_a != seen_b ? seen_b : a.error < b.error;
-    });
-    for (auto& h : full) c.ranked.push_back(std::move(h));
-    for (auto& h : rest) c.ranked.push_back(std::move(h));
-    decide(c, o);
-    if (!worth[d] && !c.ranked.empty()) {
-      c.verdict = MatchVerdict::no_match;
-      std::ostringstream s;
-      s << "the best screen (" << c.ranked.front().name << ") leaves error " << std::setprecision(3) << c.ranked.front().error
-        << " > max_screen_error " << o.max_screen_error;
-      c.reason = s.str();
-    }
-    if (c.ranked.size() > static_cast<std::size_t>(o.top_k)) c.ranked.resize(static_cast<std::size_t>(o.top_k));
-    out.candidates.push_back(std::move(c));
-  }
-  for (const RecognizedCandidate& c : out.candidates)
-    if (c.verdict == MatchVerdict::matched) out.verdict = MatchVerdict::matched;
-    else if (c.verdict == MatchVerdict::ambiguous && out.verdict == MatchVerdict::no_match) out.verdict = MatchVerdict::ambiguous;
+  for (std::size_t d = 0; d < nd; ++d) out.candidates.push_back(assemble(st, d, library, o));
+  out.verdict = frame_verdict(out.candidates);
   return out;
 }
 

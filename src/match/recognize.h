@@ -145,6 +145,10 @@ struct Recognition {
   int fits = 0;              // model fits run (screen and refine)
 };
 
+// A frame's verdict from its candidates': "matched" when any is, else "ambiguous" when
+// any is, else "no match".
+MatchVerdict frame_verdict(const std::vector<RecognizedCandidate>& candidates);
+
 struct LibraryModel {
   std::string name;
   const Model* model = nullptr;  // not owned; must outlive the call

@@ -80,10 +80,7 @@ Recognition ranked_by_coregistration(const FrameRecognition& fr) {
     else r.candidates[c].reason = list.front().result.confidence.reason;
   }
   r.seconds_refine += fr.seconds_coregister;
-  r.verdict = MatchVerdict::no_match;
-  for (const RecognizedCandidate& k : r.candidates)
-    if (k.verdict == MatchVerdict::matched) r.verdict = MatchVerdict::matched;
-    else if (k.verdict == MatchVerdict::ambiguous && r.verdict == MatchVerdict::no_match) r.verdict = MatchVerdict::ambiguous;
+  r.verdict = frame_verdict(r.candidates);
   return r;
 }
 
