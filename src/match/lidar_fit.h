@@ -36,7 +36,7 @@
 // halving from 0.5 m / 8 deg to 1 cm / 0.1 deg, the best of +-step in each free
 // parameter each round (deterministic). Coarse to fine in tau: with tau = 0.1 m every
 // cost saturates within a few tau, so from a metre off the error is a plateau; the
-// search runs with each tau of tau_schedule_m in turn (1 m, 0.3 m, then tau_m), each
+// search runs with each tau of tau_schedule_m in turn (1 m, 0.5 m, then tau_m), each
 // from where the last ended, steps reset.
 #pragma once
 
