@@ -303,8 +303,6 @@ int run_real(const Args& a, const std::vector<LibraryModel>& library, const Reco
   scenes.push_back({"nuScenes", nu});
   std::printf("| frame | vehicle (label) | range m | lidar returns within its box | found (fit within 1 m / cluster within 2.5 m) | best model | class agrees | verdict |\n"
               "|---|---|---|---|---|---|---|---|\n");
-  const int min_returns = a.min_returns >= 0 ? a.min_returns : a.rig == "paper" ? 20 : 50;
-  int hidden = 0;
   int vehicles = 0, found = 0, agree = 0, named = 0;
   double seconds = 0;
   for (const auto& [name, path] : scenes) {
