@@ -282,7 +282,7 @@ std::string label_class(const std::string& box) {
 
 // The shared KITTI frames and nuScenes sample: every labelled vehicle, whether a
 // candidate was found at it and which class the best model's is.
-int run_real(const Args& a, const std::vector<LibraryModel>& library, const RecognizeOptions& ro) {
+int run_real(const std::vector<LibraryModel>& library, const RecognizeOptions& ro) {
   namespace fs = std::filesystem;
   const fs::path shared = fs::path(MODELVIEW_SHARED_DIR) / "data";
   if (!fs::exists(shared / "kitti-object-vis")) {
@@ -396,7 +396,7 @@ int main(int argc, char** argv) {
   } else {
     ro.detect.angular_spacing_rad = LidarOptions{}.azimuth_step_deg * kPi / 180;
   }
-  if (a.rig == "real") return run_real(a, library, ro);
+  if (a.rig == "real") return run_real(library, ro);
   std::printf("bench_recognize: rig %s, %d frames (seed %d, every %d-th empty), library of %zu models (%zu in frames)\n",
               a.rig.c_str(), a.frames, a.seed, a.empty_every, lib.size(), in_frames.size());
 
