@@ -310,7 +310,7 @@ int run_real(const std::vector<LibraryModel>& library, const RecognizeOptions& r
     const SceneData data = load_scene_data(scene);
     const LidarInWorld points = lidar_in_world(scene, data);
     RecognizeOptions o = ro;
-    o.detect.angular_spacing_rad = footprint_m(scene.rig().sensor(*lidar_of(scene)).model, 1.0);
+    o.detect.angular_spacing_rad = angular_spacing_of(scene.rig().sensor(*lidar_of(scene)).model);
     const auto t0 = std::chrono::steady_clock::now();
     const Recognition r = recognize_in_points(points.points, points.origin, library, o);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
   ro.free_space = a.free_space;
   if (a.rig == "paper") {
     ro.detect.max_range_m = 1000;
-    ro.detect.angular_spacing_rad = footprint_m(fort_carson_rig().sensor(2).model, 1.0);
+    ro.detect.angular_spacing_rad = angular_spacing_of(fort_carson_rig().sensor(2).model);
   } else {
     ro.detect.angular_spacing_rad = LidarOptions{}.azimuth_step_deg * kPi / 180;
   }

@@ -70,7 +70,7 @@ std::vector<LidarModelFit> fit_scene_to_lidar(const Scene& scene, const SceneDat
   RecognizeOptions detect_options;
   if (init == MatchInit::detect) {
     const Rig rig = scene.rig();
-    detect_options.detect.angular_spacing_rad = footprint_m(rig.sensor(*lidar_of(scene)).model, 1.0);
+    detect_options.detect.angular_spacing_rad = angular_spacing_of(rig.sensor(*lidar_of(scene)).model);
     candidates = detect_vehicles_in_lidar(lidar.points, lidar.origin, detect_options.detect);
   }
   std::vector<LidarModelFit> out;

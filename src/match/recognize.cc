@@ -55,6 +55,8 @@ RecognizeOptions recognize_options_for_range_noise(double sigma_m) {
   return o;
 }
 
+double angular_spacing_of(const SensorModel& sensor) { return std::min(0.05, footprint_m(sensor, 1.0)); }
+
 std::vector<Eigen::Vector3f> range_image_points(const SensorModel& sensor, const Rigid3& world_from_sensor, const RangeImage& r) {
   std::vector<Eigen::Vector3f> out;
   for (int v = 0; v < r.height; ++v)

@@ -96,6 +96,11 @@ struct RecognizeOptions {
   void validate() const;
 };
 
+// The angular spacing of a sensor's neighbouring returns, radians (footprint_m at 1 m),
+// within LidarDetectOptions::angular_spacing_rad's bound (0.05): the detector's cluster
+// reach for that sensor.
+double angular_spacing_of(const SensorModel& sensor);
+
 // Every pixel of `image` with a return, back-projected along its ray (eq 16's D(u, v, D))
 // and brought to W by `world_from_sensor`: a LADAR image as the points recognition takes.
 std::vector<Eigen::Vector3f> range_image_points(const SensorModel& sensor, const Rigid3& world_from_sensor, const RangeImage& image);

@@ -17,14 +17,14 @@ void FrameRecognitionOptions::validate() const {
 FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<LibraryModel>& library, const FrameRecognitionOptions& o) {
   o.validate();
   std::optional<std::size_t> ladar;
-  for (std::size_t i = 0; i < in.rig.sensors().size(); ++i)
+  for (std::size_t i = 0; i < in.rig.sensors().size() && !ladar; ++i)  // the first, whose data match_inputs takes
     if (in.rig.sensor(i).kind == SensorKind::range && in.rig.sensor(i).is_pinhole()) ladar = i;
   if (!ladar || !in.data.range) throw InputError(in.source, "sensors", "recognition on the paper's rig needs a LADAR image");
   const RigSensor& sensor = in.rig.sensor(*ladar);
   const Rigid3 world_from_ladar = in.rig.sensor_from_world(*ladar).inverse();
   const std::vector<Eigen::Vector3f> cloud = range_image_points(sensor.model, world_from_ladar, *in.data.range);
   RecognizeOptions ro = o.recognize;
-  if (ro.detect.angular_spacing_rad == 0) ro.detect.angular_spacing_rad = std::min(0.05, footprint_m(sensor.model, 1.0));
+  if (ro.detect.angular_spacing_rad == 0) ro.detect.angular_spacing_rad = angular_spacing_of(sensor.model);
   FrameRecognition out;
   out.range = recognize_in_points(cloud, world_from_ladar.translation, library, ro);
   const auto t0 = std::chrono::steady_clock::now();

@@ -132,7 +132,7 @@ Recognition recognize_scene(const Scene& scene, const SceneData& data, const std
     const Rig rig = scene.rig();
     for (std::size_t i = 0; i < rig.sensors().size(); ++i)
       if (rig.sensor(i).kind == SensorKind::range) {
-        o.detect.angular_spacing_rad = std::min(0.05, footprint_m(rig.sensor(i).model, 1.0));
+        o.detect.angular_spacing_rad = angular_spacing_of(rig.sensor(i).model);
         break;
       }
   }

@@ -101,7 +101,7 @@ Hypothesis detected_start(const Model& model, const MatchInputs& in, const Hypot
   const Rigid3 world_from_ladar = in.rig.sensor_from_world(*base.range).inverse();
   const std::vector<Eigen::Vector3f> cloud = range_image_points(ladar.model, world_from_ladar, *in.data.range);
   RecognizeOptions ro = paper_rig_recognize_options();
-  ro.detect.angular_spacing_rad = footprint_m(ladar.model, 1.0);
+  ro.detect.angular_spacing_rad = angular_spacing_of(ladar.model);
   const std::vector<LidarDetection> candidates = detect_vehicles_in_lidar(cloud, world_from_ladar.translation, ro.detect);
   const LidarFitModel prepared(model);
   const std::optional<LocatedModel> found = locate_model(prepared, candidates, cloud, world_from_ladar.translation, ro);
