@@ -508,7 +508,7 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d size = m.bbox_max() - m.bbox_min();
           half_diagonal = std::max(half_diagonal, std::hypot(size.x(), size.z()) / 2), height = std::max(height, size.y());
         }
-        const auto region = candidate_region(k.detection, f.cloud, half_diagonal, height, ro);
+        const auto region = candidate_points(k.detection, f.cloud, half_diagonal, height, ro).region;
         const double at_truth = LidarFitModel(models[v.model]).error(v.world_from_model, region, f.origin, ro.fit);
         double found_error = -1;
         GroundPoseError off{-1, -1};

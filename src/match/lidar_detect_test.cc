@@ -10,33 +10,17 @@
 #include "io/kitti_scene.h"
 #include "match/lidar_fit.h"
 #include "sim/kitti_frame.h"
+#include "testing/sim_kitti_cloud.h"
 
 namespace mv {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-struct Frame {
-  KittiSimFrame frame;
-  std::vector<Eigen::Vector3f> cloud;  // W
-};
+using Frame = SimulatedKittiCloud;
 
 Frame simulate(const std::vector<std::pair<const char*, KittiPlacement>>& vehicles, std::uint64_t seed) {
-  KittiSimOptions o;
-  o.sim.seed = seed;
-  o.lidar.azimuth_step_deg = 0.18;
-  o.lidar.footprint_rays = 1;
-  o.sim.vehicles.clear();
-  o.placements.clear();
-  for (const auto& [name, place] : vehicles) {
-    SimVehicle v;
-    v.builtin = name;
-    o.sim.vehicles.push_back(v);
-    o.placements.push_back(place);
-  }
-  Frame f{simulate_kitti_frame(o, load_vehicle_models(o.sim)), {}};
-  for (const Eigen::Vector3f& p : f.frame.cloud.points) f.cloud.push_back((world_from_velo() * p.cast<double>()).cast<float>());
-  return f;
+  return simulate_kitti_cloud(vehicles, seed);
 }
 
 // The heading of a pose's nose about +y, as lidar_detect.h measures it.

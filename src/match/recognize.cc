@@ -114,28 +114,16 @@ Rigid3 start_at_candidate(const Model& model, const LidarDetection& d, double he
   return Rigid3(rotation, target - rotation * centre);
 }
 
-std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& d, const std::vector<Eigen::Vector3f>& cloud, double half_diagonal_m,
-                                              double height_m, const RecognizeOptions& o) {
+CandidatePoints candidate_points(const LidarDetection& d, const std::vector<Eigen::Vector3f>& cloud, double half_diagonal_m,
+                                 double height_m, const RecognizeOptions& o) {
   const double radius = half_diagonal_m + o.region_margin_m, r2 = radius * radius;
-  const double low = d.ground_y + o.fit.ground_clearance_m, high = d.ground_y + height_m + o.region_margin_m;
-  std::vector<Eigen::Vector3d> out;
+  const double bottom = d.ground_y - 1.0, clearance = d.ground_y + o.fit.ground_clearance_m;
+  const double top = d.ground_y + height_m + o.region_margin_m;
+  CandidatePoints out;
   for (const Eigen::Vector3f& p : cloud) {
     const double dx = p.x() - d.centre.x(), dz = p.z() - d.centre.z();
-    if (dx * dx + dz * dz > r2 || p.y() < low || p.y() > high) continue;
-    out.push_back(p.cast<double>());
-  }
-  return out;
-}
-
-std::vector<Eigen::Vector3d> candidate_ground(const LidarDetection& d, const std::vector<Eigen::Vector3f>& cloud, double half_diagonal_m,
-                                              const RecognizeOptions& o) {
-  const double radius = half_diagonal_m + o.region_margin_m, r2 = radius * radius;
-  const double low = d.ground_y - 1.0, high = d.ground_y + o.fit.ground_clearance_m;
-  std::vector<Eigen::Vector3d> out;
-  for (const Eigen::Vector3f& p : cloud) {
-    const double dx = p.x() - d.centre.x(), dz = p.z() - d.centre.z();
-    if (dx * dx + dz * dz > r2 || !(p.y() >= low && p.y() < high)) continue;
-    out.push_back(p.cast<double>());
+    if (dx * dx + dz * dz > r2 || !(p.y() >= bottom && p.y() <= top)) continue;
+    (p.y() < clearance ? out.ground : out.region).push_back(p.cast<double>());
   }
   return out;
 }
@@ -184,9 +172,8 @@ std::optional<LocatedModel> locate_model(const LidarFitModel& model, const std::
   std::optional<LocatedModel> best;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (std::find(taken.begin(), taken.end(), c) != taken.end()) continue;
-    const double half_diagonal = std::hypot(size.x(), size.z()) / 2;
-    const auto region = candidate_region(candidates[c], cloud, half_diagonal, size.y(), o);
-    const LidarFitResult r = screen_at_candidate(model, candidates[c], region, candidate_ground(candidates[c], cloud, half_diagonal, o), origin, o);
+    const CandidatePoints near = candidate_points(candidates[c], cloud, std::hypot(size.x(), size.z()) / 2, size.y(), o);
+    const LidarFitResult r = screen_at_candidate(model, candidates[c], near.region, near.ground, origin, o);
     if (!best || r.error < best->error) best = LocatedModel{r.world_from_model, r.error, c};
   }
   return best;
@@ -332,8 +319,9 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   regions.resize(nd);
   std::vector<std::vector<Eigen::Vector3d>> grounds(nd);
   for (std::size_t d = 0; d < nd; ++d) {
-    regions[d] = candidate_region(detections[d], cloud, half_diagonal, height, o);
-    grounds[d] = candidate_ground(detections[d], cloud, half_diagonal, o);
+    CandidatePoints near = candidate_points(detections[d], cloud, half_diagonal, height, o);
+    regions[d] = std::move(near.region);
+    grounds[d] = std::move(near.ground);
   }
   const std::vector<std::vector<Eigen::Vector3d>> no_ground(nd);
   const auto& fit_grounds = o.free_space ? grounds : no_ground;

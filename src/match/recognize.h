@@ -172,15 +172,16 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud_in_wor
 Rigid3 start_at_candidate(const Model& model, const LidarDetection& candidate, double heading_rad, const Eigen::Vector3d& origin_in_world,
                           double max_shift_m);
 
-// A candidate's region (above) for a library whose largest horizontal half-diagonal is
-// `half_diagonal_m` and tallest model `height_m`.
-std::vector<Eigen::Vector3d> candidate_region(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
-                                              double half_diagonal_m, double height_m, const RecognizeOptions& options);
-
-// A candidate's ground returns (below its region, within its radius, down to 1 m below
-// its ground): the free-space returns of its fits.
-std::vector<Eigen::Vector3d> candidate_ground(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
-                                              double half_diagonal_m, const RecognizeOptions& options);
+// A candidate's returns within (the library's largest horizontal half-diagonal
+// `half_diagonal_m` + region_margin_m) of its centre: its region (above its ground by
+// fit.ground_clearance_m, up to the tallest model's `height_m` + region_margin_m) and its
+// ground returns (below that, down to 1 m under its ground: the fits' free-space
+// returns). One pass over the cloud.
+struct CandidatePoints {
+  std::vector<Eigen::Vector3d> region, ground;
+};
+CandidatePoints candidate_points(const LidarDetection& candidate, const std::vector<Eigen::Vector3f>& cloud_in_world,
+                                 double half_diagonal_m, double height_m, const RecognizeOptions& options);
 
 // The screen's fit of one model at one candidate (stage 2), from every heading hypothesis.
 LidarFitResult screen_at_candidate(const LidarFitModel& model, const LidarDetection& candidate, const std::vector<Eigen::Vector3d>& region,

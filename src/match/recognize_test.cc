@@ -11,33 +11,17 @@
 #include "io/kitti_scene.h"
 #include "model/builtin.h"
 #include "sim/kitti_frame.h"
+#include "testing/sim_kitti_cloud.h"
 #include "sim/simulate.h"
 #include "testing/sim_match_inputs.h"
 
 namespace mv {
 namespace {
 
-struct Frame {
-  KittiSimFrame frame;
-  std::vector<Eigen::Vector3f> cloud;  // W
-};
+using Frame = SimulatedKittiCloud;
 
 Frame simulate(const std::vector<std::pair<const char*, KittiPlacement>>& vehicles, std::uint64_t seed) {
-  KittiSimOptions o;
-  o.sim.seed = seed;
-  o.lidar.azimuth_step_deg = 0.18;
-  o.lidar.footprint_rays = 1;
-  o.sim.vehicles.clear();
-  o.placements.clear();
-  for (const auto& [name, place] : vehicles) {
-    SimVehicle v;
-    v.builtin = name;
-    o.sim.vehicles.push_back(v);
-    o.placements.push_back(place);
-  }
-  Frame f{simulate_kitti_frame(o, load_vehicle_models(o.sim)), {}};
-  for (const Eigen::Vector3f& p : f.frame.cloud.points) f.cloud.push_back((world_from_velo() * p.cast<double>()).cast<float>());
-  return f;
+  return simulate_kitti_cloud(vehicles, seed);
 }
 
 struct Library {
