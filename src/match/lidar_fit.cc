@@ -6,6 +6,7 @@
 #include <string>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 
 #include "geometry/error.h"
@@ -116,29 +117,46 @@ struct LidarFitModel::ModelRays {
   SurfaceSamples surface;
   explicit ModelRays(const Model& m) : model(m), scene({mesh_from_model(m, Rigid3(), 0)}), surface(m) {}
 
-  double error(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
-               const LidarFitOptions& o, int* counted) const {
+  // The rays from the lidar through `points` (world frame), cast at the model at
+  // `world_from_model`: each point in the model frame, its range, and where its ray
+  // meets the model.
+  struct Cast {
+    std::vector<Eigen::Vector3d> in_model;
+    std::vector<double> range;
+    std::vector<std::optional<Hit>> hits;
+  };
+  Cast cast(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar) const {
     const Rigid3 model_from_world = world_from_model.inverse();
     const Eigen::Vector3d origin = model_from_world * lidar;
+    Cast c;
+    c.in_model.resize(points.size());
+    c.range.resize(points.size());
     std::vector<Ray> rays(points.size());
-    std::vector<Eigen::Vector3d> in_model(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
-      in_model[i] = model_from_world * points[i];
+      c.in_model[i] = model_from_world * points[i];
+      c.range[i] = (c.in_model[i] - origin).norm();
       rays[i].origin = origin;
-      rays[i].direction = (in_model[i] - origin).normalized();
+      rays[i].direction = (c.in_model[i] - origin).normalized();
     }
-    const auto hits = scene.intersect(rays);
+    c.hits = scene.intersect(rays);
+    return c;
+  }
+
+  double error(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& lidar,
+               const LidarFitOptions& o, int* counted) const {
+    const Cast rays = cast(world_from_model, points, lidar);
+    const auto& hits = rays.hits;
     const double tau2 = o.tau_m * o.tau_m;
     double sum = 0;
     int n = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      const double s = surface.distance(in_model[i]);
+      const double s = surface.distance(rays.in_model[i]);
       const double c = s * s / (s * s + tau2);
       if (!hits[i]) {
         sum += std::min(c, o.unexplained_cost);
         continue;
       }
-      const bool in_front = (in_model[i] - origin).norm() < hits[i]->t;
+      const bool in_front = rays.range[i] < hits[i]->t;
       sum += in_front ? std::min(c, o.occluded_cost) : c;
       ++n;
     }
@@ -204,17 +222,9 @@ double LidarFitModel::error(const Rigid3& world_from_model, const std::vector<Ei
 
 LidarFitModel::SeeThrough LidarFitModel::see_through(const Rigid3& world_from_model, const std::vector<Eigen::Vector3d>& points,
                                                      const Eigen::Vector3d& lidar, double margin_m) const {
-  const Rigid3 model_from_world = world_from_model.inverse();
-  const Eigen::Vector3d origin = model_from_world * lidar;
-  std::vector<Ray> rays(points.size());
-  std::vector<double> range(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d p = model_from_world * points[i];
-    range[i] = (p - origin).norm();
-    rays[i].origin = origin;
-    rays[i].direction = (p - origin) / std::max(range[i], 1e-9);
-  }
-  const auto hits = rays_->scene.intersect(rays);
+  const ModelRays::Cast rays = rays_->cast(world_from_model, points, lidar);
+  const auto& hits = rays.hits;
+  const auto& range = rays.range;
   SeeThrough out;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!hits[i]) continue;
