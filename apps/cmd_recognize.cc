@@ -14,7 +14,6 @@
 #include "apps/commands.h"
 #include "geometry/error.h"
 #include "geometry/file_io.h"
-#include "match/recognize_frame.h"
 #include "match/recognize_scene.h"
 
 namespace mv::app {
@@ -22,19 +21,8 @@ namespace {
 
 struct RecognizeArgs {
   std::string scene, models, out, scene_out;
-  int top = RecognizeOptions{}.top_k, refine = RecognizeOptions{}.refine, threads = 0;
-  double max_range_m = 0;    // 0: the sensor's (a lidar's LidarDetectOptions default, a LADAR's 1000 m)
-  double range_noise_m = -1; // < 0: the sensor's (the paper's LADAR 1 ft, a lidar the defaults)
-  bool cameras = false;
-  int coregister = FrameRecognitionOptions{}.coregister;
+  SceneRecognitionOptions options;
 };
-
-// Whether the scene's range sensor is a pinhole (the paper's LADAR) rather than a lidar.
-bool has_ladar_image(const Scene& scene) {
-  for (const SensorEntry& s : scene.sensors)
-    if (s.sensor.kind == SensorKind::range) return s.sensor.is_pinhole();
-  return false;
-}
 
 void emit_vector(YAML::Emitter& y, const Eigen::Vector3d& v) {
   y << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
@@ -105,24 +93,6 @@ std::string result_yaml(const std::string& scene_path, const std::string& librar
   return std::string(y.c_str()) + "\n";
 }
 
-// The scene with its models replaced by every candidate's best hypothesis that is not
-// "no match" (named <model>-<k>, k the candidate's index); its truth dropped (it was
-// of other models).
-Scene recognised_scene(Scene scene, const std::vector<ModelEntry>& entries, const Recognition& r) {
-  scene.models.clear();
-  scene.truth.reset();
-  scene.match.reset();
-  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
-    const RecognizedCandidate& c = r.candidates[k];
-    if (c.verdict == MatchVerdict::no_match || c.ranked.empty()) continue;
-    ModelEntry e = entries[c.ranked.front().model];
-    e.name += "-" + std::to_string(k);
-    e.world_from_model = c.ranked.front().world_from_model;
-    scene.models.push_back(e);
-  }
-  return scene;
-}
-
 int run(const RecognizeArgs& a) {
   if (a.scene.empty()) throw InputError("<command line>", "scene", "is required");
   if (a.models.empty()) throw InputError("<command line>", "--models", "is required (a library: .yaml, a folder, or a list)");
@@ -130,13 +100,7 @@ int run(const RecognizeArgs& a) {
   require_output_extension(a.out, {".yaml", ".yml"}, "--out");
   if (!a.scene_out.empty()) require_output_extension(a.scene_out, {".yaml", ".yml"}, "--scene-out");
   const Scene scene = load_scene(a.scene);
-  const bool ladar = has_ladar_image(scene);
-  RecognizeOptions options = recognize_options_for_range_noise(a.range_noise_m >= 0 ? a.range_noise_m : ladar ? kPaperLadarNoiseM : 0);
-  options.top_k = a.top;
-  options.refine = a.refine;
-  options.threads = a.threads;
-  options.detect.max_range_m = a.max_range_m > 0 ? a.max_range_m : ladar ? 1000 : LidarDetectOptions{}.max_range_m;
-  options.validate();
+  recognize_options_for(scene, a.options);  // validates before anything else is read
   const std::vector<ModelEntry> entries = model_library_entries(a.models);
   std::vector<std::string> inputs = scene.input_files();
   inputs.push_back(a.scene);
@@ -153,21 +117,9 @@ int run(const RecognizeArgs& a) {
   const std::vector<Model> models = load_library_models(entries, a.models);
   const SceneData data = load_scene_data(scene);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The paper's rig: the range candidates' best hypotheses coregistered with every
-  // sensor and ranked by the match's error (match/recognize_frame.h); a lidar: range only.
-  Recognition r;
-  if (ladar && a.coregister > 0) {
-    std::vector<LibraryModel> library;
-    for (std::size_t i = 0; i < models.size(); ++i) library.push_back({entries[i].name, &models[i]});
-    FrameRecognitionOptions fo;
-    fo.recognize = options;
-    fo.coregister = a.coregister;
-    r = ranked_by_coregistration(recognize_frame(match_inputs(scene, data), library, fo));
-  } else {
-    r = recognize_scene(scene, data, entries, models, options, a.cameras);
-  }
+  const Recognition r = recognize_in_scene(scene, data, entries, models, a.options);
   write_file_atomically(a.out, result_yaml(a.scene, a.models, entries, r));
-  if (!a.scene_out.empty()) save_scene(recognised_scene(scene, entries, r), a.scene_out);
+  if (!a.scene_out.empty()) save_scene(scene_with_hypotheses(scene, entries, r), a.scene_out);
 
   std::cout << "recognition: " << r.candidates.size() << " candidate(s), " << entries.size() << " model(s); verdict "
             << to_string(r.verdict) << "\n";
@@ -211,20 +163,20 @@ Command add_recognize_command(CLI::App& modelview) {
   c->add_option("--models", a->models, "the library: a .yaml model library, a folder of model files, or a list (a.obj,builtin:apc)");
   c->add_option("--out", a->out, "result file (YAML: every candidate's ranked hypotheses; written atomically)");
   c->add_option("--scene-out", a->scene_out, "also write the scene with each recognised candidate's best model in place of its models");
-  c->add_option("--top", a->top, "hypotheses kept per candidate")->capture_default_str()->check(CLI::Range(1, 1000));
-  c->add_option("--refine", a->refine, "models per candidate fitted fully after the screen")->capture_default_str()->check(CLI::Range(1, 1000));
-  c->add_option("--threads", a->threads, "threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
-  c->add_option("--max-range", a->max_range_m,
+  c->add_option("--top", a->options.top_k, "hypotheses kept per candidate")->capture_default_str()->check(CLI::Range(1, 1000));
+  c->add_option("--refine", a->options.refine, "models per candidate fitted fully after the screen")->capture_default_str()->check(CLI::Range(1, 1000));
+  c->add_option("--threads", a->options.threads, "threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
+  c->add_option("--max-range", a->options.max_range_m,
                 "candidates farther than this from the sensor (horizontally, metres) are left out (default: 60 for a lidar, 1000 for a LADAR)")
       ->check(CLI::Range(1.0, 1000.0));
-  c->add_option("--coregister", a->coregister,
+  c->add_option("--coregister", a->options.coregister,
                 "a LADAR scene: each candidate's K best range hypotheses coregistered with colour, FLIR and LADAR and ranked by the "
                 "match's error (0: range only)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
-  c->add_flag("--cameras", a->cameras,
+  c->add_flag("--cameras", a->options.cameras,
               "confirm each candidate with the colour cameras: no match when their edges do not follow the best model's outline");
-  c->add_option("--range-noise", a->range_noise_m,
+  c->add_option("--range-noise", a->options.range_noise_m,
                 "the range sensor's 1-sigma noise, metres: the fit's tau becomes max(0.2, 1.5 sigma) (default: 0.3048 for a LADAR "
                 "image, as the paper's; a lidar's few cm leave the defaults)")
       ->check(CLI::Range(0.0, 5.0));

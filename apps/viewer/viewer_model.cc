@@ -1,6 +1,7 @@
 #include "apps/viewer/viewer_model.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -64,11 +65,17 @@ bool ViewerModel::open(Scene scene, const std::string& label) {
   try {
     auto views = std::make_unique<SceneViews>(std::move(scene));
     match_.reset();  // a search on the old scene makes no sense on the new one
+    recognize_.reset();
     views_ = std::move(views);
   } catch (const std::exception& e) {
     error_ = e.what();
     return false;
   }
+  opened_scene_ = views_->scene();
+  opened_data_ = views_->data();
+  leading_.clear();
+  shown_hypotheses_.clear();
+  recognition_applied_ = false;
   label_ = label;
   path_ = views_->scene().path;
   opened_rig_ = views_->rig();
@@ -391,6 +398,7 @@ void ViewerModel::apply_step(const TraceStep& step) {
 
 void ViewerModel::update() {
   if (!views_) return;
+  follow_recognition();
   const std::size_t arrived = match_.poll();
   const auto& trace = match_.trace();
   if (follow_latest && arrived > 0 && !trace.empty()) {
@@ -432,6 +440,135 @@ std::vector<float> ViewerModel::term_series(const std::string& term) const {
     out.push_back(static_cast<float>(v));
   }
   return out;
+}
+
+// ---- Recognition -------------------------------------------------------------------
+
+namespace {
+
+double steady_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// How far along a hypothesis is: a coregistration says more than a refined fit, which
+// says more than a screen.
+int stage_rank(RecognitionEvent::Stage s) {
+  return s == RecognitionEvent::Stage::coregistered ? 3 : s == RecognitionEvent::Stage::refined ? 2 : 1;
+}
+
+}  // namespace
+
+bool ViewerModel::run_recognize() {
+  if (!views_) {
+    error_ = "<viewer>: no scene to recognise in";
+    return false;
+  }
+  if (recognition_library.empty()) {
+    error_ = "<viewer>: name a model library first (a folder, a .yaml library, or a list: a.obj,builtin:apc)";
+    return false;
+  }
+  try {
+    recognize_options.validate();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return false;
+  }
+  match_.reset();
+  recognize_.start(opened_scene_, opened_data_, recognition_library, recognize_options);
+  leading_.clear();
+  shown_hypotheses_.clear();
+  leading_changed_ = recognition_applied_ = false;
+  show_recognised(Recognition{}, {});  // the data alone until the first fits
+  status_ = "recognition running (library " + recognition_library + ")";
+  return true;
+}
+
+bool ViewerModel::show_recognised(const Recognition& r, const std::vector<int>& choice) {
+  try {
+    std::vector<std::size_t> model_of;
+    Scene scene = scene_with_hypotheses(opened_scene_, recognize_.entries(), r, choice, &model_of);
+    SceneData data = opened_data_;
+    data.models.clear();
+    for (const std::size_t m : model_of) data.models.push_back(recognize_.models().at(m));
+    auto views = std::make_unique<SceneViews>(std::move(scene), std::move(data));
+    match_.reset();
+    views_ = std::move(views);
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return false;
+  }
+  opened_rig_ = views_->rig();
+  shown_step_ = -1;
+  shown_matched_ = {};
+  finished_applied_ = false;
+  touch(~0u & ~static_cast<unsigned>(kCameraInput));  // everything but the camera, which stays where it is
+  return true;
+}
+
+void ViewerModel::follow_recognition() {
+  const std::size_t arrived = recognize_.poll();
+  const auto& events = recognize_.events();
+  for (std::size_t i = events.size() - arrived; i < events.size(); ++i) {
+    const RecognitionEvent& e = events[i];
+    if (e.stage == RecognitionEvent::Stage::detected) {
+      leading_.assign(e.detections.size(), std::nullopt);
+      continue;
+    }
+    if (e.candidate >= leading_.size()) continue;
+    std::optional<RecognitionEvent>& lead = leading_[e.candidate];
+    const int a = stage_rank(e.stage), b = lead ? stage_rank(lead->stage) : 0;
+    if (a > b || (a == b && e.error < lead->error)) lead = e, leading_changed_ = true;
+  }
+  const MatchState st = recognize_.state();
+  if (st == MatchState::running && leading_changed_ && steady_seconds() - last_live_show_s_ >= 1.0) {
+    Recognition live;
+    for (const auto& lead : leading_) {
+      RecognizedCandidate c;
+      if (lead && lead->model < recognize_.entries().size()) {
+        RecognitionHypothesis h;
+        h.model = lead->model;
+        h.name = recognize_.entries()[lead->model].name;
+        h.world_from_model = lead->world_from_model;
+        h.error = lead->error;
+        c.ranked.push_back(h);
+      }
+      live.candidates.push_back(std::move(c));
+    }
+    show_recognised(live, std::vector<int>(live.candidates.size(), 0));
+    leading_changed_ = false;
+    last_live_show_s_ = steady_seconds();
+  }
+  if (recognition_applied_ || (st != MatchState::done && st != MatchState::cancelled && st != MatchState::failed)) return;
+  recognition_applied_ = true;
+  if (st == MatchState::failed) {
+    error_ = recognize_.error();
+    status_ = "recognition failed";
+    return;
+  }
+  const Recognition& r = *recognize_.result();
+  shown_hypotheses_.clear();
+  for (const RecognizedCandidate& c : r.candidates) shown_hypotheses_.push_back(c.verdict == MatchVerdict::no_match ? -1 : 0);
+  show_recognised(r, shown_hypotheses_);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "recognition %s: %zu candidate(s), %zu model(s), %d fits, %.1f s; verdict %s", to_string(st),
+                r.candidates.size(), recognize_.entries().size(), r.fits,
+                r.seconds_prepare + r.seconds_detect + r.seconds_screen + r.seconds_refine, to_string(r.verdict));
+  status_ = buf;
+}
+
+bool ViewerModel::show_hypothesis(std::size_t candidate, int rank) {
+  const auto& r = recognize_.result();
+  if (!r || candidate >= r->candidates.size()) {
+    error_ = "<viewer>: no candidate " + std::to_string(candidate) + " (run recognize first)";
+    return false;
+  }
+  if (rank < -1 || rank >= static_cast<int>(r->candidates[candidate].ranked.size())) {
+    error_ = "<viewer>: candidate " + std::to_string(candidate) + " has " + std::to_string(r->candidates[candidate].ranked.size()) +
+             " hypotheses: rank " + std::to_string(rank) + " is none of 0 (best) to " +
+             std::to_string(static_cast<int>(r->candidates[candidate].ranked.size()) - 1) + ", or -1 (none)";
+    return false;
+  }
+  shown_hypotheses_.resize(r->candidates.size(), -1);
+  shown_hypotheses_[candidate] = rank;
+  return show_recognised(*r, shown_hypotheses_);
 }
 
 }  // namespace mv::viewer

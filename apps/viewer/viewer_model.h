@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "apps/viewer/match_controller.h"
+#include "apps/viewer/recognize_controller.h"
 #include "match/run_match.h"
 #include "view/scene_views.h"
 
@@ -152,6 +153,26 @@ class ViewerModel {
   // The error terms of every step so far, in trace order (NaN when a term is unused).
   std::vector<float> term_series(const std::string& term) const;
 
+  // Recognition from the range data (match/recognize_scene.h, `modelview recognize`):
+  // which model of `recognition_library` stands at each candidate, where, how sure. It
+  // runs on the scene as opened, whose models the hypotheses replace in every display:
+  // while it runs, each candidate's leading hypothesis so far (a coregistered fit before
+  // a refined one before a screened one, then the least error), at most once a second;
+  // once it ends, each candidate's best unless it is "no match". update() follows it.
+  std::string recognition_library;  // a folder, a .yaml library or a list (a.obj,builtin:apc)
+  SceneRecognitionOptions recognize_options;
+  RecognizeController& recognition() { return recognize_; }
+  const RecognizeController& recognition() const { return recognize_; }
+  bool run_recognize();  // false + error() (no scene, no library named, bad options)
+  // Shows hypothesis `rank` (0 = best) of the finished run's candidate `candidate`, or
+  // none there (rank -1); the other candidates keep theirs. False + error() when there is
+  // no such candidate or rank.
+  bool show_hypothesis(std::size_t candidate, int rank);
+  // Per candidate of the finished run, the rank shown (-1: none).
+  const std::vector<int>& shown_hypotheses() const { return shown_hypotheses_; }
+  // Per candidate detected so far, its leading hypothesis's event (empty before its first fit).
+  const std::vector<std::optional<RecognitionEvent>>& leading_hypotheses() const { return leading_; }
+
  private:
   void apply_step(const TraceStep& step);
   std::uint64_t counters_[kInputCount] = {};
@@ -166,6 +187,18 @@ class ViewerModel {
   }();
   std::optional<PointReport> point_;
   MatchController match_;
+  // The scene and data as opened: what recognition runs on.
+  Scene opened_scene_;
+  SceneData opened_data_;
+  RecognizeController recognize_;
+  std::vector<std::optional<RecognitionEvent>> leading_;
+  bool leading_changed_ = false, recognition_applied_ = false;
+  double last_live_show_s_ = -1e9;  // steady clock, seconds
+  std::vector<int> shown_hypotheses_;
+  void follow_recognition();
+  // The displays of the opened scene with `r`'s hypotheses (scene_with_hypotheses) in
+  // place of its models; the camera and view options kept.
+  bool show_recognised(const Recognition& r, const std::vector<int>& choice);
   int shown_step_ = -1;
   bool finished_applied_ = false;
   MatchDetails shown_matched_;

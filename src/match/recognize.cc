@@ -224,6 +224,18 @@ void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
   }
 }
 
+void report_fit(const RecognitionMonitor& monitor, RecognitionEvent::Stage stage, std::size_t d, std::size_t m, const LidarFitResult& r,
+                int done, int total) {
+  if (!monitor.on_event) return;
+  RecognitionEvent e;
+  e.stage = stage;
+  e.candidate = d, e.model = m;
+  e.world_from_model = r.world_from_model;
+  e.error = r.error;
+  e.done = done, e.total = total;
+  monitor.report(e);
+}
+
 // What the stages (recognize.h, steps 1-5) leave, candidate-major, for each candidate's ranking.
 struct StageResults {
   std::vector<LidarDetection> detections;
@@ -249,7 +261,7 @@ RecognizedCandidate assemble(const StageResults& st, std::size_t d, const std::v
     RecognitionHypothesis h;
     h.model = m;
     h.name = library[m].name;
-    h.refined = r < refine && st.worth[d];
+    h.refined = r < refine && st.worth[d] && st.refined[d * refine + r].evaluations > 0;  // not when cancelled first
     h.fit = h.refined ? st.refined[d * refine + r] : st.screened[d * nm + m];
     if (h.refined) h.see_through = st.see_through[d * refine + r], h.camera_term = st.camera_term[d * refine + r];
     h.world_from_model = h.fit.world_from_model;
@@ -284,9 +296,19 @@ MatchVerdict frame_verdict(const std::vector<RecognizedCandidate>& candidates) {
   return v;
 }
 
+const char* to_string(RecognitionEvent::Stage stage) {
+  switch (stage) {
+    case RecognitionEvent::Stage::detected: return "detected";
+    case RecognitionEvent::Stage::screened: return "screened";
+    case RecognitionEvent::Stage::refined: return "refined";
+    case RecognitionEvent::Stage::coregistered: return "coregistered";
+  }
+  return "?";
+}
+
 Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3d& origin,
                                 const std::vector<LibraryModel>& library, const RecognizeOptions& o,
-                                const std::vector<FitCamera>& cameras) {
+                                const std::vector<FitCamera>& cameras, const RecognitionMonitor& monitor) {
   o.validate();
   if (library.empty()) throw InputError("<recognize>", "models", "the library has no model");
   for (const LibraryModel& m : library)
@@ -310,6 +332,13 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   st.detections = detect_vehicles_in_lidar(cloud, origin, o.detect);
   const std::vector<LidarDetection>& detections = st.detections;
   out.seconds_detect = seconds_since(t0);
+  {
+    RecognitionEvent e;
+    e.stage = RecognitionEvent::Stage::detected;
+    e.detections = detections;
+    e.done = e.total = static_cast<int>(detections.size());
+    monitor.report(e);
+  }
 
   // Stage 2: every (candidate, model) pair.
   t0 = std::chrono::steady_clock::now();
@@ -333,11 +362,13 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
     return detections[d].length_m <= std::max(size.x(), size.z()) + o.size_slack_m && detections[d].height_m <= size.y() + o.size_slack_m;
   };
   std::atomic<int> screens{0};
+  int screen_total = 0;
+  for (std::size_t k = 0; k < nd * nm; ++k) screen_total += fits_in(k / nm, k % nm);
   tbb::parallel_for(std::size_t{0}, nd * nm, [&](std::size_t k) {
     const std::size_t d = k / nm, m = k % nm;
-    if (!fits_in(d, m)) return;  // left at error 1, ranked last
+    if (!fits_in(d, m) || monitor.cancelled()) return;  // left at error 1, ranked last (not screened)
     screened[k] = screen_at_candidate(*prepared[m], detections[d], regions[d], fit_grounds[d], origin, o);
-    ++screens;
+    report_fit(monitor, RecognitionEvent::Stage::screened, d, m, screened[k], ++screens, screen_total);
   });
   out.fits += screens.load();
   out.seconds_screen = seconds_since(t0);
@@ -365,12 +396,18 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   worth.resize(nd);
   for (std::size_t d = 0; d < nd; ++d) worth[d] = screened[d * nm + order[d][0]].error <= o.max_screen_error;
   std::atomic<int> refines{0};
+  const auto to_refine = [&](std::size_t k) {
+    const std::size_t d = k / refine, m = order[d][k % refine];
+    return worth[d] && screened[d * nm + m].evaluations > 0;
+  };
+  int refine_total = 0;
+  for (std::size_t k = 0; k < nd * refine; ++k) refine_total += to_refine(k);
   tbb::parallel_for(std::size_t{0}, nd * refine, [&](std::size_t k) {
     const std::size_t d = k / refine, m = order[d][k % refine];
-    if (!worth[d] || screened[d * nm + m].evaluations == 0) return;
-    ++refines;
+    if (!to_refine(k) || monitor.cancelled()) return;
     refined[k] = fit_model_to_points(*prepared[m], screened[d * nm + m].world_from_model, refine_regions[d], origin, o.fit, {},
                                      refine_grounds[d]);
+    report_fit(monitor, RecognitionEvent::Stage::refined, d, m, refined[k], ++refines, refine_total);
   });
   // The free-space evidence of each refined pose, on every return near the candidate.
   std::vector<double>& see_through = st.see_through;
@@ -406,6 +443,7 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
 
   for (std::size_t d = 0; d < nd; ++d) out.candidates.push_back(assemble(st, d, library, o));
   out.verdict = frame_verdict(out.candidates);
+  out.cancelled = monitor.cancelled();
   return out;
 }
 

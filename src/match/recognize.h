@@ -32,6 +32,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -148,6 +150,36 @@ struct Recognition {
   MatchVerdict verdict = MatchVerdict::no_match;
   double seconds_prepare = 0, seconds_detect = 0, seconds_screen = 0, seconds_refine = 0;
   int fits = 0;              // model fits run (screen and refine)
+  // The run was cancelled (RecognitionMonitor::cancel): fits not started were left out,
+  // so a candidate may rank fewer models, or none ("no model was fitted").
+  bool cancelled = false;
+};
+
+// What a recognition reports while it runs, so a viewer can show the search: the
+// candidates once detected, then every fit as it ends (its candidate, model, pose in W
+// and error E). `done` of `total` counts the fits of its stage.
+struct RecognitionEvent {
+  enum class Stage { detected, screened, refined, coregistered };
+  Stage stage = Stage::detected;
+  std::size_t candidate = 0, model = 0;       // indices: detections, library
+  Rigid3 world_from_model;                    // W, metres
+  double error = 1;                           // the fit's E, or the match's total (coregistered)
+  int done = 0, total = 0;
+  std::vector<LidarDetection> detections;     // detected only
+};
+const char* to_string(RecognitionEvent::Stage stage);
+
+// A recognition's observer and its cancel switch. on_event is called from the worker
+// threads, concurrently: it must be thread-safe, and quick (the fits wait on it).
+// Once *cancel is true no further fit starts (a coregistration stops within one error
+// evaluation) and the run returns what it has, with Recognition::cancelled set.
+struct RecognitionMonitor {
+  std::function<void(const RecognitionEvent&)> on_event;
+  const std::atomic<bool>* cancel = nullptr;
+  bool cancelled() const { return cancel && cancel->load(); }
+  void report(const RecognitionEvent& e) const {
+    if (on_event) on_event(e);
+  }
 };
 
 // A frame's verdict from its candidates': "matched" when any is, else "ambiguous" when
@@ -160,11 +192,11 @@ struct LibraryModel {
 };
 
 // Recognition (above) among `cloud_in_world` seen from `origin_in_world`, confirmed by
-// `cameras` (colour images, their gradients; optional). Throws
+// `cameras` (colour images, their gradients; optional), reporting to `monitor`. Throws
 // InputError("<recognize>", ...) for an empty library or invalid options.
 Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud_in_world, const Eigen::Vector3d& origin_in_world,
                                 const std::vector<LibraryModel>& library, const RecognizeOptions& options = {},
-                                const std::vector<FitCamera>& cameras = {});
+                                const std::vector<FitCamera>& cameras = {}, const RecognitionMonitor& monitor = {});
 
 // The start of `model` at a candidate with heading `heading_rad` (W, about +y): its
 // bounding box on the candidate's ground, its centre moved from the cluster's away from

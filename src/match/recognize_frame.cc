@@ -14,7 +14,8 @@ void FrameRecognitionOptions::validate() const {
   if (!(max_total > 0 && max_total <= 1)) throw InputError("<recognize>", "max_total", "must be in (0, 1]");
 }
 
-FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<LibraryModel>& library, const FrameRecognitionOptions& o) {
+FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<LibraryModel>& library, const FrameRecognitionOptions& o,
+                                 const RecognitionMonitor& monitor) {
   o.validate();
   std::optional<std::size_t> ladar;
   for (std::size_t i = 0; i < in.rig.sensors().size() && !ladar; ++i)  // the first, whose data match_inputs takes
@@ -26,33 +27,48 @@ FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<Librar
   RecognizeOptions ro = o.recognize;
   if (ro.detect.angular_spacing_rad == 0) ro.detect.angular_spacing_rad = angular_spacing_of(sensor.model);
   FrameRecognition out;
-  out.range = recognize_in_points(cloud, world_from_ladar.translation, library, ro);
+  out.range = recognize_in_points(cloud, world_from_ladar.translation, library, ro, {}, monitor);
   const auto t0 = std::chrono::steady_clock::now();
   const Rigid3& platform_from_world = in.rig.platform_from_world();
-  for (const RecognizedCandidate& c : out.range.candidates) {
+  const auto to_coregister = [&](const RecognizedCandidate& c) {
+    if (c.verdict == MatchVerdict::no_match) return std::size_t{0};
+    return std::min(c.ranked.size(), static_cast<std::size_t>(o.coregister));
+  };
+  int total = 0, done = 0;
+  for (const RecognizedCandidate& c : out.range.candidates) total += static_cast<int>(to_coregister(c));
+  for (std::size_t ci = 0; ci < out.range.candidates.size(); ++ci) {
+    const RecognizedCandidate& c = out.range.candidates[ci];
     std::vector<CoregisteredHypothesis> list;
-    if (c.verdict != MatchVerdict::no_match)
-      for (std::size_t k = 0; k < c.ranked.size() && k < static_cast<std::size_t>(o.coregister); ++k) {
-        const RecognitionHypothesis& h = c.ranked[k];
-        if (h.see_through > ro.max_see_through) continue;  // the range data already refuse it
-        // The start: the platform moved so that the model sits at the hypothesis's pose
-        // (the inputs' world_from_model kept, as the truth's is).
-        MatchInputs at = in;
-        at.rig.set_platform_from_world(platform_from_world * h.world_from_model * in.world_from_model.inverse());
-        MatchOptions mo = o.match;
-        mo.init = MatchInit::pose;
-        CoregisteredHypothesis ch;
-        ch.model = h.model;
-        ch.name = h.name;
-        try {
-          ch.result = match_frame(*library[h.model].model, at, mo);
-        } catch (const InputError&) {
-          continue;  // outside every sensor's view from there
-        }
-        ch.total = ch.result.search.terms.total;
-        ch.world_from_model = platform_from_world.inverse() * ch.result.rig.platform_from_world() * in.world_from_model;
-        list.push_back(std::move(ch));
+    for (std::size_t k = 0; k < to_coregister(c) && !monitor.cancelled(); ++k) {
+      const RecognitionHypothesis& h = c.ranked[k];
+      ++done;
+      if (h.see_through > ro.max_see_through) continue;  // the range data already refuse it
+      // The start: the platform moved so that the model sits at the hypothesis's pose
+      // (the inputs' world_from_model kept, as the truth's is).
+      MatchInputs at = in;
+      at.rig.set_platform_from_world(platform_from_world * h.world_from_model * in.world_from_model.inverse());
+      MatchOptions mo = o.match;
+      mo.init = MatchInit::pose;
+      CoregisteredHypothesis ch;
+      ch.model = h.model;
+      ch.name = h.name;
+      try {
+        ch.result = match_frame(*library[h.model].model, at, mo, {}, monitor.cancel);
+      } catch (const InputError&) {
+        continue;  // outside every sensor's view from there
       }
+      if (ch.result.search.cancelled) break;  // a partial match does not rank
+      ch.total = ch.result.search.terms.total;
+      ch.world_from_model = platform_from_world.inverse() * ch.result.rig.platform_from_world() * in.world_from_model;
+      RecognitionEvent e;
+      e.stage = RecognitionEvent::Stage::coregistered;
+      e.candidate = ci, e.model = h.model;
+      e.world_from_model = ch.world_from_model;
+      e.error = ch.total;
+      e.done = done, e.total = total;
+      monitor.report(e);
+      list.push_back(std::move(ch));
+    }
     std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.total < b.total; });
     out.verdicts.push_back(list.empty()                     ? c.verdict
                            : list.front().total > o.max_total ? MatchVerdict::no_match
@@ -60,6 +76,7 @@ FrameRecognition recognize_frame(const MatchInputs& in, const std::vector<Librar
     out.coregistered.push_back(std::move(list));
   }
   out.seconds_coregister = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.range.cancelled = monitor.cancelled();
   return out;
 }
 

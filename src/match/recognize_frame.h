@@ -54,8 +54,10 @@ Recognition ranked_by_coregistration(const FrameRecognition& recognition);
 
 // `inputs`: the frame (its rig, colour, FLIR and LADAR data; world_from_model is only the
 // frame W's anchor, as for match_frame). Throws InputError for a frame without LADAR
-// data or an empty library.
+// data or an empty library. `monitor` hears the range stages' events and each
+// coregistration as it ends (stage coregistered: its pose in W and total); its cancel
+// stops a coregistration within one error evaluation and starts no further one.
 FrameRecognition recognize_frame(const MatchInputs& inputs, const std::vector<LibraryModel>& library,
-                                 const FrameRecognitionOptions& options = {});
+                                 const FrameRecognitionOptions& options = {}, const RecognitionMonitor& monitor = {});
 
 }  // namespace mv

@@ -123,7 +123,8 @@ std::vector<Model> load_library_models(const std::vector<ModelEntry>& entries, c
 }
 
 Recognition recognize_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
-                            const std::vector<Model>& models, const RecognizeOptions& options, bool use_cameras) {
+                            const std::vector<Model>& models, const RecognizeOptions& options, bool use_cameras,
+                            const RecognitionMonitor& monitor) {
   options.validate();
   const LidarInWorld points = range_points_in_world(scene, data);
   // The detector's cluster reach from the range sensor's own pixel spacing, unless given.
@@ -151,7 +152,68 @@ Recognition recognize_scene(const Scene& scene, const SceneData& data, const std
       cameras.push_back({s.pinhole(), rig.sensor_from_world(i), make_gradient_image(image->second, optical)});
     }
   }
-  return recognize_in_points(points.points, points.origin, library, o, cameras);
+  return recognize_in_points(points.points, points.origin, library, o, cameras, monitor);
+}
+
+bool has_ladar_image(const Scene& scene) {
+  for (const SensorEntry& s : scene.sensors)
+    if (s.sensor.kind == SensorKind::range) return s.sensor.is_pinhole();
+  return false;
+}
+
+void SceneRecognitionOptions::validate() const {
+  const auto bad = [](const std::string& key, const std::string& problem) { throw InputError("<recognize>", key, problem); };
+  if (top_k < 1) bad("top", "must be at least 1");
+  if (refine < 1) bad("refine", "must be at least 1");
+  if (threads < 0 || threads > 1024) bad("threads", "must be in [0, 1024] (0: all cores)");
+  if (!(max_range_m == 0 || (max_range_m >= 1 && max_range_m <= 1000))) bad("max_range", "must be in [1, 1000] m (0: the sensor's)");
+  if (!(range_noise_m < 0 || range_noise_m <= 5)) bad("range_noise", "must be at most 5 m (negative: the sensor's)");
+  if (coregister < 0 || coregister > 100) bad("coregister", "must be in [0, 100]");
+}
+
+RecognizeOptions recognize_options_for(const Scene& scene, const SceneRecognitionOptions& so) {
+  so.validate();
+  const bool ladar = has_ladar_image(scene);
+  RecognizeOptions o = recognize_options_for_range_noise(so.range_noise_m >= 0 ? so.range_noise_m : ladar ? kPaperLadarNoiseM : 0);
+  o.top_k = so.top_k;
+  o.refine = so.refine;
+  o.threads = so.threads;
+  o.detect.max_range_m = so.max_range_m > 0 ? so.max_range_m : ladar ? 1000 : LidarDetectOptions{}.max_range_m;
+  o.validate();
+  return o;
+}
+
+Recognition recognize_in_scene(const Scene& scene, const SceneData& data, const std::vector<ModelEntry>& entries,
+                               const std::vector<Model>& models, const SceneRecognitionOptions& so, const RecognitionMonitor& monitor) {
+  const RecognizeOptions options = recognize_options_for(scene, so);
+  if (!has_ladar_image(scene) || so.coregister == 0) return recognize_scene(scene, data, entries, models, options, so.cameras, monitor);
+  std::vector<LibraryModel> library;
+  for (std::size_t i = 0; i < models.size() && i < entries.size(); ++i) library.push_back({entries[i].name, &models[i]});
+  FrameRecognitionOptions fo;
+  fo.recognize = options;
+  fo.coregister = so.coregister;
+  return ranked_by_coregistration(recognize_frame(match_inputs(scene, data), library, fo, monitor));
+}
+
+Scene scene_with_hypotheses(Scene scene, const std::vector<ModelEntry>& entries, const Recognition& r, const std::vector<int>& choice,
+                            std::vector<std::size_t>* model_of) {
+  scene.models.clear();
+  scene.truth.reset();
+  scene.match.reset();
+  if (model_of) model_of->clear();
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    const RecognizedCandidate& c = r.candidates[k];
+    const int rank = choice.empty() ? (c.verdict == MatchVerdict::no_match ? -1 : 0) : k < choice.size() ? choice[k] : -1;
+    if (rank < 0 || static_cast<std::size_t>(rank) >= c.ranked.size()) continue;
+    const RecognitionHypothesis& h = c.ranked[static_cast<std::size_t>(rank)];
+    if (h.model >= entries.size()) throw InputError("<recognize>", "models", "a hypothesis names a model the library does not hold");
+    ModelEntry e = entries[h.model];
+    e.name += "-" + std::to_string(k);
+    e.world_from_model = h.world_from_model;
+    scene.models.push_back(e);
+    if (model_of) model_of->push_back(h.model);
+  }
+  return scene;
 }
 
 }  // namespace mv

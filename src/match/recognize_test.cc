@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numbers>
+#include <thread>
 
 #include "geometry/error.h"
 #include "io/kitti_scene.h"
@@ -70,6 +73,62 @@ TEST(Recognize, NamesEachVehicleAtItsPose) {
     EXPECT_TRUE(e.heading_deg < 5 || (e.heading_deg > 175 && c->verdict == MatchVerdict::ambiguous)) << v.name << " " << e.heading_deg;
   }
   EXPECT_NE(r.verdict, MatchVerdict::no_match);
+}
+
+// The monitor hears the candidates once and every fit as it ends: as many fit events as
+// the run counts fits, each refined event's error is the error its hypothesis ranks
+// with, and the events' counts end at their totals.
+TEST(Recognize, TheMonitorHearsEveryFitAndACancelStopsTheRun) {
+  const Frame f = simulate({{"apc", {15, 3, 0.8, ""}}}, 32);
+  const Library lib = builtins();
+  std::mutex mutex;
+  std::vector<RecognitionEvent> events;
+  RecognitionMonitor monitor;
+  monitor.on_event = [&](const RecognitionEvent& e) {
+    std::lock_guard lock(mutex);
+    events.push_back(e);
+  };
+  const Recognition r = recognize_in_points(f.cloud, Eigen::Vector3d::Zero(), lib.entries, {}, {}, monitor);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().stage, RecognitionEvent::Stage::detected);
+  EXPECT_EQ(events.front().detections.size(), r.candidates.size());
+  int fits = 0, screened = 0, refined = 0;
+  for (const RecognitionEvent& e : events) {
+    if (e.stage == RecognitionEvent::Stage::detected) continue;
+    ++fits;
+    int& last = e.stage == RecognitionEvent::Stage::screened ? screened : refined;
+    last = std::max(last, e.done);
+    EXPECT_LE(e.done, e.total);
+    ASSERT_LT(e.candidate, r.candidates.size());
+    if (e.stage != RecognitionEvent::Stage::refined) continue;
+    bool found = false;
+    for (const RecognitionHypothesis& h : r.candidates[e.candidate].ranked)
+      if (h.refined && h.model == e.model) {
+        found = true;
+        EXPECT_DOUBLE_EQ(h.error, e.error) << h.name;
+      }
+    // A refined model ranked below top_k is left out of the list; the apc's own is not.
+    if (lib.entries[e.model].name == "apc" && r.candidates[e.candidate].verdict != MatchVerdict::no_match) EXPECT_TRUE(found);
+  }
+  EXPECT_EQ(fits, r.fits);
+  EXPECT_EQ(screened + refined, r.fits);  // the last event of each stage counts all of it
+  EXPECT_FALSE(r.cancelled);
+
+  // Cancelled at the first fit's end: the fits in flight finish, no other starts.
+  std::atomic<bool> cancel{false};
+  RecognitionMonitor stopper;
+  stopper.cancel = &cancel;
+  stopper.on_event = [&](const RecognitionEvent& e) {
+    if (e.stage != RecognitionEvent::Stage::detected) cancel = true;
+  };
+  const Recognition c = recognize_in_points(f.cloud, Eigen::Vector3d::Zero(), lib.entries, {}, {}, stopper);
+  EXPECT_TRUE(c.cancelled);
+  EXPECT_EQ(c.candidates.size(), r.candidates.size());
+  EXPECT_GE(c.fits, 1);
+  EXPECT_LE(c.fits, 2 * static_cast<int>(std::thread::hardware_concurrency()));
+  EXPECT_LT(c.fits, r.fits);
+  for (const RecognizedCandidate& k : c.candidates)
+    for (const RecognitionHypothesis& h : k.ranked) EXPECT_FALSE(h.refined);  // the refine never started
 }
 
 // The same frame without the vehicles' returns (its trees, rocks and ground only): no
