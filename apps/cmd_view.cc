@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 struct ViewArgs {
   std::string scene_path, script_file, commands, layout, size = "1600x1000", frame_dir = "out/view/frame",
-              out_dir = "out/view", init;
+              out_dir = "out/view", init, models;
   int frames = 0, msaa = 4;
   std::uint64_t seed = 1;
   bool no_layout = false, demo = false, hidden = false, headless = false;
@@ -77,6 +77,7 @@ int run_view(const ViewArgs& a) {
     model.match_options.init = *i;
   }
   model.match_options.seed = a.seed;
+  model.recognition_library = a.models;
 
   std::unique_ptr<viewer::ViewerApp> app;
   std::string no_window;
@@ -111,6 +112,7 @@ Command add_view_command(CLI::App& modelview) {
   c->add_option("--layout", a->layout, "layout file (default ~/.config/modelview/viewer.ini)");
   c->add_flag("--no-layout", a->no_layout, "neither read nor write a layout file");
   c->add_option("--init", a->init, "search start: pose, truth, perturb or headings (default pose; perturb for the built-in)");
+  c->add_option("--models", a->models, "model library for Recognize: a folder, a .yaml library or a list (a.obj,builtin:apc)");
   c->add_option("--seed", a->seed, "seed of the perturbed start")->capture_default_str()->check(whole_number_check());
   c->add_option("--msaa", a->msaa, "multisampling of panels at rest")->capture_default_str()->check(CLI::Range(1, 16));
   c->add_option("--frame-dir", a->frame_dir, "where the built-in default frame is written")->capture_default_str();

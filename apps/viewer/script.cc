@@ -20,7 +20,7 @@ const std::map<std::string, std::string>& verbs() {
       {"palette", "s"}, {"style", "s"}, {"sensor-window", "nn"}, {"viewer-window", "nn"}, {"gamma", "n"},
       {"fusion-depth", "w"}, {"depth-mode", "s"}, {"hsv", "s"},
       {"init", "s"}, {"seed", "n"}, {"run", ""}, {"run-paused", ""}, {"pause", ""}, {"resume", ""}, {"step", ""},
-      {"cancel", ""}, {"wait", ""}, {"scrub", "w"}, {"follow", "s"}, {"matched-edges", "s"}, {"zoom", "s"},
+      {"cancel", ""}, {"wait", ""}, {"models", "s"}, {"recognize", ""}, {"hypothesis", "nn"}, {"scrub", "w"}, {"follow", "s"}, {"matched-edges", "s"}, {"zoom", "s"},
       {"open", "s"}, {"save", "s?s"},
       {"show", "s"}, {"hide", "s"}, {"pick", "snn"}, {"screenshot", "s"}, {"screenshot-panel", "ss"},
       {"frames", "n"}, {"quit", ""}};

@@ -14,11 +14,13 @@
 //   search     init pose|truth|perturb|headings | seed N | run | run-paused | pause |
 //              resume | step | cancel | wait | scrub K|last | follow on|off |
 //              matched-edges on|off
+//   recognize  models LIBRARY | recognize | hypothesis CANDIDATE RANK (RANK 1 = best,
+//              0 = none; `cancel` and `wait` also apply)
 //   files      open FILE | save FILE [overwrite]
 //   window     show PANEL | hide PANEL | pick PANEL FX FY | screenshot FILE |
 //              screenshot-panel PANEL FILE | frames N | quit
 // `pick` clicks a panel at fractions (FX, FY) of its image, (0, 0) top-left.
-// `wait` blocks the script (not the window) until the search has finished.
+// `wait` blocks the script (not the window) until the search or recognition has finished.
 #pragma once
 
 #include <string>

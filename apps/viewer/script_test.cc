@@ -43,5 +43,15 @@ TEST(Script, OptionalArgumentsAndWords) {
   EXPECT_THROW(parse_script("save"), InputError);
 }
 
+TEST(Script, RecognitionVerbs) {
+  const auto s = parse_script("models builtin:apc,builtin:truck; recognize; wait; hypothesis 1 2");
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].args.at(0), "builtin:apc,builtin:truck");
+  EXPECT_DOUBLE_EQ(number_arg(s[3], 1), 2.0);
+  EXPECT_THROW(parse_script("hypothesis 1"), InputError);
+  EXPECT_THROW(parse_script("hypothesis one 2"), InputError);
+  EXPECT_THROW(parse_script("models"), InputError);
+}
+
 }  // namespace
 }  // namespace mv::viewer

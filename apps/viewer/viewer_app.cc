@@ -473,7 +473,7 @@ struct ViewerApp::Impl {
       return;
     }
     if (waiting) {
-      if (model.match().active()) return;
+      if (model.match().active() || model.recognition().active()) return;
       waiting = false;
     }
     while (script_pos < opt.script.size() && !quit) {
@@ -530,7 +530,13 @@ struct ViewerApp::Impl {
       else if (v == "pause") model.match().pause();
       else if (v == "resume") model.match().resume();
       else if (v == "step") model.match().step();
-      else if (v == "cancel") model.match().cancel();
+      else if (v == "cancel") model.match().cancel(), model.recognition().cancel();
+      else if (v == "models") model.recognition_library = c.args[0];
+      else if (v == "recognize") model.run_recognize();
+      else if (v == "hypothesis") {
+        const int rank = static_cast<int>(n(1));  // 1 = best, as `recognize` lists them; 0 = none
+        model.show_hypothesis(static_cast<std::size_t>(std::max(0.0, n(0))), rank - 1);
+      }
       else if (v == "wait") waiting = true;
       else if (v == "scrub") model.show_step(c.args[0] == "last" ? 1 << 30 : static_cast<int>(n(0)));
       else if (v == "follow") model.follow_latest = on_off(c);
@@ -797,8 +803,61 @@ struct ViewerApp::Impl {
         ImGui::PopID();
       }
     }
+    if (ImGui::CollapsingHeader("Which vehicle? (recognize)", ImGuiTreeNodeFlags_DefaultOpen)) identify_panel();
     if (ImGui::CollapsingHeader("Recognition", ImGuiTreeNodeFlags_DefaultOpen)) recognition_panel();
     ImGui::End();
+  }
+
+  // Recognition among a library (match/recognize_scene.h): the search's progress and each
+  // candidate's leading hypothesis while it runs, then every candidate's ranked list, whose
+  // entries switch the displays to that hypothesis (click again: none).
+  void identify_panel() {
+    char library[1024];
+    std::snprintf(library, sizeof library, "%s", model.recognition_library.c_str());
+    if (ImGui::InputText("library", library, sizeof library)) model.recognition_library = library;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("a folder of models, a .yaml library, or a list: a.obj,builtin:apc");
+    RecognizeController& rc = model.recognition();
+    if (ImGui::Button("Recognize")) model.run_recognize();
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##recognize")) rc.cancel();
+    ImGui::SameLine();
+    ImGui::Text("%s", to_string(rc.state()));
+    if (rc.active()) {
+      ImGui::Text("%s: %d of %d", to_string(rc.stage()), rc.done(), rc.total());
+      ImGui::ProgressBar(rc.total() > 0 ? static_cast<float>(rc.done()) / rc.total() : 0.0f, ImVec2(-1, 0));
+    }
+    if (rc.active() || !rc.result()) {
+      const auto& lead = model.leading_hypotheses();
+      for (std::size_t k = 0; k < lead.size(); ++k) {
+        if (!lead[k] || lead[k]->model >= rc.entries().size()) ImGui::Text("candidate %zu: not fitted yet", k);
+        else
+          ImGui::Text("candidate %zu: %s, E %.3f (%s)", k, rc.entries()[lead[k]->model].name.c_str(), lead[k]->error,
+                      to_string(lead[k]->stage));
+      }
+      return;
+    }
+    const Recognition& r = *rc.result();
+    ImGui::Text("frame: %s; %zu candidate(s)", to_string(r.verdict), r.candidates.size());
+    const std::vector<int>& shown = model.shown_hypotheses();
+    for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+      const RecognizedCandidate& c = r.candidates[k];
+      ImGui::PushID(static_cast<int>(1000 + k));
+      ImGui::Separator();
+      ImGui::TextWrapped("candidate %zu at (%.1f, %.1f, %.1f) m, %d returns: %s", k, c.detection.centre.x(), c.detection.centre.y(),
+                         c.detection.centre.z(), c.detection.points, to_string(c.verdict));
+      if (!c.reason.empty()) ImGui::TextWrapped("%s", c.reason.c_str());
+      const int at = k < shown.size() ? shown[k] : -1;
+      for (std::size_t i = 0; i < c.ranked.size(); ++i) {
+        const RecognitionHypothesis& h = c.ranked[i];
+        char label[200], seen[48] = "";
+        if (h.refined && !h.coregistered) std::snprintf(seen, sizeof seen, ", sees through %.0f%%", 100 * h.see_through);
+        std::snprintf(label, sizeof label, "%zu. %s   E %.3f%s%s", i + 1, h.name.c_str(), h.error,
+                      h.coregistered ? " (coregistered)" : h.refined ? "" : " (screened)", seen);
+        if (ImGui::Selectable(label, at == static_cast<int>(i)))
+          model.show_hypothesis(k, at == static_cast<int>(i) ? -1 : static_cast<int>(i));
+      }
+      ImGui::PopID();
+    }
   }
 
   void recognition_panel() {

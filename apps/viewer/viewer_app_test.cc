@@ -70,6 +70,30 @@ double edge_fraction(const cv::Mat& img, const std::vector<Eigen::Vector2d>& pts
   return colour_fraction(img, pts, [](const cv::Vec3b& p) { return reddish(p) || greenish(p); });
 }
 
+// Where eq 8 puts the shown primary model's visible silhouette edges in a colour-overlay
+// panel image `img` (zoom off: the whole image, letterboxed), u = su X/Z + tu,
+// v = sv Y/Z + tv, sampled along each edge; and the same 25 px up, well off it.
+std::pair<std::vector<Eigen::Vector2d>, std::vector<Eigen::Vector2d>> silhouette_pixels(const ViewerModel& model, const cv::Mat& img) {
+  const Rig& rig = model.rig();
+  const auto ci = *rig.find_kind(SensorKind::color);
+  const Pinhole& k = rig.sensor(ci).pinhole();
+  const Rigid3 color_from_world = rig.sensor_from_world(ci);
+  const Viewport vp = fit_viewport(k.width, k.height, Viewport{0, 0, img.cols, img.rows});
+  const double top = img.rows - vp.y - vp.height;
+  std::vector<Eigen::Vector2d> on, off;
+  for (const PredictedEdge& e : model.views().edges(SensorKind::color)->edges) {
+    if (e.kind != EdgeKind::silhouette) continue;
+    for (double t = 0.2; t <= 0.8; t += 0.2) {
+      const Eigen::Vector3d p = color_from_world * (e.a_in_world + t * (e.b_in_world - e.a_in_world));
+      const Eigen::Vector2d uv(k.su * p.x() / p.z() + k.tu, k.sv * p.y() / p.z() + k.tv);
+      const Eigen::Vector2d px(vp.x + (uv.x() + 0.5) * vp.width / k.width, top + (uv.y() + 0.5) * vp.height / k.height);
+      on.push_back(px);
+      off.push_back(px + Eigen::Vector2d(0, -25));  // well off the silhouette
+    }
+  }
+  return {on, off};
+}
+
 TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt) {
   testing::Xvfb x;
   if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
@@ -112,23 +136,7 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   ASSERT_FALSE(rgb_bgr.empty());
   cv::Mat img;
   cv::cvtColor(rgb_bgr, img, cv::COLOR_BGR2RGB);
-  const Rig& rig = r.model.rig();
-  const auto ci = *rig.find_kind(SensorKind::color);
-  const Pinhole& k = rig.sensor(ci).pinhole();
-  const Rigid3 color_from_world = rig.sensor_from_world(ci);
-  const Viewport vp = fit_viewport(k.width, k.height, Viewport{0, 0, img.cols, img.rows});
-  const double top = img.rows - vp.y - vp.height;
-  std::vector<Eigen::Vector2d> on, off;
-  for (const PredictedEdge& e : r.model.views().edges(SensorKind::color)->edges) {
-    if (e.kind != EdgeKind::silhouette) continue;
-    for (double t = 0.2; t <= 0.8; t += 0.2) {
-      const Eigen::Vector3d p = color_from_world * (e.a_in_world + t * (e.b_in_world - e.a_in_world));
-      const Eigen::Vector2d uv(k.su * p.x() / p.z() + k.tu, k.sv * p.y() / p.z() + k.tv);
-      const Eigen::Vector2d px(vp.x + (uv.x() + 0.5) * vp.width / k.width, top + (uv.y() + 0.5) * vp.height / k.height);
-      on.push_back(px);
-      off.push_back(px + Eigen::Vector2d(0, -25));  // well off the silhouette
-    }
-  }
+  const auto [on, off] = silhouette_pixels(r.model, img);
   ASSERT_GT(on.size(), 20u);
   const double f_on = red_fraction(img, on), f_off = red_fraction(img, off);
   const double e_on = edge_fraction(img, on), e_off = edge_fraction(img, off);
@@ -147,6 +155,50 @@ TEST(ViewerApp, ScriptedSessionRunsTheSearchAndDrawsTheSilhouetteWhereEq8PutsIt)
   const Eigen::Vector3d pm = world_from_model.inverse() * r.model.point()->p_in_world;
   EXPECT_TRUE((pm.array() >= model.bbox_min().array() - 0.05).all() && (pm.array() <= model.bbox_max().array() + 0.05).all())
       << pm.transpose();
+}
+
+// Recognition from the window: the colour overlay shows the best hypothesis's outline
+// where eq 8 puts it, and after `hypothesis K 2` the runner-up's instead.
+TEST(ViewerApp, ScriptedRecognitionDrawsTheChosenHypothesisOutline) {
+  testing::Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "Xvfb is not available";
+  const std::string best_png = temp_path("best.png"), second_png = temp_path("second.png");
+  ViewerRun r("zoom off; models builtin:apc,builtin:truck; recognize; wait; frames 3; screenshot-panel color-overlay " + best_png + "; quit");
+  ASSERT_EQ(r.status, 0) << (r.app->script_log().empty() ? "" : r.app->script_log().back());
+  ASSERT_EQ(r.model.recognition().state(), MatchState::done) << r.model.recognition().error();
+  const Recognition& rec = *r.model.recognition().result();
+  std::size_t apc = rec.candidates.size();
+  for (std::size_t k = 0; k < rec.candidates.size(); ++k)
+    if (rec.candidates[k].detection.centre.norm() < 2) apc = k;
+  ASSERT_LT(apc, rec.candidates.size());
+  ASSERT_EQ(rec.candidates[apc].ranked.size(), 2u);
+  EXPECT_EQ(rec.candidates[apc].ranked[0].name, "apc");
+  // The second session switches to the runner-up by script.
+  ViewerRun r2("zoom off; models builtin:apc,builtin:truck; recognize; wait; hypothesis " + std::to_string(apc) +
+               " 2; frames 3; screenshot-panel color-overlay " + second_png + "; quit");
+  ASSERT_EQ(r2.status, 0) << (r2.app->script_log().empty() ? "" : r2.app->script_log().back());
+  EXPECT_EQ(r2.model.shown_hypotheses().at(apc), 1);
+
+  const auto read_rgb = [](const std::string& path) {
+    cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR), rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return rgb;
+  };
+  const cv::Mat best = read_rgb(best_png), second = read_rgb(second_png);
+  ASSERT_FALSE(best.empty());
+  ASSERT_FALSE(second.empty());
+  const auto runner_up = silhouette_pixels(r2.model, second).first;  // r2 shows the truck at the APC's candidate
+  ASSERT_TRUE(r.model.show_hypothesis(apc, 0));
+  const auto apc_outline = silhouette_pixels(r.model, best).first;
+  ASSERT_GT(apc_outline.size(), 20u);
+  ASSERT_GT(runner_up.size(), 20u);
+  const double best_on_apc = red_fraction(best, apc_outline), second_on_truck = red_fraction(second, runner_up);
+  const double best_on_truck = red_fraction(best, runner_up);
+  std::printf("red near the APC's outline %.3f; near the truck's: %.3f shown, %.3f with the APC shown\n", best_on_apc, second_on_truck,
+              best_on_truck);
+  EXPECT_GT(best_on_apc, 0.75);
+  EXPECT_GT(second_on_truck, 0.75);
+  EXPECT_LT(best_on_truck, 0.8 * second_on_truck);  // the truck's outline is not drawn while the APC is shown
 }
 
 TEST(ViewerApp, BadSceneInTheWindowShowsTheErrorAndKeepsTheScene) {

@@ -454,6 +454,15 @@ int stage_rank(RecognitionEvent::Stage s) {
   return s == RecognitionEvent::Stage::coregistered ? 3 : s == RecognitionEvent::Stage::refined ? 2 : 1;
 }
 
+// The candidate a finished recognition is shown about: the first matched, else the
+// first ambiguous, else none.
+std::optional<std::size_t> first_named(const Recognition& r) {
+  for (const MatchVerdict v : {MatchVerdict::matched, MatchVerdict::ambiguous})
+    for (std::size_t k = 0; k < r.candidates.size(); ++k)
+      if (r.candidates[k].verdict == v) return k;
+  return std::nullopt;
+}
+
 }  // namespace
 
 bool ViewerModel::run_recognize() {
@@ -476,18 +485,23 @@ bool ViewerModel::run_recognize() {
   leading_.clear();
   shown_hypotheses_.clear();
   leading_changed_ = recognition_applied_ = false;
-  show_recognised(Recognition{}, {});  // the data alone until the first fits
+  live_focus_.reset();
+  show_recognised(Recognition{}, {}, std::nullopt, false);  // the data alone until the first fits
   status_ = "recognition running (library " + recognition_library + ")";
   return true;
 }
 
-bool ViewerModel::show_recognised(const Recognition& r, const std::vector<int>& choice) {
+bool ViewerModel::show_recognised(const Recognition& r, const std::vector<int>& choice, std::optional<std::size_t> focus,
+                                  bool frame_camera) {
   try {
-    std::vector<std::size_t> model_of;
-    Scene scene = scene_with_hypotheses(opened_scene_, recognize_.entries(), r, choice, &model_of);
+    std::vector<ShownHypothesis> shown;
+    Scene scene = scene_with_hypotheses(opened_scene_, recognize_.entries(), r, choice, &shown);
     SceneData data = opened_data_;
     data.models.clear();
-    for (const std::size_t m : model_of) data.models.push_back(recognize_.models().at(m));
+    for (const ShownHypothesis& h : shown) data.models.push_back(recognize_.models().at(h.model));
+    const auto to_front = [](auto& v, std::size_t i) { std::rotate(v.begin(), v.begin() + i, v.begin() + i + 1); };
+    for (std::size_t i = 1; i < shown.size(); ++i)
+      if (focus && shown[i].candidate == *focus) to_front(scene.models, i), to_front(data.models, i);
     auto views = std::make_unique<SceneViews>(std::move(scene), std::move(data));
     match_.reset();
     views_ = std::move(views);
@@ -499,7 +513,8 @@ bool ViewerModel::show_recognised(const Recognition& r, const std::vector<int>& 
   shown_step_ = -1;
   shown_matched_ = {};
   finished_applied_ = false;
-  touch(~0u & ~static_cast<unsigned>(kCameraInput));  // everything but the camera, which stays where it is
+  touch(~0u);
+  if (frame_camera && !views_->scene().models.empty()) reset_camera();
   return true;
 }
 
@@ -520,7 +535,12 @@ void ViewerModel::follow_recognition() {
   const MatchState st = recognize_.state();
   if (st == MatchState::running && leading_changed_ && steady_seconds() - last_live_show_s_ >= 1.0) {
     Recognition live;
-    for (const auto& lead : leading_) {
+    std::optional<std::size_t> focus;
+    for (std::size_t k = 0; k < leading_.size(); ++k) {
+      const auto& lead = leading_[k];
+      if (lead && (!focus || stage_rank(lead->stage) > stage_rank(leading_[*focus]->stage) ||
+                   (stage_rank(lead->stage) == stage_rank(leading_[*focus]->stage) && lead->error < leading_[*focus]->error)))
+        focus = k;
       RecognizedCandidate c;
       if (lead && lead->model < recognize_.entries().size()) {
         RecognitionHypothesis h;
@@ -532,7 +552,8 @@ void ViewerModel::follow_recognition() {
       }
       live.candidates.push_back(std::move(c));
     }
-    show_recognised(live, std::vector<int>(live.candidates.size(), 0));
+    show_recognised(live, std::vector<int>(live.candidates.size(), 0), focus, focus != live_focus_);
+    live_focus_ = focus;
     leading_changed_ = false;
     last_live_show_s_ = steady_seconds();
   }
@@ -546,7 +567,7 @@ void ViewerModel::follow_recognition() {
   const Recognition& r = *recognize_.result();
   shown_hypotheses_.clear();
   for (const RecognizedCandidate& c : r.candidates) shown_hypotheses_.push_back(c.verdict == MatchVerdict::no_match ? -1 : 0);
-  show_recognised(r, shown_hypotheses_);
+  show_recognised(r, shown_hypotheses_, first_named(r));
   char buf[200];
   std::snprintf(buf, sizeof buf, "recognition %s: %zu candidate(s), %zu model(s), %d fits, %.1f s; verdict %s", to_string(st),
                 r.candidates.size(), recognize_.entries().size(), r.fits,
@@ -568,7 +589,7 @@ bool ViewerModel::show_hypothesis(std::size_t candidate, int rank) {
   }
   shown_hypotheses_.resize(r->candidates.size(), -1);
   shown_hypotheses_[candidate] = rank;
-  return show_recognised(*r, shown_hypotheses_);
+  return show_recognised(*r, shown_hypotheses_, rank >= 0 ? std::optional<std::size_t>(candidate) : first_named(*r));
 }
 
 }  // namespace mv::viewer

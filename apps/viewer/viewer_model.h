@@ -194,11 +194,14 @@ class ViewerModel {
   std::vector<std::optional<RecognitionEvent>> leading_;
   bool leading_changed_ = false, recognition_applied_ = false;
   double last_live_show_s_ = -1e9;  // steady clock, seconds
+  std::optional<std::size_t> live_focus_;
   std::vector<int> shown_hypotheses_;
   void follow_recognition();
   // The displays of the opened scene with `r`'s hypotheses (scene_with_hypotheses) in
-  // place of its models; the camera and view options kept.
-  bool show_recognised(const Recognition& r, const std::vector<int>& choice);
+  // place of its models, the `focus` candidate's first: the primary model, which the
+  // overlays zoom to and the camera is framed on (when `frame_camera`).
+  bool show_recognised(const Recognition& r, const std::vector<int>& choice, std::optional<std::size_t> focus = std::nullopt,
+                       bool frame_camera = true);
   int shown_step_ = -1;
   bool finished_applied_ = false;
   MatchDetails shown_matched_;

@@ -185,7 +185,10 @@ namespace {
 void decide(RecognizedCandidate& c, const RecognizeOptions& o) {
   if (c.ranked.empty()) {
     c.verdict = MatchVerdict::no_match;
-    c.reason = "no model was fitted";
+    std::ostringstream s;
+    s << "no model was fitted: what the sensor saw (" << std::setprecision(2) << c.detection.length_m << " m long, "
+      << c.detection.height_m << " m high) is larger than every model";
+    c.reason = s.str();
     return;
   }
   const RecognitionHypothesis& best = c.ranked.front();
@@ -441,9 +444,12 @@ Recognition recognize_in_points(const std::vector<Eigen::Vector3f>& cloud, const
   }
   out.seconds_refine = seconds_since(t0);
 
-  for (std::size_t d = 0; d < nd; ++d) out.candidates.push_back(assemble(st, d, library, o));
-  out.verdict = frame_verdict(out.candidates);
   out.cancelled = monitor.cancelled();
+  for (std::size_t d = 0; d < nd; ++d) {
+    out.candidates.push_back(assemble(st, d, library, o));
+    if (out.cancelled && out.candidates.back().ranked.empty()) out.candidates.back().reason = "not fitted: the recognition was cancelled";
+  }
+  out.verdict = frame_verdict(out.candidates);
   return out;
 }
 

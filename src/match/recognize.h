@@ -151,7 +151,7 @@ struct Recognition {
   double seconds_prepare = 0, seconds_detect = 0, seconds_screen = 0, seconds_refine = 0;
   int fits = 0;              // model fits run (screen and refine)
   // The run was cancelled (RecognitionMonitor::cancel): fits not started were left out,
-  // so a candidate may rank fewer models, or none ("no model was fitted").
+  // so a candidate may rank fewer models, or none ("not fitted: the recognition was cancelled").
   bool cancelled = false;
 };
 

@@ -196,11 +196,11 @@ Recognition recognize_in_scene(const Scene& scene, const SceneData& data, const 
 }
 
 Scene scene_with_hypotheses(Scene scene, const std::vector<ModelEntry>& entries, const Recognition& r, const std::vector<int>& choice,
-                            std::vector<std::size_t>* model_of) {
+                            std::vector<ShownHypothesis>* shown) {
   scene.models.clear();
   scene.truth.reset();
   scene.match.reset();
-  if (model_of) model_of->clear();
+  if (shown) shown->clear();
   for (std::size_t k = 0; k < r.candidates.size(); ++k) {
     const RecognizedCandidate& c = r.candidates[k];
     const int rank = choice.empty() ? (c.verdict == MatchVerdict::no_match ? -1 : 0) : k < choice.size() ? choice[k] : -1;
@@ -211,7 +211,7 @@ Scene scene_with_hypotheses(Scene scene, const std::vector<ModelEntry>& entries,
     e.name += "-" + std::to_string(k);
     e.world_from_model = h.world_from_model;
     scene.models.push_back(e);
-    if (model_of) model_of->push_back(h.model);
+    if (shown) shown->push_back({k, static_cast<std::size_t>(rank), h.model});
   }
   return scene;
 }

@@ -73,8 +73,11 @@ Recognition recognize_in_scene(const Scene& scene, const SceneData& data, const 
 // the rank (0 = best) shown at candidate k, or -1 for none. An empty `choice` shows each
 // candidate's best hypothesis unless the candidate is "no match". The model k shows is
 // named <model>-<k>; the scene's truth and match record are dropped (they were of other
-// models). `model_of` (optional) receives, per model of the result, its library index.
+// models). `shown` (optional) receives, per model of the result, what it shows.
+struct ShownHypothesis {
+  std::size_t candidate = 0, rank = 0, model = 0;  // model: its library index
+};
 Scene scene_with_hypotheses(Scene scene, const std::vector<ModelEntry>& entries, const Recognition& recognition,
-                            const std::vector<int>& choice = {}, std::vector<std::size_t>* model_of = nullptr);
+                            const std::vector<int>& choice = {}, std::vector<ShownHypothesis>* shown = nullptr);
 
 }  // namespace mv
