@@ -30,6 +30,7 @@ Command add_simulate_command(CLI::App& modelview);  // apps/cmd_simulate.cc
 Command add_match_command(CLI::App& modelview);  // apps/cmd_match.cc
 Command add_import_command(CLI::App& modelview);  // apps/cmd_import.cc
 Command add_recognize_command(CLI::App& modelview);  // apps/cmd_recognize.cc
+Command add_batch_command(CLI::App& modelview);  // apps/cmd_batch.cc
 
 // What `modelview info` prints: every sensor (intrinsics in pixels, fields of view in
 // radians and degrees as in the paper's Table 1, data file), the rig (platform_from_world,

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
         mv::app::add_match_command(app),
         mv::app::add_import_command(app),
         mv::app::add_recognize_command(app),
+        mv::app::add_batch_command(app),
     };
     if (argc < 2) {
       std::cerr << "error: <command line>: no subcommand given (known: " << mv::app::subcommand_names(app)

@@ -169,13 +169,8 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
 }
 
-// The success rule: position, heading, tilt (the up axis: pitch and roll together) and,
-// where the variant estimates them, the offsets. `judge_tilt` false gives the rule of
-// issue 5 (before tilt was judged), for comparison with earlier tables.
-bool success(const PoseErrors& e, bool flir, bool ladar, bool judge_tilt = true) {
-  return e.position_m <= 0.25 && e.heading_deg <= 2.0 && (!judge_tilt || e.tilt_deg <= 1.0) && (!flir || e.flir_px <= 1.0) &&
-         (!ladar || e.ladar_px <= 0.5);
-}
+// The success rule (match/hypothesis.h within_success_rule).
+bool success(const PoseErrors& e, bool flir, bool ladar, bool judge_tilt = true) { return within_success_rule(e, flir, ladar, judge_tilt); }
 
 #ifdef MV_HAVE_OPEN3D
 // Range-only ICP baseline, point-to-plane (Open3D), from the same start as the others.

@@ -19,6 +19,7 @@ packages=(
   libegl-mesa0 libgl1-mesa-dri libegl-dev libgl-dev
   xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin chromium
 )
 for arg in "$@"; do
   case "$arg" in

@@ -108,4 +108,9 @@ PoseErrors pose_errors(const Hypothesis& truth, const Rig& estimate) {
   return e;
 }
 
+bool within_success_rule(const PoseErrors& e, bool flir, bool ladar, bool judge_tilt) {
+  return e.position_m <= 0.25 && e.heading_deg <= 2.0 && (!judge_tilt || e.tilt_deg <= 1.0) && (!flir || e.flir_px <= 1.0) &&
+         (!ladar || e.ladar_px <= 0.5);
+}
+
 }  // namespace mv

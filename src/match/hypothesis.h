@@ -106,4 +106,11 @@ struct PoseErrors {
 };
 PoseErrors pose_errors(const Hypothesis& truth, const Rig& estimate);
 
+// The coregistration success rule (docs/matching.md): position within 0.25 m, heading
+// within 2 degrees, tilt (the up axis: pitch and roll together) within 1 degree and,
+// where the match estimates them, the FLIR offset within 1 px and the LADAR's within
+// 0.5 px. `judge_tilt` false gives issue 5's rule (before tilt was judged), for
+// comparison with earlier tables.
+bool within_success_rule(const PoseErrors& e, bool flir, bool ladar, bool judge_tilt = true);
+
 }  // namespace mv

@@ -44,32 +44,46 @@ void LidarFitOptions::validate() const {
 
 namespace {
 
-// Samples of the model's surface (model frame) in hash grids, for the distance from a
-// point to the surface (to the nearest sample; kFar when none within). Grids of cells
+// Samples of the model's surface (model frame) in grids of cells, for the distance from
+// a point to the surface (to the nearest sample; kFar when none within). Grids of cells
 // 0.125, 0.25 and 0.5 m, for speed with the same answer: a point's nearest sample
 // within a grid's cell size lies in the 27 cells around it, so a point near the surface
 // searches a few samples of the finest grid, and only one farther than 0.25 m the
 // hundred a coarse cell holds (an APC's fit to 3,358 points, with its confidence: 8.3 s
 // with the 0.5 m grid alone, 1.8 s with the three, the same result to the last digit).
+// Each grid is dense over the samples' bounding box (cells in one array, their samples
+// contiguous): a cell is an index, not a hash lookup (docs/lidar-fit.md, "Speed").
 class SurfaceSamples {
  public:
-  static constexpr double kSpacing = 0.05, kFar = 0.5;
-  explicit SurfaceSamples(const Model& m) : grids_{Grid(0.125), Grid(0.25), Grid(kFar)} {
+  static constexpr double kSpacing = 0.05, kFar = 0.5, kMaxCells = 4e6;
+  explicit SurfaceSamples(const Model& m) {
+    std::vector<Eigen::Vector3f> samples;
     for (const Face& f : m.faces)
       for (const auto& t : f.triangles) {
         const Eigen::Vector3d a = m.vertices[t[0]], b = m.vertices[t[1]], c = m.vertices[t[2]];
         const double area = 0.5 * (b - a).cross(c - a).norm();
         const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(2 * area) / kSpacing)), 1, 400);
         for (int i = 0; i <= n; ++i)
-          for (int j = 0; i + j <= n; ++j) {
-            const Eigen::Vector3f p = (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n)).cast<float>();
-            for (Grid& g : grids_) g.add(p);
-          }
+          for (int j = 0; i + j <= n; ++j)
+            samples.push_back((a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n)).cast<float>());
       }
+    // A grid of any cell size gives the same answer within its cell (its 27 cells hold
+    // every sample that near), so a model too large for kMaxCells fine cells gets coarser
+    // ones: memory stays bounded (4 bytes a cell) whatever the model.
+    Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();
+    if (!samples.empty()) lo = hi = samples.front();
+    for (const Eigen::Vector3f& q : samples) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const Eigen::Vector3d extent = (hi - lo).cast<double>();
+    const auto cell_for = [&](double cell) {
+      const double n = ((extent / cell).array() + 2).prod();  // cells over the box, at most
+      return n > kMaxCells ? cell * std::cbrt(n / kMaxCells) : cell;
+    };
+    grids_ = {Grid(std::min(cell_for(0.125), kFar), samples), Grid(std::min(cell_for(0.25), kFar), samples),
+              Grid(cell_for(kFar), samples)};
   }
   double distance(const Eigen::Vector3d& p) const {
     for (const Grid& g : grids_) {
-      const double cap = g.cell() * g.cell(), d2 = g.nearest_squared(p, cap);
+      const double r = std::min(g.cell(), kFar), cap = r * r, d2 = g.nearest_squared(p, cap);
       if (d2 < cap || &g == &grids_.back()) return std::sqrt(d2);
     }
     return kFar;
@@ -78,31 +92,60 @@ class SurfaceSamples {
  private:
   class Grid {
    public:
-    explicit Grid(double cell) : cell_(cell) {}
+    Grid() = default;
+    Grid(double cell, const std::vector<Eigen::Vector3f>& samples) : cell_(cell) {
+      if (samples.empty()) return;
+      Eigen::Vector3i lo = cell_of(samples.front().cast<double>()), hi = lo;
+      for (const Eigen::Vector3f& p : samples) {
+        const Eigen::Vector3i c = cell_of(p.cast<double>());
+        lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+      }
+      lo_ = lo;
+      dims_ = hi - lo + Eigen::Vector3i::Ones();
+      // Counting sort of the samples by cell: start_[i] .. start_[i + 1] are cell i's.
+      start_.assign(static_cast<std::size_t>(dims_.prod()) + 1, 0);
+      std::vector<std::uint32_t> index(samples.size());
+      for (std::size_t k = 0; k < samples.size(); ++k) ++start_[(index[k] = linear(cell_of(samples[k].cast<double>()))) + 1];
+      for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+      samples_.resize(samples.size());
+      std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+      for (std::size_t k = 0; k < samples.size(); ++k) samples_[fill[index[k]]++] = samples[k];
+    }
     double cell() const { return cell_; }
-    void add(const Eigen::Vector3f& p) { cells_[key(cell_of(p.cast<double>()))].push_back(p); }
     // The squared distance to the nearest sample in the 27 cells around p, at most `cap`.
     double nearest_squared(const Eigen::Vector3d& p, double cap) const {
-      const Eigen::Vector3i c = cell_of(p);
+      const Eigen::Vector3i c = cell_of(p) - lo_;
       double best = cap;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = c.x() + dx;
+        if (x < 0 || x >= dims_.x()) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = c.y() + dy;
+          if (y < 0 || y >= dims_.y()) continue;
           for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-            if (it == cells_.end()) continue;
-            for (const Eigen::Vector3f& s : it->second) best = std::min(best, (s.cast<double>() - p).squaredNorm());
+            const int z = c.z() + dz;
+            if (z < 0 || z >= dims_.z()) continue;
+            const std::size_t i = (static_cast<std::size_t>(x) * dims_.y() + y) * dims_.z() + z;
+            for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) best = std::min(best, (samples_[k].cast<double>() - p).squaredNorm());
           }
+        }
+      }
       return best;
     }
 
    private:
-    Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const { return (p / cell_).array().floor().cast<int>(); }
-    static std::int64_t key(const Eigen::Vector3i& c) {
-      return (static_cast<std::int64_t>(c.x() & 0x1fffff) << 42) | (static_cast<std::int64_t>(c.y() & 0x1fffff) << 21) |
-             static_cast<std::int64_t>(c.z() & 0x1fffff);
+    Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
+      // Clamped far outside any model (a cell index beyond 2^30 is no cell of the grid).
+      return (p / cell_).array().floor().max(-1e9).min(1e9).cast<int>();
     }
-    double cell_;
-    std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;
+    std::uint32_t linear(const Eigen::Vector3i& c) const {
+      const Eigen::Vector3i d = c - lo_;
+      return static_cast<std::uint32_t>((static_cast<std::size_t>(d.x()) * dims_.y() + d.y()) * dims_.z() + d.z());
+    }
+    double cell_ = 1;
+    Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), dims_ = Eigen::Vector3i::Zero();
+    std::vector<std::uint32_t> start_;
+    std::vector<Eigen::Vector3f> samples_;
   };
   std::array<Grid, 3> grids_;  // finest first; the last one's cell is kFar
 };

@@ -1,0 +1,154 @@
+#include "apps/batch/mpi_batch.h"
+
+#include <mpi.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <exception>
+#include <sstream>
+#include <thread>
+
+#include "apps/batch/frame_pool.h"
+#include "geometry/error.h"
+
+namespace mv::batch {
+namespace {
+
+enum Tag : int { kRequest = 1, kWork = 2, kStop = 3, kResult = 4, kDone = 5 };
+
+using Clock = std::chrono::steady_clock;
+
+void send_int(int to, Tag tag, long long v) { MPI_Send(&v, 1, MPI_LONG_LONG, to, tag, MPI_COMM_WORLD); }
+long long recv_int(int from, Tag tag) {
+  long long v = 0;
+  MPI_Recv(&v, 1, MPI_LONG_LONG, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return v;
+}
+
+std::string result_message(std::size_t frame, const FrameOutcome& out) {
+  std::ostringstream s;
+  s.precision(17);
+  s << frame << " " << out.seconds << "\n" << out.record.dump();
+  return s.str();
+}
+
+// Waits a little when a pass of the loop found nothing to do.
+void idle() { std::this_thread::sleep_for(std::chrono::microseconds(200)); }
+
+int pool_threads(int threads) { return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+}  // namespace
+
+MpiSession::MpiSession(bool use) {
+  if (!use) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  active_ = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() {
+  if (!active_) return;
+  if (std::uncaught_exceptions() > 0 && size_ > 1) MPI_Abort(MPI_COMM_WORLD, 2);  // the others would wait forever
+  MPI_Finalize();
+}
+
+BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFrame>& frames, const std::vector<std::size_t>& pending,
+                                    const BatchOptions& options, const BatchLibrary* library, Journal& journal, int threads,
+                                    const ProgressSink& progress, const TimingSink& timing) {
+  const auto t0 = Clock::now();
+  const int n_threads = pool_threads(threads);
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
+  FramePool pool(frames, options, library, n_threads);
+  BatchProgress p;
+  p.pending = pending.size();
+  p.skipped = frames.size() - pending.size();
+  std::size_t next = 0;
+  int done_workers = 0;
+  const auto record = [&](std::size_t frame, const nlohmann::json& r, double seconds, int rank) {
+    journal.append(r);
+    ++p.done;
+    p.failed += r.value("status", "") != "ok";
+    p.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (timing) timing({frames[frame].id, seconds, rank});
+    if (progress) progress(p);
+  };
+  while (done_workers < mpi.size() - 1 || next < pending.size() || pool.held() > 0) {
+    bool busy = false;
+    int flag = 1;
+    MPI_Status st;
+    while ((MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), flag)) {
+      busy = true;
+      const int from = st.MPI_SOURCE;
+      if (st.MPI_TAG == kRequest) {
+        recv_int(from, kRequest);
+        if (next < pending.size()) send_int(from, kWork, static_cast<long long>(pending[next++]));
+        else send_int(from, kStop, 0);
+      } else if (st.MPI_TAG == kResult) {
+        int bytes = 0;
+        MPI_Get_count(&st, MPI_CHAR, &bytes);
+        std::string text(static_cast<std::size_t>(bytes), '\0');
+        MPI_Recv(text.data(), bytes, MPI_CHAR, from, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        std::istringstream in(text);
+        std::size_t frame = 0;
+        double seconds = 0;
+        in >> frame >> seconds;
+        in.ignore(1);
+        const std::string json(std::istreambuf_iterator<char>(in), {});
+        record(frame, nlohmann::json::parse(json), seconds, from);
+      } else if (st.MPI_TAG == kDone) {
+        recv_int(from, kDone);
+        ++done_workers;
+      } else {
+        throw InputError("<mpi>", "message", "rank " + std::to_string(from) + " sent an unknown tag " + std::to_string(st.MPI_TAG));
+      }
+    }
+    // Rank 0's own threads take frames too, one per free thread.
+    while (next < pending.size() && pool.held() < static_cast<std::size_t>(pool.threads())) pool.put(pending[next++]), busy = true;
+    for (auto& [frame, out] : pool.take()) record(frame, out.record, out.seconds, 0), busy = true;
+    if (!busy) idle();
+  }
+  return p;
+}
+
+void run_batch_worker(MpiSession& mpi, const std::vector<DatasetFrame>& frames, const BatchOptions& options, const BatchLibrary* library,
+                      int threads) {
+  (void)mpi;
+  const int n_threads = pool_threads(threads);
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
+  FramePool pool(frames, options, library, n_threads);
+  std::size_t asked = 0;  // requests not answered yet
+  bool stopped = false;
+  while (!stopped || asked > 0 || pool.held() > 0) {
+    bool busy = false;
+    while (!stopped && pool.held() + asked < static_cast<std::size_t>(pool.threads())) send_int(0, kRequest, 0), ++asked, busy = true;
+    int flag = 1;
+    MPI_Status st;
+    while ((MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), flag)) {
+      busy = true;
+      --asked;
+      if (st.MPI_TAG == kWork) {
+        const long long frame = recv_int(0, kWork);
+        if (frame < 0 || static_cast<std::size_t>(frame) >= frames.size())
+          throw InputError("<mpi>", "message", "rank 0 handed out frame " + std::to_string(frame) + " of " + std::to_string(frames.size()) +
+                                                   ": the ranks list different data sets");
+        pool.put(static_cast<std::size_t>(frame));
+      } else if (st.MPI_TAG == kStop) {
+        recv_int(0, kStop);
+        stopped = true;
+      } else {
+        throw InputError("<mpi>", "message", "rank 0 sent an unknown tag " + std::to_string(st.MPI_TAG));
+      }
+    }
+    for (auto& [frame, out] : pool.take()) {
+      const std::string m = result_message(frame, out);
+      MPI_Send(m.data(), static_cast<int>(m.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD);
+      busy = true;
+    }
+    if (!busy) idle();
+  }
+  send_int(0, kDone, 0);
+}
+
+}  // namespace mv::batch
