@@ -41,3 +41,9 @@ modelview_test(kill_cli_test kill_cli_test.cc LIBS mv_match mv_scene)
 target_compile_definitions(kill_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
 target_include_directories(kill_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(kill_cli_test modelview)
+
+# `modelview batch` run, killed and rerun; under mpirun; its report in Chromium (issue 17).
+modelview_test(batch_cli_test batch_cli_test.cc LIBS mv_sensor)
+target_compile_definitions(batch_cli_test PRIVATE MODELVIEW_EXE="$<TARGET_FILE:modelview>")
+target_include_directories(batch_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(batch_cli_test modelview)
