@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -90,6 +91,14 @@ class ProgressPrinter {
   double last_ = 0;
 };
 
+// This process's peak resident memory, MiB (VmHWM; 0 where /proc does not say).
+double peak_resident_mib() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024;
+  return 0;
+}
+
 // The result folder may not be a frame of the data set, nor the data set's own folder.
 void check_results_folder(const std::string& out, const std::string& dataset) {
   std::error_code ec;
@@ -129,7 +138,10 @@ int run(const BatchArgs& a) {
                                          : run_batch(frames, pending, options, lib, journal, a.threads, printer, timing);
   const ResultsSummary s = write_results(frames, journal_path, options.task, a.out);
   std::cout << std::fixed << std::setprecision(2) << "ran " << p.done << " frames in " << p.seconds << " s ("
-            << (p.seconds > 0 ? p.done / p.seconds : 0) << " frames/s), " << p.failed << " failed; results: " << s.frames << " frames ("
+            << (p.seconds > 0 ? p.done / p.seconds : 0) << " frames/s), " << p.failed << " failed; journal " << std::setprecision(2)
+            << (p.done ? 1e3 * p.journal_seconds / p.done : 0) << " ms/frame";
+  if (mpi.size() > 1) std::cout << ", hand-out " << (p.done ? 1e6 * p.handout_seconds / p.done : 0) << " us/frame on rank 0";
+  std::cout << ", peak memory " << std::setprecision(0) << peak_resident_mib() << " MiB; results: " << s.frames << " frames ("
             << s.failed << " failed) in " << (fs::path(a.out) / "results.csv").string() << " and results.jsonl\n";
   if (!a.no_report) {
     const std::string report = write_report(frames, a.out, options);

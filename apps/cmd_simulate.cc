@@ -3,6 +3,7 @@
 // (sim/frame_directory.h). With --count, a dataset of varied frames. With --format
 // kitti, spinning-lidar frames in the KITTI object layout (sim/kitti_frame.h).
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -223,15 +224,21 @@ int run_simulate(const SimulateArgs& a) {
   check_dataset_root(root);
   fs::create_directories(root);
   const auto start = std::chrono::steady_clock::now();
+  // Frame i is written (PNG encoding, files) on a thread of its own while frame i + 1 is
+  // simulated: at most two frames are in memory, whatever --count.
+  std::future<void> writing;
   for (int i = 0; i < a.count; ++i) {
     const SimOptions o = dataset_frame_options(base, i);
-    write_frame_directory(simulate_frame(o, "<command line>"), (root / frame_name(i)).string());
+    SimFrame frame = simulate_frame(o, "<command line>");
+    if (writing.valid()) writing.get();  // the previous frame is on disk (or its error is thrown here)
+    writing = std::async(std::launch::async, [f = std::move(frame), dir = (root / frame_name(i)).string()] { write_frame_directory(f, dir); });
     const double done = double(i + 1) / a.count;
     const int bar = static_cast<int>(done * 30);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "\r[" << std::string(bar, '#') << std::string(30 - bar, '.') << "] " << (i + 1) << "/" << a.count << "  "
               << std::fixed << std::setprecision(1) << (i + 1) / secs << " frames/s" << std::flush;
   }
+  writing.get();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "\n";
   std::cout << "wrote " << a.count << " frames into " << root.string() << " in " << std::fixed << std::setprecision(2)

@@ -42,5 +42,10 @@ find_package(yaml-cpp REQUIRED)
 modelview_fuzzer(match_options fuzz_match_options.cc SOURCES ${PROJECT_SOURCE_DIR}/apps/match_options_file.cc
                  LIBS mv_match yaml-cpp)
 
+# The batch's readers (apps/batch), compiled in the same way.
+find_package(nlohmann_json REQUIRED)
+modelview_fuzzer(batch fuzz_batch.cc SOURCES ${PROJECT_SOURCE_DIR}/apps/batch/journal.cc ${PROJECT_SOURCE_DIR}/apps/batch/dataset.cc
+                 LIBS mv_geometry nlohmann_json::nlohmann_json)
+
 # `cmake --build build-fuzz --target fuzzers` builds every harness and nothing else.
 add_custom_target(fuzzers DEPENDS ${MODELVIEW_FUZZERS})

@@ -64,6 +64,7 @@ harnesses=(
   "nuscenes 8192"
   "opencalib 4096"
   "ms2 4096"
+  "batch 16384"
 )
 if [[ ${#only[@]} -gt 0 ]]; then
   for name in "${only[@]}"; do

@@ -34,8 +34,11 @@ BatchProgress run_batch(const std::vector<DatasetFrame>& frames, const std::vect
           for (std::size_t k = r.begin(); k < r.end(); ++k) {
             const std::size_t i = pending[k];
             const FrameOutcome out = run_frame(frames[i], i, options, library);
+            const auto a0 = std::chrono::steady_clock::now();
             journal.append(out.record);
+            const double appending = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
             std::lock_guard lock(mutex);
+            p.journal_seconds += appending;
             ++p.done;
             p.failed += out.record.value("status", "") != "ok";
             p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -21,6 +21,10 @@ struct BatchProgress {
   std::size_t pending = 0;  // frames this run had to do (the data set less those already journalled)
   std::size_t skipped = 0;  // frames an earlier run had finished
   double seconds = 0;       // since this run started
+  // Of that, appending to the journal (a write and an fsync per frame), summed over
+  // threads; and, with MPI, rank 0's hand-out (answering requests, receiving and
+  // journalling records).
+  double journal_seconds = 0, handout_seconds = 0;
 };
 // Called after every finished frame, from one thread at a time.
 using ProgressSink = std::function<void(const BatchProgress&)>;

@@ -5,13 +5,15 @@
 #include <optional>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <set>
+#include <sstream>
 
 #include "geometry/error.h"
 
 namespace mv::batch {
-namespace {
 namespace fs = std::filesystem;
+namespace {
 
 bool is_scene_file(const fs::path& p) {
   const std::string e = p.extension().string();
@@ -77,6 +79,26 @@ std::vector<DatasetFrame> list_dataset(const std::string& dataset) {
   std::vector<DatasetFrame> out = fs::is_directory(root, ec) ? list_folder(root) : list_file(root);
   if (out.empty()) throw InputError(dataset, "frames", "holds no frame (frame folders with scene.yaml, or scene files)");
   return out;
+}
+
+nlohmann::json frame_metadata_from_text(const std::string& text) {
+  nlohmann::json out = nlohmann::json::object();
+  const nlohmann::json t = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!t.is_object()) return out;
+  for (const char* key : {"range_m", "heading_deg", "time_hours"})
+    if (t.contains(key) && t[key].is_number() && std::isfinite(t[key].get<double>())) out[key] = t[key];
+  return out;
+}
+
+nlohmann::json frame_metadata(const std::string& scene_path) {
+  const fs::path truth = fs::path(scene_path).parent_path() / "truth.json";
+  std::error_code ec;
+  const auto size = fs::file_size(truth, ec);
+  if (ec || size > (4u << 20)) return nlohmann::json::object();
+  std::ifstream in(truth, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return frame_metadata_from_text(text.str());
 }
 
 }  // namespace mv::batch

@@ -3,6 +3,8 @@
 // (the order of every result file, whatever the parallelism).
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -22,5 +24,12 @@ struct DatasetFrame {
 // entry that is neither a scene file nor a frame folder, a frame listed twice, or a list
 // longer than 10,000,000 lines or with a line over 4,096 bytes.
 std::vector<DatasetFrame> list_dataset(const std::string& dataset);
+
+// The numbers truth.json beside `scene_path` holds about a simulated frame (range_m,
+// heading_deg, time_hours), or an empty object when there is none or it cannot be read
+// (metadata is optional: the frame still runs). Reads at most 4 MiB.
+nlohmann::json frame_metadata(const std::string& scene_path);
+// The same from truth.json's text (for tests and the fuzz harness).
+nlohmann::json frame_metadata_from_text(const std::string& text);
 
 }  // namespace mv::batch

@@ -131,26 +131,6 @@ json BatchOptions::header() const {
   return h;
 }
 
-json frame_metadata_from_text(const std::string& text) {
-  json out = json::object();
-  const json t = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!t.is_object()) return out;
-  for (const char* key : {"range_m", "heading_deg", "time_hours"})
-    if (t.contains(key) && t[key].is_number() && std::isfinite(t[key].get<double>())) out[key] = t[key];
-  return out;
-}
-
-json frame_metadata(const std::string& scene_path) {
-  const std::filesystem::path truth = std::filesystem::path(scene_path).parent_path() / "truth.json";
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(truth, ec);
-  if (ec || size > (4u << 20)) return json::object();
-  std::ifstream in(truth, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return frame_metadata_from_text(text.str());
-}
-
 FrameOutcome run_frame(const DatasetFrame& frame, std::size_t index, const BatchOptions& o, const BatchLibrary* library) {
   const auto t0 = std::chrono::steady_clock::now();
   FrameOutcome out;

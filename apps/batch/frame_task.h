@@ -57,11 +57,4 @@ struct FrameOutcome {
 // perturbed start has its own start and a rerun the same.
 FrameOutcome run_frame(const DatasetFrame& frame, std::size_t index, const BatchOptions& options, const BatchLibrary* library);
 
-// The numbers truth.json beside `scene_path` holds about a simulated frame (range_m,
-// heading_deg, time_hours), or an empty object when there is none or it cannot be read
-// (metadata is optional: the frame still runs). Reads at most 4 MiB.
-nlohmann::json frame_metadata(const std::string& scene_path);
-// The same from truth.json's text (for tests and the fuzz harness).
-nlohmann::json frame_metadata_from_text(const std::string& text);
-
 }  // namespace mv::batch

@@ -67,7 +67,9 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
   std::size_t next = 0;
   int done_workers = 0;
   const auto record = [&](std::size_t frame, const nlohmann::json& r, double seconds, int rank) {
+    const auto a0 = Clock::now();
     journal.append(r);
+    p.journal_seconds += std::chrono::duration<double>(Clock::now() - a0).count();
     ++p.done;
     p.failed += r.value("status", "") != "ok";
     p.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -80,6 +82,7 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
     MPI_Status st;
     while ((MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), flag)) {
       busy = true;
+      const auto h0 = Clock::now();
       const int from = st.MPI_SOURCE;
       if (st.MPI_TAG == kRequest) {
         recv_int(from, kRequest);
@@ -103,6 +106,7 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
       } else {
         throw InputError("<mpi>", "message", "rank " + std::to_string(from) + " sent an unknown tag " + std::to_string(st.MPI_TAG));
       }
+      p.handout_seconds += std::chrono::duration<double>(Clock::now() - h0).count();
     }
     // Rank 0's own threads take frames too, one per free thread.
     while (next < pending.size() && pool.held() < static_cast<std::size_t>(pool.threads())) pool.put(pending[next++]), busy = true;

@@ -75,13 +75,13 @@ std::string csv_rows(const json& r, BatchTask task) {
     for (const json& f : fits) {
       const auto pose = f.contains("platform_from_world") ? "/platform_from_world" : "/world_from_model";
       std::vector<std::string> v = head;
-      for (const std::string& p :
+      for (const char* p :
            {"/model", "/verdict", "/success", "/errors/position_m", "/errors/heading_deg", "/errors/tilt_deg", "/errors/flir_px",
             "/errors/ladar_px", "/errors/centre_m", "/terms/total", "/terms/range", "/terms/color", "/terms/flir", "/error"})
         v.push_back(at(f, p));
       for (int i = 0; i < 3; ++i) v.push_back(at(f, std::string(pose) + "/translation_m/" + std::to_string(i)));
       for (int i = 0; i < 3; ++i) v.push_back(at(f, std::string(pose) + "/heading_pitch_roll_deg/" + std::to_string(i)));
-      for (const std::string& p : {"/offsets_px/flir/0", "/offsets_px/flir/1", "/offsets_px/ladar/0", "/offsets_px/ladar/1", "/sigma/dx",
+      for (const char* p : {"/offsets_px/flir/0", "/offsets_px/flir/1", "/offsets_px/ladar/0", "/offsets_px/ladar/1", "/sigma/dx",
                                    "/sigma/dy", "/sigma/dz", "/sigma/dheading", "/sigma/dpitch", "/sigma/droll"})
         v.push_back(at(f, p));
       if (!f.contains("sigma") || !f["sigma"].contains("dx")) {  // a lidar fit's sigmas
@@ -102,7 +102,7 @@ std::string csv_rows(const json& r, BatchTask task) {
     f.push_back(at(r, "/verdict"));
     f.push_back(r.contains("candidates") ? std::to_string(candidates) : "");
     f.push_back(r.contains("candidates") ? std::to_string(named) : "");
-    for (const std::string& p : {"/model", "/detected", "/named", "/right", "/errors/centre_m", "/errors/heading_deg"}) f.push_back(at(v, p));
+    for (const char* p : {"/model", "/detected", "/named", "/right", "/errors/centre_m", "/errors/heading_deg"}) f.push_back(at(v, p));
     f.insert(f.end(), meta.begin(), meta.end());
     f.push_back(error);
     out += row(f);
