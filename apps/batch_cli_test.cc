@@ -79,7 +79,12 @@ TEST_F(BatchCli, AKilledRunRerunFinishesWithTheSameResults) {
 
 TEST_F(BatchCli, MpiRanksGiveTheSingleProcessResultsAlsoAfterARankIsKilled) {
   if (!have("mpirun")) GTEST_SKIP() << "mpirun is not installed";
-  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -np ";
+  // Under the sanitizer build: OpenMPI's plugins (MCA components it dlopens) keep
+  // allocations until exit and MPI_Finalize unloads them, so LeakSanitizer can name no
+  // module to suppress; the ranks run with leak detection off (memory errors still abort).
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string env = asan ? "ASAN_OPTIONS=" + quote(std::string(asan) + ":detect_leaks=0") + " " : "";
+  const std::string mpirun = env + "mpirun --allow-run-as-root --oversubscribe -np ";
   const std::string batch = " '" + std::string(MODELVIEW_EXE) + "' batch set --init perturb --threads 1 --no-report --mpi --out ";
   for (const int ranks : {2, 3}) {
     const std::string out = "mpi" + std::to_string(ranks);
@@ -91,7 +96,7 @@ TEST_F(BatchCli, MpiRanksGiveTheSingleProcessResultsAlsoAfterARankIsKilled) {
   }
   // A worker rank killed mid-run: mpirun ends the job; the journal keeps what rank 0
   // received, and the same command run again finishes the rest.
-  const pid_t pid = start(dir, "exec " + mpirun + "2" + batch + "killed");  // exec: pid is mpirun's
+  const pid_t pid = start(dir, env + "exec " + mpirun.substr(env.size()) + "2" + batch + "killed");  // exec: pid is mpirun's
   wait_for_lines(dir.file("killed/journal.jsonl"), 3, pid);
   // The ranks are mpirun's children (each in a process group of its own).
   const std::string ranks = dir.file("ranks.txt");
