@@ -39,6 +39,15 @@ std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::take() {
   return out;
 }
 
+std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::wait_take() {
+  std::unique_lock lock(mutex_);
+  finished_.wait(lock, [&] { return !outbox_.empty() || held_ == 0; });
+  std::vector<std::pair<std::size_t, FrameOutcome>> out;
+  out.swap(outbox_);
+  held_ -= out.size();
+  return out;
+}
+
 void FramePool::work() {
   while (true) {
     std::size_t frame = 0;
@@ -50,8 +59,11 @@ void FramePool::work() {
       queue_.pop_front();
     }
     FrameOutcome out = run_frame(frames_[frame], frame, options_, library_);
-    std::lock_guard lock(mutex_);
-    outbox_.emplace_back(frame, std::move(out));
+    {
+      std::lock_guard lock(mutex_);
+      outbox_.emplace_back(frame, std::move(out));
+    }
+    finished_.notify_all();
   }
 }
 

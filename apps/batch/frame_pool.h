@@ -27,6 +27,8 @@ class FramePool {
   std::size_t held();
   // The outcomes finished since the last call, with their frames' indices.
   std::vector<std::pair<std::size_t, FrameOutcome>> take();
+  // The same, waiting until there is at least one (or nothing is held).
+  std::vector<std::pair<std::size_t, FrameOutcome>> wait_take();
 
  private:
   void work();
@@ -34,7 +36,7 @@ class FramePool {
   const BatchOptions& options_;
   const BatchLibrary* library_;
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_, finished_;
   std::deque<std::size_t> queue_;
   std::vector<std::pair<std::size_t, FrameOutcome>> outbox_;
   std::size_t held_ = 0;

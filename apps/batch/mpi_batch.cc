@@ -32,8 +32,22 @@ std::string result_message(std::size_t frame, const FrameOutcome& out) {
   return s.str();
 }
 
-// Waits a little when a pass of the loop found nothing to do.
-void idle() { std::this_thread::sleep_for(std::chrono::microseconds(200)); }
+// Rank 0's wait when a pass of its loop found nothing to do: from 50 us doubling to 2 ms
+// while nothing comes (polling costs the frames' threads CPU: at a fixed 200 us, 2 ranks
+// on 2 cores ran 14% slower than 2 threads), back to 50 us once something does. A
+// request waits at most ~2 ms for its answer; a frame takes ~0.5 s.
+class Backoff {
+ public:
+  void busy() { wait_ = kMin; }
+  void idle() {
+    std::this_thread::sleep_for(wait_);
+    wait_ = std::min(wait_ * 2, kMax);
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kMin{50}, kMax{2000};
+  std::chrono::microseconds wait_ = kMin;
+};
 
 int pool_threads(int threads) { return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
@@ -66,6 +80,7 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
   p.skipped = frames.size() - pending.size();
   std::size_t next = 0;
   int done_workers = 0;
+  Backoff backoff;
   const auto record = [&](std::size_t frame, const nlohmann::json& r, double seconds, int rank) {
     const auto a0 = Clock::now();
     journal.append(r);
@@ -83,6 +98,7 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
     while ((MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), flag)) {
       busy = true;
       const auto h0 = Clock::now();
+      const double journal_before = p.journal_seconds;
       const int from = st.MPI_SOURCE;
       if (st.MPI_TAG == kRequest) {
         recv_int(from, kRequest);
@@ -106,12 +122,14 @@ BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFr
       } else {
         throw InputError("<mpi>", "message", "rank " + std::to_string(from) + " sent an unknown tag " + std::to_string(st.MPI_TAG));
       }
-      p.handout_seconds += std::chrono::duration<double>(Clock::now() - h0).count();
+      // The hand-out alone: the journal's write and fsync are counted apart.
+      p.handout_seconds += std::chrono::duration<double>(Clock::now() - h0).count() - (p.journal_seconds - journal_before);
     }
     // Rank 0's own threads take frames too, one per free thread.
     while (next < pending.size() && pool.held() < static_cast<std::size_t>(pool.threads())) pool.put(pending[next++]), busy = true;
     for (auto& [frame, out] : pool.take()) record(frame, out.record, out.seconds, 0), busy = true;
-    if (!busy) idle();
+    if (busy) backoff.busy();
+    else backoff.idle();
   }
   return p;
 }
@@ -122,16 +140,16 @@ void run_batch_worker(MpiSession& mpi, const std::vector<DatasetFrame>& frames, 
   const int n_threads = pool_threads(threads);
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
   FramePool pool(frames, options, library, n_threads);
-  std::size_t asked = 0;  // requests not answered yet
+  // One frame more than threads is held, so a thread that finishes has the next at once.
+  const std::size_t depth = static_cast<std::size_t>(pool.threads()) + 1;
   bool stopped = false;
-  while (!stopped || asked > 0 || pool.held() > 0) {
-    bool busy = false;
-    while (!stopped && pool.held() + asked < static_cast<std::size_t>(pool.threads())) send_int(0, kRequest, 0), ++asked, busy = true;
-    int flag = 1;
-    MPI_Status st;
-    while ((MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), flag)) {
-      busy = true;
-      --asked;
+  while (true) {
+    // Ask until the pool is full or rank 0 has no more; each answer is waited for (rank 0
+    // answers within its poll, ~2 ms at most).
+    while (!stopped && pool.held() < depth) {
+      send_int(0, kRequest, 0);
+      MPI_Status st;
+      MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
       if (st.MPI_TAG == kWork) {
         const long long frame = recv_int(0, kWork);
         if (frame < 0 || static_cast<std::size_t>(frame) >= frames.size())
@@ -145,12 +163,12 @@ void run_batch_worker(MpiSession& mpi, const std::vector<DatasetFrame>& frames, 
         throw InputError("<mpi>", "message", "rank 0 sent an unknown tag " + std::to_string(st.MPI_TAG));
       }
     }
-    for (auto& [frame, out] : pool.take()) {
+    if (stopped && pool.held() == 0) break;
+    // No MPI call while the frames run: wait for one to finish, send its record.
+    for (auto& [frame, out] : pool.wait_take()) {
       const std::string m = result_message(frame, out);
       MPI_Send(m.data(), static_cast<int>(m.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD);
-      busy = true;
     }
-    if (!busy) idle();
   }
   send_int(0, kDone, 0);
 }
