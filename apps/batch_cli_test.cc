@@ -24,6 +24,17 @@ std::size_t lines_in(const std::string& path) {
   return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
 }
 
+// Runs a shell line in `dir`, capturing its output and exit status.
+Result run_shell(const TempDir& dir, const std::string& command) {
+  const std::string out = dir.file("shell_out.txt"), err = dir.file("shell_err.txt");
+  const int raw = std::system(("cd " + quote(dir.file("")) + " && " + command + " >" + quote(out) + " 2>" + quote(err)).c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
 bool have(const char* program) { return std::system((std::string("command -v ") + program + " >/dev/null 2>&1").c_str()) == 0; }
 
 // Starts `command` (a shell line) in `dir`, in its own process group; returns its pid.
@@ -115,6 +126,12 @@ TEST_F(BatchCli, MpiRanksGiveTheSingleProcessResultsAlsoAfterARankIsKilled) {
   ASSERT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 0);
   EXPECT_EQ(lines_in(dir.file("killed/journal.jsonl")), 9u);
   EXPECT_EQ(slurp(dir.file("killed/results.jsonl")), reference);
+  // Refused on rank 0 (other options than the journal's): every rank ends, status 2, saying why.
+  const std::string other = " '" + std::string(MODELVIEW_EXE) + "' batch set --init pose --threads 1 --no-report --mpi --out killed";
+  const Result refused = run_shell(dir, mpirun + "2" + other);
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("another task or options"), std::string::npos) << refused.err;
+  EXPECT_EQ(slurp(dir.file("killed/results.jsonl")), reference);  // nothing lost
 }
 
 // The report, with a frame whose scene names the wrong model (so it is among the worst,

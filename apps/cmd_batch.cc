@@ -108,23 +108,9 @@ void check_results_folder(const std::string& out, const std::string& dataset) {
   if (fs::exists(o, ec) && !fs::is_directory(o, ec)) throw InputError(out, "--out", "exists and is not a folder");
 }
 
-int run(const BatchArgs& a) {
-  if (a.dataset.empty()) throw InputError("<command line>", "dataset", "is required");
-  if (a.out.empty()) throw InputError("<command line>", "--out", "is required (a results folder)");
-  const BatchOptions options = batch_options(a);
-  const std::vector<DatasetFrame> frames = list_dataset(a.dataset);
-  check_results_folder(a.out, a.dataset);
-  MpiSession mpi(a.mpi);
-  BatchLibrary library;
-  if (options.task == BatchTask::recognize) {
-    library.entries = model_library_entries(options.models);
-    library.models = load_library_models(library.entries, options.models);
-  }
-  const BatchLibrary* lib = options.task == BatchTask::recognize ? &library : nullptr;
-  if (!mpi.coordinator()) {  // an MPI worker: frames from rank 0, records back to it
-    run_batch_worker(mpi, frames, options, lib, a.threads);
-    return 0;
-  }
+// Rank 0, or the only process: the journal, the frames, the result files, the report.
+int run_coordinator(const BatchArgs& a, const BatchOptions& options, const std::vector<DatasetFrame>& frames, MpiSession& mpi,
+                    const BatchLibrary* lib) {
   fs::create_directories(a.out);
   const std::string journal_path = (fs::path(a.out) / "journal.jsonl").string();
   Journal journal(journal_path, options.header());
@@ -148,6 +134,32 @@ int run(const BatchArgs& a) {
     std::cout << "report: " << report << "\n";
   }
   return 0;
+}
+
+
+int run(const BatchArgs& a) {
+  if (a.dataset.empty()) throw InputError("<command line>", "dataset", "is required");
+  if (a.out.empty()) throw InputError("<command line>", "--out", "is required (a results folder)");
+  const BatchOptions options = batch_options(a);
+  const std::vector<DatasetFrame> frames = list_dataset(a.dataset);
+  check_results_folder(a.out, a.dataset);
+  MpiSession mpi(a.mpi);
+  try {
+    BatchLibrary library;
+    if (options.task == BatchTask::recognize) {
+      library.entries = model_library_entries(options.models);
+      library.models = load_library_models(library.entries, options.models);
+    }
+    const BatchLibrary* lib = options.task == BatchTask::recognize ? &library : nullptr;
+    if (!mpi.coordinator()) {  // an MPI worker: frames from rank 0, records back to it
+      run_batch_worker(mpi, frames, options, lib, a.threads);
+      return 0;
+    }
+    return run_coordinator(a, options, frames, mpi, lib);
+  } catch (const std::exception& e) {
+    mpi.abort_with_error(e.what());  // with other ranks: says why, and ends them all (status 2)
+    throw;
+  }
 }
 
 }  // namespace

@@ -39,6 +39,9 @@ def rate(name):
 def handout(name):
     m = re.search(r"hand-out ([0-9.]+) us/frame", open(f"{work}/{name}.log").read())
     return float(m.group(1)) if m else float("nan")
+def journal(name):
+    m = re.search(r"journal ([0-9.]+) ms/frame", open(f"{work}/{name}.log").read())
+    return float(m.group(1)) if m else float("nan")
 r1, r2, rm = rate("tbb1"), rate("tbb2"), rate("mpi2x1")
 print(f"ratio 2 threads / 1 thread: {r2 / r1:.3f} (target >= 1.8)")
 print(f"ratio MPI 2x1 / TBB 2 threads: {rm / r2:.3f} (target within 10%)")
@@ -47,11 +50,14 @@ costs.sort()
 mean = statistics.mean(costs)
 q = lambda p: costs[min(len(costs) - 1, int(p * (len(costs) - 1) + 0.5))]
 print(f"per-frame cost (1 thread, {len(costs)} frames): mean {mean:.3f} s, median {q(0.5):.3f}, p95 {q(0.95):.3f}, max {costs[-1]:.3f}")
-h = handout("mpi2x1") * 1e-6
-print(f"rank 0 hand-out (answering requests, receiving and journalling records): {h * 1e6:.0f} us per frame")
+h = handout("mpi2x1") * 1e-6 + journal("mpi2x1") * 1e-3
+print(f"rank 0's serial work per frame: hand-out {handout('mpi2x1'):.0f} us + journal (write, fsync) {journal('mpi2x1') * 1e3:.0f} us")
 # The model: N frames on P cores; each core runs frames one after another, frames
-# handed out one at a time by rank 0, whose serial work per frame (h) caps the rate at
-# 1/h frames/s; the last frames leave cores idle for about one frame's cost (the tail).
+# handed out one at a time by rank 0, whose serial work per frame (h: the hand-out and
+# the journal's fsync) caps the rate at 1/h frames/s; the last frames leave cores idle
+# for about one frame's cost (the tail). Assumes the data set on a shared file system
+# that serves every node at the rate of this machine's disk, and network messages as
+# cheap as shared memory's (a few KB a frame).
 N, nodes, cores = 10**6, 100, 32
 P = nodes * cores
 compute = N * mean / P

@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <sstream>
 #include <thread>
@@ -66,6 +67,13 @@ MpiSession::~MpiSession() {
   if (!active_) return;
   if (std::uncaught_exceptions() > 0 && size_ > 1) MPI_Abort(MPI_COMM_WORLD, 2);  // the others would wait forever
   MPI_Finalize();
+}
+
+void MpiSession::abort_with_error(const std::string& message) {
+  if (!active_ || size_ < 2) return;
+  std::fprintf(stderr, "error: %s (rank %d of %d)\n", message.c_str(), rank_, size_);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, 2);
 }
 
 BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFrame>& frames, const std::vector<std::size_t>& pending,

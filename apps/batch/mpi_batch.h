@@ -13,6 +13,8 @@
 // Built without MPI (no libopenmpi-dev), MpiSession(true) refuses.
 #pragma once
 
+#include <string>
+
 #include "apps/batch/batch_runner.h"
 
 namespace mv::batch {
@@ -26,6 +28,9 @@ class MpiSession {
   ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
+  // With other ranks: prints "error: <message>" and ends every rank with status 2 (an
+  // exception on one rank would leave the others waiting). Alone: returns.
+  void abort_with_error(const std::string& message);
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool coordinator() const { return rank_ == 0; }

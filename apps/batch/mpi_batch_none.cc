@@ -9,6 +9,7 @@ MpiSession::MpiSession(bool use) {
   if (use) throw InputError("<command line>", "--mpi", "this modelview was built without MPI (install libopenmpi-dev and rebuild)");
 }
 MpiSession::~MpiSession() = default;
+void MpiSession::abort_with_error(const std::string&) {}
 
 BatchProgress run_batch_coordinator(MpiSession&, const std::vector<DatasetFrame>&, const std::vector<std::size_t>&, const BatchOptions&,
                                     const BatchLibrary*, Journal&, int, const ProgressSink&, const TimingSink&) {
