@@ -454,6 +454,13 @@ int stage_rank(RecognitionEvent::Stage s) {
   return s == RecognitionEvent::Stage::coregistered ? 3 : s == RecognitionEvent::Stage::refined ? 2 : 1;
 }
 
+// Whether hypothesis `a` leads `b` (none: a leads): the later stage, then the lower error.
+bool leads(const RecognitionEvent& a, const std::optional<RecognitionEvent>& b) {
+  if (!b) return true;
+  const int ra = stage_rank(a.stage), rb = stage_rank(b->stage);
+  return ra > rb || (ra == rb && a.error < b->error);
+}
+
 // The candidate a finished recognition is shown about: the first matched, else the
 // first ambiguous, else none.
 std::optional<std::size_t> first_named(const Recognition& r) {
@@ -529,34 +536,10 @@ void ViewerModel::follow_recognition() {
     }
     if (e.candidate >= leading_.size()) continue;
     std::optional<RecognitionEvent>& lead = leading_[e.candidate];
-    const int a = stage_rank(e.stage), b = lead ? stage_rank(lead->stage) : 0;
-    if (a > b || (a == b && e.error < lead->error)) lead = e, leading_changed_ = true;
+    if (leads(e, lead)) lead = e, leading_changed_ = true;
   }
   const MatchState st = recognize_.state();
-  if (st == MatchState::running && leading_changed_ && steady_seconds() - last_live_show_s_ >= 1.0) {
-    Recognition live;
-    std::optional<std::size_t> focus;
-    for (std::size_t k = 0; k < leading_.size(); ++k) {
-      const auto& lead = leading_[k];
-      if (lead && (!focus || stage_rank(lead->stage) > stage_rank(leading_[*focus]->stage) ||
-                   (stage_rank(lead->stage) == stage_rank(leading_[*focus]->stage) && lead->error < leading_[*focus]->error)))
-        focus = k;
-      RecognizedCandidate c;
-      if (lead && lead->model < recognize_.entries().size()) {
-        RecognitionHypothesis h;
-        h.model = lead->model;
-        h.name = recognize_.entries()[lead->model].name;
-        h.world_from_model = lead->world_from_model;
-        h.error = lead->error;
-        c.ranked.push_back(h);
-      }
-      live.candidates.push_back(std::move(c));
-    }
-    show_recognised(live, std::vector<int>(live.candidates.size(), 0), focus, focus != live_focus_);
-    live_focus_ = focus;
-    leading_changed_ = false;
-    last_live_show_s_ = steady_seconds();
-  }
+  if (st == MatchState::running && leading_changed_ && steady_seconds() - last_live_show_s_ >= 1.0) show_leaders();
   if (recognition_applied_ || (st != MatchState::done && st != MatchState::cancelled && st != MatchState::failed)) return;
   recognition_applied_ = true;
   if (st == MatchState::failed) {
@@ -573,6 +556,29 @@ void ViewerModel::follow_recognition() {
                 r.candidates.size(), recognize_.entries().size(), r.fits,
                 r.seconds_prepare + r.seconds_detect + r.seconds_screen + r.seconds_refine, to_string(r.verdict));
   status_ = buf;
+}
+
+void ViewerModel::show_leaders() {
+  Recognition live;
+  std::optional<std::size_t> focus;  // the candidate whose leader leads the others'
+  for (std::size_t k = 0; k < leading_.size(); ++k) {
+    const auto& lead = leading_[k];
+    if (lead && (!focus || leads(*lead, leading_[*focus]))) focus = k;
+    RecognizedCandidate c;
+    if (lead && lead->model < recognize_.entries().size()) {
+      RecognitionHypothesis h;
+      h.model = lead->model;
+      h.name = recognize_.entries()[lead->model].name;
+      h.world_from_model = lead->world_from_model;
+      h.error = lead->error;
+      c.ranked.push_back(h);
+    }
+    live.candidates.push_back(std::move(c));
+  }
+  show_recognised(live, std::vector<int>(live.candidates.size(), 0), focus, focus != live_focus_);
+  live_focus_ = focus;
+  leading_changed_ = false;
+  last_live_show_s_ = steady_seconds();
 }
 
 bool ViewerModel::show_hypothesis(std::size_t candidate, int rank) {

@@ -197,6 +197,7 @@ class ViewerModel {
   std::optional<std::size_t> live_focus_;
   std::vector<int> shown_hypotheses_;
   void follow_recognition();
+  void show_leaders();  // every candidate's leading hypothesis in the displays (the live view)
   // The displays of the opened scene with `r`'s hypotheses (scene_with_hypotheses) in
   // place of its models, the `focus` candidate's first: the primary model, which the
   // overlays zoom to and the camera is framed on (when `frame_camera`).
