@@ -86,6 +86,10 @@ TEST_F(BatchCli, AKilledRunRerunFinishesWithTheSameResults) {
   EXPECT_EQ(lines_in(dir.file("res/journal.jsonl")), 9u);  // nothing twice
   EXPECT_EQ(slurp(dir.file("res/results.jsonl")), reference);
   EXPECT_EQ(slurp(dir.file("res/results.csv")), slurp(dir.file("ref/results.csv")));
+  // A header and each frame's time, from both runs; the kill may fall between a frame's
+  // record and its time (one frame runs at a time), which loses that time only.
+  const std::size_t timed = lines_in(dir.file("res/timings.csv"));
+  EXPECT_TRUE(timed == 8 || timed == 9) << timed;
 }
 
 TEST_F(BatchCli, MpiRanksGiveTheSingleProcessResultsAlsoAfterARankIsKilled) {

@@ -149,7 +149,31 @@ ResultsSummary write_results(const std::vector<DatasetFrame>& frames, const std:
     });
   });
   s.missing = frames.size() - s.frames;
+  write_timings_csv(frames, out_dir);
   return s;
+}
+
+void write_timings_csv(const std::vector<DatasetFrame>& frames, const std::string& out_dir) {
+  std::map<std::string, std::pair<double, int>> by_id;  // the last run's time of each frame
+  {
+    std::ifstream in(fs::path(out_dir) / "timings.jsonl", std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      const json t = json::parse(line, nullptr, /*allow_exceptions=*/false);
+      if (t.is_object() && t.contains("id") && t["id"].is_string() && t.contains("seconds") && t["seconds"].is_number())
+        by_id[t["id"].get<std::string>()] = {t["seconds"].get<double>(), t.value("rank", 0)};
+    }
+  }
+  write_atomically((fs::path(out_dir) / "timings.csv").string(), [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << "frame,id,seconds,rank\n";
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const auto it = by_id.find(frames[i].id);
+      if (it != by_id.end()) out << i << "," << field(frames[i].id) << "," << it->second.first << "," << it->second.second << "\n";
+    }
+    if (!out.flush()) throw InputError(out_dir, "timings.csv", "cannot be written (disk full?)");
+  });
 }
 
 }  // namespace mv::batch
