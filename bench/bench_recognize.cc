@@ -39,8 +39,8 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "apps/batch/plots.h"
 #include "geometry/error.h"
 #include "sensor/rig.h"
 #include "geometry/sensor_model.h"
@@ -231,35 +231,6 @@ BenchFrame kitti_frame(const std::vector<LibraryEntry>& lib, const std::vector<s
       if (attempt > 20) throw;
     }
   }
-}
-
-void write_confusion_png(const std::string& path, const std::vector<std::string>& rows, const std::vector<std::string>& cols,
-                         const std::vector<std::vector<int>>& counts) {
-  const int cell = 44, left = 110, top = 110;
-  cv::Mat img(top + cell * static_cast<int>(rows.size()) + 20, left + cell * static_cast<int>(cols.size()) + 20, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    int total = 0;
-    for (int c : counts[r]) total += c;
-    for (std::size_t c = 0; c < cols.size(); ++c) {
-      const double share = total ? double(counts[r][c]) / total : 0;
-      const cv::Rect box(left + cell * static_cast<int>(c), top + cell * static_cast<int>(r), cell, cell);
-      const int shade = static_cast<int>(255 * (1 - share));
-      cv::rectangle(img, box, r == c ? cv::Scalar(shade, 255, shade) : cv::Scalar(shade, shade, 255), cv::FILLED);
-      cv::rectangle(img, box, cv::Scalar(180, 180, 180), 1);
-      if (counts[r][c])
-        cv::putText(img, std::to_string(counts[r][c]), {box.x + 8, box.y + 28}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    }
-    cv::putText(img, rows[r], {8, top + cell * static_cast<int>(r) + 28}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    cv::Mat label(30, top - 10, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(label, cols[c], {2, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::Mat turned;
-    cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-    turned.copyTo(img(cv::Rect(left + cell * static_cast<int>(c) + 7, 5, turned.cols, turned.rows)));
-  }
-  cv::putText(img, "true (rows) / named (columns)", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::imwrite(path, img);
 }
 
 // A library model's class, as KITTI and nuScenes label vehicles.
@@ -565,6 +536,6 @@ int main(int argc, char** argv) {
     std::printf("\n");
     shown.push_back(confusion[m]);
   }
-  if (!a.confusion.empty()) write_confusion_png(a.confusion, rows, cols, shown);
+  if (!a.confusion.empty()) cv::imwrite(a.confusion, mv::batch::confusion_plot(rows, cols, shown));
   return 0;
 }

@@ -114,7 +114,13 @@ cv::Mat histogram_plot(const std::string& title, const std::string& x_label, con
 }
 
 cv::Mat confusion_plot(const std::vector<std::string>& rows, const std::vector<std::string>& cols, const std::vector<std::vector<int>>& counts) {
-  const int cell = 44, left = 90, top = 90;
+  // The margins fit the longest row and column names.
+  const auto widest = [](const std::vector<std::string>& names) {
+    int w = 0, base = 0;
+    for (const std::string& n : names) w = std::max(w, cv::getTextSize(n, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width);
+    return w;
+  };
+  const int cell = 44, left = std::max(60, widest(rows) + 20), top = std::max(60, widest(cols) + 30);
   cv::Mat img(top + cell * static_cast<int>(rows.size()) + 20, left + cell * static_cast<int>(cols.size()) + 20, CV_8UC3,
               cv::Scalar(255, 255, 255));
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -128,11 +134,11 @@ cv::Mat confusion_plot(const std::vector<std::string>& rows, const std::vector<s
       cv::rectangle(img, box, cv::Scalar(180, 180, 180), 1);
       if (n) text(img, std::to_string(n), {box.x + 8, box.y + 28}, 0.55, cv::Scalar(0, 0, 0));
     }
-    text(img, rows[r].substr(0, 10), {8, top + cell * static_cast<int>(r) + 28}, 0.5, cv::Scalar(0, 0, 0));
+    text(img, rows[r], {8, top + cell * static_cast<int>(r) + 28}, 0.5, cv::Scalar(0, 0, 0));
   }
   for (std::size_t c = 0; c < cols.size(); ++c) {
     cv::Mat label(30, top - 10, CV_8UC3, cv::Scalar(255, 255, 255));
-    text(label, cols[c].substr(0, 10), {2, 20}, 0.5, cv::Scalar(0, 0, 0));
+    text(label, cols[c], {2, 20}, 0.5, cv::Scalar(0, 0, 0));
     cv::Mat turned;
     cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
     turned.copyTo(img(cv::Rect(left + cell * static_cast<int>(c) + 7, 5, turned.cols, turned.rows)));
