@@ -61,12 +61,20 @@ bool ViewerModel::open(const std::string& path) {
   }
 }
 
+void ViewerModel::install(std::unique_ptr<SceneViews> views) {
+  match_.reset();  // a search on the old scene (or models) makes no sense on the new one
+  views_ = std::move(views);
+  opened_rig_ = views_->rig();
+  shown_step_ = -1;
+  shown_matched_ = {};
+  finished_applied_ = false;
+}
+
 bool ViewerModel::open(Scene scene, const std::string& label) {
   try {
     auto views = std::make_unique<SceneViews>(std::move(scene));
-    match_.reset();  // a search on the old scene makes no sense on the new one
     recognize_.reset();
-    views_ = std::move(views);
+    install(std::move(views));
   } catch (const std::exception& e) {
     error_ = e.what();
     return false;
@@ -78,10 +86,6 @@ bool ViewerModel::open(Scene scene, const std::string& label) {
   recognition_applied_ = false;
   label_ = label;
   path_ = views_->scene().path;
-  opened_rig_ = views_->rig();
-  shown_step_ = -1;
-  shown_matched_ = {};
-  finished_applied_ = false;
   point_.reset();
   options_.range_window_set = false;
   options_.fusion_depth_m.reset();
@@ -509,17 +513,11 @@ bool ViewerModel::show_recognised(const Recognition& r, const std::vector<int>& 
     const auto to_front = [](auto& v, std::size_t i) { std::rotate(v.begin(), v.begin() + i, v.begin() + i + 1); };
     for (std::size_t i = 1; i < shown.size(); ++i)
       if (focus && shown[i].candidate == *focus) to_front(scene.models, i), to_front(data.models, i);
-    auto views = std::make_unique<SceneViews>(std::move(scene), std::move(data));
-    match_.reset();
-    views_ = std::move(views);
+    install(std::make_unique<SceneViews>(std::move(scene), std::move(data)));
   } catch (const std::exception& e) {
     error_ = e.what();
     return false;
   }
-  opened_rig_ = views_->rig();
-  shown_step_ = -1;
-  shown_matched_ = {};
-  finished_applied_ = false;
   touch(~0u);
   if (frame_camera && !views_->scene().models.empty()) reset_camera();
   return true;

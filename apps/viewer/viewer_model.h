@@ -175,6 +175,9 @@ class ViewerModel {
 
  private:
   void apply_step(const TraceStep& step);
+  // Shows `views` (a scene opened, or the opened one with other models): the search and
+  // its shown step are forgotten, the rig becomes the one Reset returns to.
+  void install(std::unique_ptr<SceneViews> views);
   std::uint64_t counters_[kInputCount] = {};
   std::unique_ptr<SceneViews> views_;
   std::string label_, path_, error_, status_;
