@@ -16,14 +16,29 @@ std::vector<std::size_t> pending_frames(const std::vector<DatasetFrame>& frames,
   return out;
 }
 
+RunTally::RunTally(std::size_t frames, std::size_t pending) {
+  p_.pending = pending;
+  p_.skipped = frames - pending;
+}
+
+void RunTally::journal_frame(Journal& journal, const std::string& id, const nlohmann::json& record, double seconds, int rank,
+                             const ProgressSink& progress, const TimingSink& timing) {
+  const auto a0 = std::chrono::steady_clock::now();
+  journal.append(record);
+  const auto a1 = std::chrono::steady_clock::now();
+  p_.journal_seconds += std::chrono::duration<double>(a1 - a0).count();
+  ++p_.done;
+  p_.failed += record.value("status", "") != "ok";
+  p_.seconds = std::chrono::duration<double>(a1 - t0_).count();
+  if (timing) timing({id, seconds, rank});
+  if (progress) progress(p_);
+}
+
 BatchProgress run_batch(const std::vector<DatasetFrame>& frames, const std::vector<std::size_t>& pending, const BatchOptions& options,
                         const BatchLibrary* library, Journal& journal, int threads, const ProgressSink& progress,
                         const TimingSink& timing) {
-  const auto t0 = std::chrono::steady_clock::now();
-  BatchProgress p;
-  p.pending = pending.size();
-  p.skipped = frames.size() - pending.size();
-  std::mutex mutex;  // the progress, the sinks
+  RunTally tally(frames.size(), pending.size());
+  std::mutex mutex;  // the tally (the journal, the progress, the sinks)
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     // Grain 1 and the simple partitioner: each frame is its own task, taken by whichever
@@ -34,21 +49,13 @@ BatchProgress run_batch(const std::vector<DatasetFrame>& frames, const std::vect
           for (std::size_t k = r.begin(); k < r.end(); ++k) {
             const std::size_t i = pending[k];
             const FrameOutcome out = run_frame(frames[i], i, options, library);
-            const auto a0 = std::chrono::steady_clock::now();
-            journal.append(out.record);
-            const double appending = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
             std::lock_guard lock(mutex);
-            p.journal_seconds += appending;
-            ++p.done;
-            p.failed += out.record.value("status", "") != "ok";
-            p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (timing) timing({frames[i].id, out.seconds, 0});
-            if (progress) progress(p);
+            tally.journal_frame(journal, frames[i].id, out.record, out.seconds, 0, progress, timing);
           }
         },
         tbb::simple_partitioner());
   });
-  return p;
+  return tally.progress();
 }
 
 }  // namespace mv::batch

@@ -5,6 +5,7 @@
 // batch/mpi_batch.h spreads the same over MPI ranks.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,6 +37,22 @@ struct FrameTiming {
   int rank = 0;  // the MPI rank that ran it (0 without MPI)
 };
 using TimingSink = std::function<void(const FrameTiming&)>;
+
+// A run's progress as its frames are journalled. Both runners (run_batch here, the MPI
+// coordinator in mpi_batch.h) journal each finished frame through it. One caller at a time.
+class RunTally {
+ public:
+  RunTally(std::size_t frames, std::size_t pending);
+  // Appends the frame's record to the journal (timing the append), counts it, and tells
+  // the sinks.
+  void journal_frame(Journal& journal, const std::string& id, const nlohmann::json& record, double seconds, int rank,
+                     const ProgressSink& progress, const TimingSink& timing);
+  BatchProgress& progress() { return p_; }  // the MPI coordinator adds its hand-out time
+
+ private:
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  BatchProgress p_;
+};
 
 // The indices of `frames` the journal does not hold yet, in order.
 std::vector<std::size_t> pending_frames(const std::vector<DatasetFrame>& frames, const Journal& journal);

@@ -33,6 +33,10 @@ std::size_t FramePool::held() {
 
 std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::take() {
   std::lock_guard lock(mutex_);
+  return take_locked();
+}
+
+std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::take_locked() {
   std::vector<std::pair<std::size_t, FrameOutcome>> out;
   out.swap(outbox_);
   held_ -= out.size();
@@ -42,10 +46,7 @@ std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::take() {
 std::vector<std::pair<std::size_t, FrameOutcome>> FramePool::wait_take() {
   std::unique_lock lock(mutex_);
   finished_.wait(lock, [&] { return !outbox_.empty() || held_ == 0; });
-  std::vector<std::pair<std::size_t, FrameOutcome>> out;
-  out.swap(outbox_);
-  held_ -= out.size();
-  return out;
+  return take_locked();
 }
 
 void FramePool::work() {

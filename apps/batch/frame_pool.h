@@ -32,6 +32,7 @@ class FramePool {
 
  private:
   void work();
+  std::vector<std::pair<std::size_t, FrameOutcome>> take_locked();  // mutex_ held
   const std::vector<DatasetFrame>& frames_;
   const BatchOptions& options_;
   const BatchLibrary* library_;

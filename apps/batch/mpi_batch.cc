@@ -79,25 +79,16 @@ void MpiSession::abort_with_error(const std::string& message) {
 BatchProgress run_batch_coordinator(MpiSession& mpi, const std::vector<DatasetFrame>& frames, const std::vector<std::size_t>& pending,
                                     const BatchOptions& options, const BatchLibrary* library, Journal& journal, int threads,
                                     const ProgressSink& progress, const TimingSink& timing) {
-  const auto t0 = Clock::now();
   const int n_threads = pool_threads(threads);
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n_threads));
   FramePool pool(frames, options, library, n_threads);
-  BatchProgress p;
-  p.pending = pending.size();
-  p.skipped = frames.size() - pending.size();
+  RunTally tally(frames.size(), pending.size());
+  BatchProgress& p = tally.progress();
   std::size_t next = 0;
   int done_workers = 0;
   Backoff backoff;
   const auto record = [&](std::size_t frame, const nlohmann::json& r, double seconds, int rank) {
-    const auto a0 = Clock::now();
-    journal.append(r);
-    p.journal_seconds += std::chrono::duration<double>(Clock::now() - a0).count();
-    ++p.done;
-    p.failed += r.value("status", "") != "ok";
-    p.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (timing) timing({frames[frame].id, seconds, rank});
-    if (progress) progress(p);
+    tally.journal_frame(journal, frames[frame].id, r, seconds, rank, progress, timing);
   };
   while (done_workers < mpi.size() - 1 || next < pending.size() || pool.held() > 0) {
     bool busy = false;
