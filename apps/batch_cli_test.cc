@@ -174,6 +174,15 @@ TEST_F(BatchCli, BadInputExitsTwoNamingTheProblem) {
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("another task or options"), std::string::npos) << other.err;
   EXPECT_EQ(slurp(dir.file("ref/results.jsonl")), reference);  // nothing lost
+  // A list file where batch would write its results: refused, the list kept.
+  const std::string list = "../set/frame-0001\n";
+  fs::create_directories(dir.file("rl"));
+  dir.write("rl/results.csv", list);
+  const Result onto_list = run(dir, "batch rl/results.csv --out rl --no-report");
+  EXPECT_EQ(onto_list.status, 2);
+  EXPECT_NE(onto_list.err.find("results.csv"), std::string::npos) << onto_list.err;
+  EXPECT_NE(onto_list.err.find("is also an input"), std::string::npos) << onto_list.err;
+  EXPECT_EQ(slurp(dir.file("rl/results.csv")), list);
   const Result no_models = run(dir, "batch set --out rr --task recognize");
   EXPECT_EQ(no_models.status, 2);
   EXPECT_NE(no_models.err.find("--models"), std::string::npos) << no_models.err;

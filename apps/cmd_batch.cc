@@ -99,13 +99,18 @@ double peak_resident_mib() {
   return 0;
 }
 
-// The result folder may not be a frame of the data set, nor the data set's own folder.
-void check_results_folder(const std::string& out, const std::string& dataset) {
+// The result folder may not be the data set's own folder nor a frame folder, and none of
+// the files batch writes there may be an input: the list file or a frame's scene.
+void check_results_folder(const std::string& out, const std::string& dataset, const std::vector<DatasetFrame>& frames) {
   std::error_code ec;
   const fs::path o = fs::weakly_canonical(out, ec), d = fs::weakly_canonical(dataset, ec);
   if (o == d) throw InputError("<command line>", "--out", "is the data set itself; name a results folder of its own");
   if (fs::exists(o / "scene.yaml", ec)) throw InputError("<command line>", "--out", "is a frame folder (it holds scene.yaml)");
   if (fs::exists(o, ec) && !fs::is_directory(o, ec)) throw InputError(out, "--out", "exists and is not a folder");
+  std::vector<std::string> inputs = {dataset};
+  for (const DatasetFrame& f : frames) inputs.push_back(f.scene);
+  for (const char* name : {"journal.jsonl", "timings.jsonl", "results.jsonl", "results.csv", "timings.csv", "report.html"})
+    require_output_distinct((fs::path(out) / name).string(), inputs, "--out");
 }
 
 // Rank 0, or the only process: the journal, the frames, the result files, the report.
@@ -142,7 +147,7 @@ int run(const BatchArgs& a) {
   if (a.out.empty()) throw InputError("<command line>", "--out", "is required (a results folder)");
   const BatchOptions options = batch_options(a);
   const std::vector<DatasetFrame> frames = list_dataset(a.dataset);
-  check_results_folder(a.out, a.dataset);
+  check_results_folder(a.out, a.dataset, frames);
   MpiSession mpi(a.mpi);
   try {
     BatchLibrary library;
