@@ -97,8 +97,8 @@ TEST_F(BatchCli, MpiRanksGiveTheSingleProcessResultsAlsoAfterARankIsKilled) {
   // Under the sanitizer build: OpenMPI's plugins (MCA components it dlopens) keep
   // allocations until exit and MPI_Finalize unloads them, so LeakSanitizer can name no
   // module to suppress; the ranks run with leak detection off (memory errors still abort).
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  const std::string env = asan ? "ASAN_OPTIONS=" + quote(std::string(asan) + ":detect_leaks=0") + " " : "";
+  // The shell appends it to whatever options the sanitizer run set (none: ignored).
+  const std::string env = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ";
   const std::string mpirun = env + "mpirun --allow-run-as-root --oversubscribe -np ";
   const std::string batch = " '" + std::string(MODELVIEW_EXE) + "' batch set --init perturb --threads 1 --no-report --mpi --out ";
   for (const int ranks : {2, 3}) {
