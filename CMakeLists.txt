@@ -9,12 +9,18 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code in every layer: the Python module (python/) is a shared
+# object that links the layers' static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
 option(MODELVIEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MODELVIEW_BENCH "Build the benchmarks" ON)
+# The Python module (python/, docs/python.md): AUTO builds it when python3-dev and
+# pybind11-dev are found, ON requires them, OFF skips it.
+set(MODELVIEW_PYTHON AUTO CACHE STRING "Build the modelview Python module: AUTO, ON or OFF")
 # The libFuzzer harnesses of fuzz/ (docs/fuzzing.md; scripts/fuzz.sh builds them in
 # build-fuzz/). Clang only; every layer is instrumented for libFuzzer and built with
 # ASan + UBSan; no tests, benchmarks, GL layer or apps are built in this mode.
@@ -77,6 +83,9 @@ if(MODELVIEW_FUZZ)
   add_subdirectory(fuzz)
 else()
   add_subdirectory(apps)
+  if(NOT MODELVIEW_PYTHON STREQUAL "OFF")
+    add_subdirectory(python)
+  endif()
 endif()
 if(MODELVIEW_BENCH)
   add_subdirectory(bench)

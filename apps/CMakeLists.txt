@@ -7,10 +7,15 @@ add_library(mv_cli STATIC cli_checks.cc match_options_file.cc)
 target_include_directories(mv_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mv_cli PUBLIC mv_match CLI11::CLI11 PRIVATE yaml-cpp)
 
+# The rendering steps `render`, `demo` and the Python module share (apps/render_common.h).
+add_library(mv_render STATIC render_common.cc)
+target_include_directories(mv_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mv_render PUBLIC mv_gl mv_view)
+
 # The `modelview` command line: one file per subcommand (apps/commands.h).
-add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc cmd_view.cc cmd_import.cc cmd_recognize.cc cmd_batch.cc render_common.cc)
+add_executable(modelview modelview_main.cc cmd_info.cc cmd_demo.cc cmd_render.cc cmd_simulate.cc cmd_match.cc cmd_view.cc cmd_import.cc cmd_recognize.cc cmd_batch.cc)
 target_include_directories(modelview PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(modelview PRIVATE mv_cli mv_gl mv_view mv_match mv_sim mv_io mv_scene CLI11::CLI11 yaml-cpp)
+target_link_libraries(modelview PRIVATE mv_cli mv_render mv_gl mv_view mv_match mv_sim mv_io mv_scene CLI11::CLI11 yaml-cpp)
 target_link_libraries(modelview PRIVATE mv_viewer)  # `modelview view` (apps/viewer)
 add_subdirectory(viewer)
 target_link_libraries(modelview PRIVATE mv_batch)  # `modelview batch` (apps/batch)

@@ -3,7 +3,6 @@
 // (sim/frame_directory.h). With --count, a dataset of varied frames. With --format
 // kitti, spinning-lidar frames in the KITTI object layout (sim/kitti_frame.h).
 #include <chrono>
-#include <future>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -125,26 +124,6 @@ SimOptions sim_options(const SimulateArgs& a) {
   return o;
 }
 
-// A dataset root may be new, empty, or a previous dataset (only frame-NNNN folders).
-void check_dataset_root(const fs::path& root) {
-  std::error_code ec;
-  if (!fs::exists(root, ec)) return;
-  if (!fs::is_directory(root, ec)) throw InputError(root.string(), "exists and is not a directory");
-  static const std::regex frame_dir(R"(^frame-\d{4,}$)");
-  for (const auto& entry : fs::directory_iterator(root)) {
-    const std::string name = entry.path().filename().string();
-    if (is_temporary_name(name)) continue;  // a killed run's; removed when its frame is written
-    if (!entry.is_directory() || !std::regex_match(name, frame_dir))
-      throw InputError(root.string(), "exists and holds other files (" + name + "); choose a new or empty folder");
-  }
-}
-
-std::string frame_name(int i) {
-  std::ostringstream s;
-  s << "frame-" << std::setw(4) << std::setfill('0') << i;
-  return s.str();
-}
-
 // A KITTI root may be new, empty, or hold only the KITTI layout's folders.
 void check_kitti_root(const fs::path& root) {
   std::error_code ec;
@@ -220,25 +199,15 @@ int run_simulate(const SimulateArgs& a) {
               << base.range_m << " m)\n";
     return 0;
   }
-  const fs::path root(a.out);
-  check_dataset_root(root);
-  fs::create_directories(root);
   const auto start = std::chrono::steady_clock::now();
-  // Frame i is written (PNG encoding, files) on a thread of its own while frame i + 1 is
-  // simulated: at most two frames are in memory, whatever --count.
-  std::future<void> writing;
-  for (int i = 0; i < a.count; ++i) {
-    const SimOptions o = dataset_frame_options(base, i);
-    SimFrame frame = simulate_frame(o, "<command line>");
-    if (writing.valid()) writing.get();  // the previous frame is on disk (or its error is thrown here)
-    writing = std::async(std::launch::async, [f = std::move(frame), dir = (root / frame_name(i)).string()] { write_frame_directory(f, dir); });
+  write_simulated_dataset(base, a.count, a.out, [&](int i) {
     const double done = double(i + 1) / a.count;
     const int bar = static_cast<int>(done * 30);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "\r[" << std::string(bar, '#') << std::string(30 - bar, '.') << "] " << (i + 1) << "/" << a.count << "  "
               << std::fixed << std::setprecision(1) << (i + 1) / secs << " frames/s" << std::flush;
-  }
-  writing.get();
+  });
+  const fs::path root(a.out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "\n";
   std::cout << "wrote " << a.count << " frames into " << root.string() << " in " << std::fixed << std::setprecision(2)

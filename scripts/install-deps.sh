@@ -20,6 +20,7 @@ packages=(
   xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin chromium
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 for arg in "$@"; do
   case "$arg" in

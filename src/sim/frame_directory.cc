@@ -6,6 +6,10 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <future>
+#include <iomanip>
+#include <regex>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <initializer_list>
 #include <string_view>
@@ -228,5 +232,46 @@ void write_frame_files(const SimFrame& frame, const fs::path& root) {
 }
 
 }  // namespace
+
+namespace {
+// A dataset root may be new, empty, or a previous dataset (only frame-NNNN folders).
+void check_dataset_root(const fs::path& root) {
+  std::error_code ec;
+  if (!fs::exists(root, ec)) return;
+  if (!fs::is_directory(root, ec)) throw InputError(root.string(), "exists and is not a directory");
+  static const std::regex frame_dir(R"(^frame-\d{4,}$)");
+  for (const auto& entry : fs::directory_iterator(root)) {
+    const std::string name = entry.path().filename().string();
+    if (is_temporary_name(name)) continue;  // a killed run's; removed when its frame is written
+    if (!entry.is_directory() || !std::regex_match(name, frame_dir))
+      throw InputError(root.string(), "exists and holds other files (" + name + "); choose a new or empty folder");
+  }
+}
+}  // namespace
+
+std::string dataset_frame_name(int index) {
+  std::ostringstream s;
+  s << "frame-" << std::setw(4) << std::setfill('0') << index;
+  return s.str();
+}
+
+void write_simulated_dataset(const SimOptions& base, int count, const std::string& root_path,
+                             const std::function<void(int)>& on_frame) {
+  if (count < 1) throw InputError(root_path, "count", "must be at least 1 (got " + std::to_string(count) + ")");
+  const fs::path root(root_path);
+  check_dataset_root(root);
+  fs::create_directories(root);
+  std::future<void> writing;
+  for (int i = 0; i < count; ++i) {
+    const SimOptions o = dataset_frame_options(base, i);
+    SimFrame frame = simulate_frame(o, root_path);
+    if (writing.valid()) writing.get();  // the previous frame is on disk (or its error is thrown here)
+    writing = std::async(std::launch::async, [f = std::move(frame), dir = (root / dataset_frame_name(i)).string()] {
+      write_frame_directory(f, dir);
+    });
+    if (on_frame) on_frame(i);
+  }
+  writing.get();
+}
 
 }  // namespace mv

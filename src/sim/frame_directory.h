@@ -17,6 +17,7 @@
 //                           depression, site_from_world, sensor poses, file encodings
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,16 @@ std::vector<std::string> frame_file_names(const SimFrame& frame);
 // old frame or the new one, never a mix; a temporary left by a killed run is removed
 // by the next. Throws InputError(path, ...) on a failed write.
 void write_frame_directory(const SimFrame& frame, const std::string& dir);
+
+// A data set of `count` frames (dataset_frame_options(base, i)) in `root`, as
+// root/frame-0000, frame-0001, ...: frame i is written (PNG encoding, files) on a
+// thread of its own while frame i + 1 is simulated, so at most two frames are in
+// memory whatever the count. `root` may be new, empty or a previous data set (only
+// frame-NNNN folders); anything else there is refused (InputError(root, ...)) and
+// left alone. `on_frame(i)` (may be empty) is called after frame i is simulated.
+void write_simulated_dataset(const SimOptions& base, int count, const std::string& root,
+                             const std::function<void(int)>& on_frame = {});
+// "frame-0007": the folder of frame i of a data set.
+std::string dataset_frame_name(int index);
 
 }  // namespace mv
