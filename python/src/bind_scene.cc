@@ -235,7 +235,8 @@ void bind_scene_class(pyb::module_& m) {
                " models)";
       });
   m.def("default_scene", &default_scene, "The built-in default: the paper's rig and the APC at 100 m (no data).");
-  m.def("preset_scene", [](const std::string& name) { return preset_scene(name); }, pyb::arg("name"));
+  m.def("preset_scene", [](const std::string& name) { return preset_scene(name); }, pyb::arg("name"),
+        "A named built-in scene ('fort-carson' is default_scene()).");
   m.def("load_model_library", &load_model_library, pyb::arg("path"), "A model library file's entries.");
 }
 
