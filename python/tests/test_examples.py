@@ -8,11 +8,13 @@ import sys
 
 import pytest
 
+import modelview
+
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
 
 
 def run(script, *args, cwd):
-    env = dict(os.environ)  # PYTHONPATH: the package under test
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(modelview.__file__).resolve().parents[1]))  # the package under test
     r = subprocess.run([sys.executable, str(EXAMPLES / script), *map(str, args)], capture_output=True, text=True,
                        timeout=600, cwd=cwd, env=env)
     assert r.returncode == 0, r.stderr[-3000:]
