@@ -10,6 +10,12 @@ void value_error(const std::string& what, const std::string& problem) {
   throw pyb::value_error(what + ": " + problem);
 }
 
+Axis axis_argument(const std::string& text, const std::string& what) {
+  const auto a = axis_from_string(text);
+  if (!a) value_error(what, "expected +x, -x, +y, -y, +z or -z, got '" + text + "'");
+  return *a;
+}
+
 namespace {
 std::string shape_text(const pyb::array& a) {
   std::ostringstream s;

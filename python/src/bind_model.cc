@@ -26,11 +26,6 @@ const char* role_name(ThermalRole r) {
   return "passive";
 }
 
-Axis axis_argument(const std::string& text, const std::string& what) {
-  const auto a = axis_from_string(text);
-  if (!a) value_error(what, "expected +x, -x, +y, -y, +z or -z, got '" + text + "'");
-  return *a;
-}
 
 }  // namespace
 

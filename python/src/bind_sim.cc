@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "geometry/error.h"
+#include "model/import.h"
 #include "py_common.h"
 #include "scene/scene.h"
 #include "sim/frame_directory.h"
@@ -12,6 +13,7 @@
 
 namespace mv::py {
 namespace {
+
 
 // A simulated frame with the models it was made of, so it can also be matched in memory.
 struct PyFrame {
@@ -41,7 +43,22 @@ void bind_options(pyb::module_& m) {
       .def_readwrite("x_m", &SimVehicle::x_m)
       .def_readwrite("z_m", &SimVehicle::z_m)
       .def_readwrite("heading_rad", &SimVehicle::heading_rad)
-      .def_readwrite("height_above_ground_m", &SimVehicle::height_above_ground_m);
+      .def_readwrite("height_above_ground_m", &SimVehicle::height_above_ground_m)
+      .def_property(
+          "up", [](const SimVehicle& v) { return std::string(to_string(v.import.up)); },
+          [](SimVehicle& v, const std::string& a) { v.import.up = axis_argument(a, "up"); },
+          "model_path's up axis ('+y' by default; Chrono meshes '+z').")
+      .def_property(
+          "forward", [](const SimVehicle& v) { return std::string(to_string(v.import.forward)); },
+          [](SimVehicle& v, const std::string& a) { v.import.forward = axis_argument(a, "forward"); },
+          "model_path's forward (nose) axis, '+x' by default.")
+      .def_property(
+          "metres_per_unit", [](const SimVehicle& v) { return v.import.metres_per_unit; },
+          [](SimVehicle& v, double m) {
+            if (!(m > 0 && std::isfinite(m))) value_error("metres_per_unit", "must be positive and finite");
+            v.import.metres_per_unit = m;
+          },
+          "model_path's unit in metres (0.0254 for inches).");
   pyb::class_<SimOptions>(m, "SimOptions",
                           "What to simulate (sim/options.h); keyword arguments set fields by name. Assign vehicles as\n"
                           "a whole list (items are copies). validate() raises InputError naming the field.")

@@ -16,6 +16,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "model/import.h"
+
 namespace mv::py {
 namespace pyb = pybind11;
 
@@ -73,6 +75,9 @@ std::string option_text(const pyb::handle& value);
 // A nested dict of options flattened to dotted keys ({"coarse": {"blur_px": 2}} gives
 // "coarse.blur_px"), values as option_text; TypeError for a key that is not a str.
 std::vector<std::pair<std::string, std::string>> flatten_options(const pyb::dict& d, const std::string& prefix = "");
+
+// An axis from text ("+z"); ValueError naming `what` otherwise.
+Axis axis_argument(const std::string& text, const std::string& what);
 
 // Raises ValueError(what + ": " + problem).
 [[noreturn]] void value_error(const std::string& what, const std::string& problem);
