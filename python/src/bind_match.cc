@@ -3,6 +3,7 @@
 // progress callback, cancel from another thread, the GIL released while it runs; and
 // one match-error evaluation (eq 9-15) for scripts that probe the objective.
 #include <atomic>
+#include <optional>
 #include <mutex>
 
 #include <pybind11/eigen.h>
@@ -205,9 +206,13 @@ void bind_run(pyb::module_& m) {
               return d;
             });
           };
+        // Copies, so another Python thread may change the originals while this runs.
+        const Scene scene_copy = scene;
+        const std::optional<SceneData> data_copy = data ? std::optional<SceneData>(*data) : std::nullopt;
         {
           pyb::gil_scoped_release release;
-          out->result = data ? run_match(scene, *data, o, sink, relay.flag()) : run_match(scene, o, sink, relay.flag());
+          out->result = data_copy ? run_match(scene_copy, *data_copy, o, sink, relay.flag())
+                                  : run_match(scene_copy, o, sink, relay.flag());
         }
         relay.rethrow();
         return out;
@@ -226,10 +231,10 @@ void bind_run(pyb::module_& m) {
       "ladar_dy (m), color_su_scale, color_sv_scale.")
       .def(pyb::init([](const Scene& scene, const std::shared_ptr<SceneData>& data, const pyb::object& options) {
              const MatchOptions o = match_options_argument(options);
+             const Scene scene_copy = scene;
+             const std::optional<SceneData> data_copy = data ? std::optional<SceneData>(*data) : std::nullopt;
              pyb::gil_scoped_release release;
-             if (data) return std::make_shared<ErrorFunction>(scene, *data, o);
-             const SceneData loaded = load_scene_data(scene);
-             return std::make_shared<ErrorFunction>(scene, loaded, o);
+             return std::make_shared<ErrorFunction>(scene_copy, data_copy ? *data_copy : load_scene_data(scene_copy), o);
            }),
            pyb::arg("scene"), pyb::arg("data") = nullptr, pyb::arg("options") = pyb::none())
       .def(

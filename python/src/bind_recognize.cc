@@ -1,6 +1,8 @@
 // python/src/bind_recognize.cc: recognition (match/recognize_scene.h, `modelview
 // recognize`): which library model is where in a scene, ranked, with verdicts.
 // Frames: W, metres; headings radians.
+#include <optional>
+
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -115,12 +117,13 @@ void bind_recognize(pyb::module_& m) {
               return d;
             });
           };
+        const std::optional<SceneData> data_copy = data ? std::optional<SceneData>(*data) : std::nullopt;  // see match
         {
           pyb::gil_scoped_release release;
           out->entries = model_library_entries(spec);
           const std::vector<Model> models = load_library_models(out->entries, spec);
-          const SceneData loaded = data ? SceneData{} : load_scene_data(scene);
-          out->recognition = recognize_in_scene(scene, data ? *data : loaded, out->entries, models, o, monitor);
+          const SceneData loaded = data_copy ? SceneData{} : load_scene_data(out->scene);
+          out->recognition = recognize_in_scene(out->scene, data_copy ? *data_copy : loaded, out->entries, models, o, monitor);
         }
         relay.rethrow();
         return out;

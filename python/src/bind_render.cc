@@ -2,6 +2,7 @@
 // rendered headless (EGL) to a numpy image, as `modelview render` does.
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -66,12 +67,14 @@ pyb::object render_display(PyRenderer& r, const SceneViews& views, const std::st
   if (!height.is_none()) o.height = height.cast<int>();
   if (o.width < 1 || o.height < 1 || o.width > 8192 || o.height > 8192)
     value_error("width/height", "each must be within [1, 8192] pixels");
+  // The display is built with the GIL held (another thread may move the views' rig);
+  // the GL drawing, which reads the display alone, without it.
+  const Display d = views.build(name, o);
+  auto [w, h] = app::output_size(d, o);
+  if (!width.is_none() && !height.is_none()) w = o.width, h = o.height;
   cv::Mat image;
   {
     pyb::gil_scoped_release release;
-    const Display d = views.build(name, o);
-    auto [w, h] = app::output_size(d, o);
-    if (!width.is_none() && !height.is_none()) w = o.width, h = o.height;
     std::lock_guard lock(r.mutex);
     image = r.renderer.render(d, w, h);
   }
@@ -97,8 +100,11 @@ void bind_render(pyb::module_& m) {
   pyb::class_<SceneViews, std::shared_ptr<SceneViews>>(
       m, "Views", "Every display of one scene: loads its data once and predicts the model's features for the rig.")
       .def(pyb::init([](const Scene& scene, const std::shared_ptr<SceneData>& data) {
+             Scene scene_copy = scene;
+             std::optional<SceneData> data_copy = data ? std::optional<SceneData>(*data) : std::nullopt;
              pyb::gil_scoped_release release;
-             return data ? std::make_shared<SceneViews>(scene, *data) : std::make_shared<SceneViews>(scene);
+             return data_copy ? std::make_shared<SceneViews>(std::move(scene_copy), std::move(*data_copy))
+                              : std::make_shared<SceneViews>(std::move(scene_copy));
            }),
            pyb::arg("scene"), pyb::arg("data") = nullptr)
       .def("unavailable_reason", &SceneViews::unavailable_reason, pyb::arg("display"),
@@ -106,10 +112,7 @@ void bind_render(pyb::module_& m) {
       .def_property_readonly("rig", &SceneViews::rig)
       .def(
           "set_rig",
-          [](SceneViews& v, const Rig& rig) {
-            pyb::gil_scoped_release release;
-            v.set_rig(rig);
-          },
+          [](SceneViews& v, const Rig& rig) { v.set_rig(rig); },  // with the GIL: renders build from it
           pyb::arg("rig"), "Moves the rig (pose, offsets) and re-predicts the features.")
       .def_property_readonly("model_depth", &SceneViews::model_depth, "The primary model's depth, colour frame, metres.");
 

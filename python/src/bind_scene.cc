@@ -226,8 +226,9 @@ void bind_scene_class(pyb::module_& m) {
       .def(
           "save",
           [](const Scene& s, const std::string& path) {
+            const Scene copy = s;  // another thread may edit s meanwhile
             pyb::gil_scoped_release release;
-            save_scene(s, path);
+            save_scene(copy, path);
           },
           pyb::arg("path"), "Writes the scene atomically; relative paths are rewritten for the new folder.")
       .def("__repr__", [](const Scene& s) {
@@ -333,8 +334,9 @@ void bind_scene_data(pyb::module_& m) {
   m.def(
       "load_scene_data",
       [](const Scene& scene) {
+        const Scene copy = scene;
         pyb::gil_scoped_release release;
-        return std::make_shared<SceneData>(load_scene_data(scene));
+        return std::make_shared<SceneData>(load_scene_data(copy));
       },
       pyb::arg("scene"), "Loads every model and data file of the scene (InputError naming the file that fails).");
 }

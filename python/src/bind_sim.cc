@@ -160,7 +160,7 @@ void bind_frame(pyb::module_& m) {
 
   m.def(
       "simulate",
-      [](const SimOptions& options) {
+      [](SimOptions options) {  // by value: another thread may change the caller's meanwhile
         auto f = std::make_shared<PyFrame>();
         pyb::gil_scoped_release release;
         f->models = load_vehicle_models(options, "<argument>");
@@ -170,7 +170,7 @@ void bind_frame(pyb::module_& m) {
       pyb::arg("options") = SimOptions{}, "Simulates one frame of the paper's rig (colour, FLIR, LADAR) with its truth.");
   m.def(
       "simulate_dataset",
-      [](const SimOptions& base, int count, const std::string& root, const pyb::object& progress) {
+      [](SimOptions base, int count, const std::string& root, const pyb::object& progress) {
         validate(base, "<argument>");
         std::function<void(int)> on_frame;
         if (!progress.is_none())
