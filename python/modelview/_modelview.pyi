@@ -818,10 +818,11 @@ does: writes scene_path (and each labelled vehicle's box as boxes/N_CLASS.obj be
 model for its class when a library file is given) and returns the scene."""
 def import_nuscenes(info_json: str, scene_path: str, library: Any = ...) -> Scene:
     """A nuScenes sample (its info JSON: the lidar sweep, six cameras, boxes) imported as import_kitti does."""
-def load_model(path: str, up: Any = ..., forward: Any = ..., metres_per_unit: Any = ..., recentre: bool = ..., object: str = ...) -> Model:
+def load_model(path: str, up: Any = ..., forward: Any = ..., metres_per_unit: Any = ..., recentre: bool = ..., object: str = ..., cache_dir: Any = ...) -> Model:
     """A model from a mesh file (OBJ, PLY, STL, glTF, ... through assimp) or a BRL-CAD .asc database
 (object: the top object to evaluate). up/forward: the file's axes ('+z', ...; the format's defaults
-otherwise); metres_per_unit: 0.0254 for inches. InputError naming the file for anything unreadable."""
+otherwise); metres_per_unit: 0.0254 for inches; cache_dir: where evaluated BRL-CAD booleans are kept
+(default ~/.cache/modelview/brlcad; '' for none). InputError naming the file for anything unreadable."""
 def load_model_library(path: str) -> List[ModelEntry]:
     """A model library file's entries."""
 def load_scene_data(scene: Scene) -> SceneData:

@@ -125,7 +125,7 @@ void bind_model(pyb::module_& m) {
   m.def(
       "load_model",
       [](const std::string& path, const pyb::object& up, const pyb::object& forward, const pyb::object& metres_per_unit,
-         bool recentre, const std::string& object) {
+         bool recentre, const std::string& object, const pyb::object& cache_dir) {
         ImportOptions o = import_defaults_for(path);
         if (!up.is_none()) o.up = axis_argument(up.cast<std::string>(), "up");
         if (!forward.is_none()) o.forward = axis_argument(forward.cast<std::string>(), "forward");
@@ -136,14 +136,17 @@ void bind_model(pyb::module_& m) {
         }
         o.recentre = recentre;
         o.object = object;
+        if (!cache_dir.is_none()) o.brlcad_cache_dir = cache_dir.cast<std::string>();
         pyb::gil_scoped_release release;
         return std::make_shared<Model>(load_model_file(path, o));
       },
       pyb::arg("path"), pyb::arg("up") = pyb::none(), pyb::arg("forward") = pyb::none(),
       pyb::arg("metres_per_unit") = pyb::none(), pyb::arg("recentre") = false, pyb::arg("object") = "",
+      pyb::arg("cache_dir") = pyb::none(),
       "A model from a mesh file (OBJ, PLY, STL, glTF, ... through assimp) or a BRL-CAD .asc database\n"
       "(object: the top object to evaluate). up/forward: the file's axes ('+z', ...; the format's defaults\n"
-      "otherwise); metres_per_unit: 0.0254 for inches. InputError naming the file for anything unreadable.");
+      "otherwise); metres_per_unit: 0.0254 for inches; cache_dir: where evaluated BRL-CAD booleans are kept\n"
+      "(default ~/.cache/modelview/brlcad; '' for none). InputError naming the file for anything unreadable.");
   m.def(
       "reduce_model",
       [](const Model& model, double footprint_m, double tolerance_footprints, double min_part_footprints) {

@@ -37,3 +37,12 @@ def test_plot_accuracy_writes_its_figure(tmp_path):
     out = run("plot_accuracy.py", png, 1, cwd=tmp_path)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
     assert re.search(r"success \d+% of 4 frames", out), out
+
+
+def test_the_readme_shows_the_first_example_as_it_is():
+    readme = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"## Python\n.*?```python\n(.*?)```", readme, re.S)
+    assert block, "README.md has no Python example"
+    script = (EXAMPLES / "simulate_and_match.py").read_text(encoding="utf-8")
+    code = script.split('"""', 2)[2].lstrip("\n")  # after the module docstring
+    assert block.group(1) == code

@@ -100,3 +100,16 @@ def test_batch_results_come_back_as_arrays_in_the_data_sets_order(tmp_path, mode
         mv.batch_results(str(out))
     with pytest.raises(mv.InputError, match="cannot read"):
         mv.batch_results(str(tmp_path / "nowhere"))
+
+
+def test_the_shared_nuscenes_sample_imports_six_cameras_and_its_sweep(shared_dir, tmp_path):
+    info = shared_dir / "data" / "nuscenes-sample" / "sample_info.json"
+    if not info.exists():
+        pytest.skip("no nuScenes sample in the shared data")
+    scene = mv.import_nuscenes(str(info), str(tmp_path / "scene.yaml"))
+    kinds = [scene.rig().sensor(n).kind for n in scene.sensor_names]
+    assert kinds.count(mv.SensorKind.color) == 6 and kinds.count(mv.SensorKind.range) == 1
+    data = mv.load_scene_data(scene)
+    cloud = next(iter(data.clouds.values()))
+    direct = mv.read_point_cloud(scene.data_file(scene.sensor_names[kinds.index(mv.SensorKind.range)]))
+    np.testing.assert_array_equal(cloud["points"], direct["points"])

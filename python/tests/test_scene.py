@@ -130,3 +130,31 @@ def test_scene_data_views_share_the_loaded_buffers(tmp_path, frame):
     assert np.abs(r[ok] - frame.range_m[ok]).max() < 0.01  # 16-bit raw counts: 8 cm steps at most
     assert len(data.models) == 1 and data.models[0].name
     assert os.path.samefile(scene.data_file("color"), tmp_path / "f" / "color.png")
+
+
+BRLCAD_DB = """title {two parts}
+units mm
+put {hull.s} arb8 V1 {0 0 0} V2 {4000 0 0} V3 {4000 2000 0} V4 {0 2000 0} V5 {0 0 1000} V6 {4000 0 1000} V7 {4000 2000 1000} V8 {0 2000 1000}
+put {wheel.s} tor V {1000 -100 400} H {0 1 0} r_a 300 r_h 100
+put {hull.r} comb region yes tree {l hull.s}
+attr set {hull.r} {region} {R} {region_id} {1001} {rgb} {255/0/0}
+put {wheel.r} comb region yes tree {l wheel.s}
+put {vehicle} comb region no tree {u {l hull.r} {l wheel.r}}
+"""
+
+
+def test_a_brlcad_database_loads_its_regions_as_parts_in_metres(tmp_path):
+    path = tmp_path / "two.asc"
+    path.write_text(BRLCAD_DB)
+    model = mv.load_model(str(path), object="vehicle", cache_dir="")
+    names = [s["name"] for s in model.surfaces]
+    assert "hull.r" in names and "wheel.r" in names
+    hull = model.surfaces[names.index("hull.r")]
+    assert hull["albedo"][0] > 0.9 and hull["albedo"][1] < 0.05  # rgb 255/0/0
+    # BRL-CAD is +z up, mm: the 4000 x 2000 x 1000 mm box is 4 m long and 1 m high in the model frame (+y up).
+    assert model.size[0] == pytest.approx(4.0, abs=1e-6)
+    assert model.size[1] == pytest.approx(1.0, abs=1e-6)
+    # The torus (axis +y, centre at y = -100 mm, tube radius 100 mm) reaches y = -200 mm: 2.2 m across.
+    assert model.size[2] == pytest.approx(2.2, abs=0.01)
+    with pytest.raises(mv.InputError, match="nothing"):
+        mv.load_model(str(path), object="nothing", cache_dir="")
