@@ -113,3 +113,23 @@ def test_the_shared_nuscenes_sample_imports_six_cameras_and_its_sweep(shared_dir
     cloud = next(iter(data.clouds.values()))
     direct = mv.read_point_cloud(scene.data_file(scene.sensor_names[kinds.index(mv.SensorKind.range)]))
     np.testing.assert_array_equal(cloud["points"], direct["points"])
+
+
+def test_batch_results_on_random_and_mangled_files_only_ever_raise_input_error(tmp_path):
+    rng = np.random.default_rng(4)
+    good = "frame,id,status,success,err_position_m\n0,a,ok,true,0.1\n1,\"b,c\",failed,false,\n"
+    for i in range(300):
+        if i % 2:
+            data = rng.integers(0, 256, int(rng.integers(0, 400)), dtype=np.uint8).tobytes()
+        else:
+            b = bytearray(good.encode())
+            for _ in range(int(rng.integers(1, 6))):
+                b[int(rng.integers(len(b)))] = int(rng.choice([0, 10, 34, 44, 0xFF]))
+            data = bytes(b)
+        (tmp_path / "results.csv").write_bytes(data)
+        try:
+            columns = mv.batch_results(str(tmp_path))
+        except mv.InputError as e:
+            assert "results.csv" in str(e)
+            continue
+        assert len({len(v) for v in columns.values()}) <= 1  # every column as long as the others
