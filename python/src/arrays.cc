@@ -73,6 +73,21 @@ cv::Mat mat_from_array(const pyb::array& array, int cv_type, const std::string& 
   return view.clone();
 }
 
+pyb::array range_view(const RangeImage& r, pyb::handle owner) {
+  return pyb::array_t<float>({r.height, r.width},
+                             {static_cast<pyb::ssize_t>(r.width * sizeof(float)), static_cast<pyb::ssize_t>(sizeof(float))},
+                             r.range_m.data(), owner);
+}
+
+pyb::dict cloud_views(const PointCloud& c, pyb::handle owner) {
+  pyb::dict d;
+  d["points"] = record_view<float>(c.points.data(), c.points.size(), sizeof(Eigen::Vector3f), 0, 3, owner);
+  d["intensity"] = record_view<float>(c.intensity.data(), c.intensity.size(), sizeof(float), 0, 0, owner);
+  d["ring"] = record_view<int>(c.ring.data(), c.ring.size(), sizeof(int), 0, 0, owner);
+  d["time_s"] = record_view<double>(c.time_s.data(), c.time_s.size(), sizeof(double), 0, 0, owner);
+  return d;
+}
+
 namespace {
 template <int Cols>
 std::vector<Eigen::Matrix<double, Cols, 1>> rows_of(

@@ -17,14 +17,9 @@ namespace {
 pyb::dict cloud_arrays(PointCloud cloud) {
   auto owned = std::make_shared<PointCloud>(std::move(cloud));
   pyb::capsule owner(new std::shared_ptr<PointCloud>(owned), [](void* p) { delete static_cast<std::shared_ptr<PointCloud>*>(p); });
-  const PointCloud& c = *owned;
-  pyb::dict d;
-  d["points"] = record_view<float>(c.points.data(), c.points.size(), sizeof(Eigen::Vector3f), 0, 3, owner);
-  d["intensity"] = record_view<float>(c.intensity.data(), c.intensity.size(), sizeof(float), 0, 0, owner);
-  d["ring"] = record_view<int>(c.ring.data(), c.ring.size(), sizeof(int), 0, 0, owner);
-  d["time_s"] = record_view<double>(c.time_s.data(), c.time_s.size(), sizeof(double), 0, 0, owner);
-  d["dropped_non_finite"] = c.dropped_non_finite;
-  d["cloud_from_sensor"] = c.cloud_from_sensor;
+  pyb::dict d = cloud_views(*owned, owner);
+  d["dropped_non_finite"] = owned->dropped_non_finite;
+  d["cloud_from_sensor"] = owned->cloud_from_sensor;
   return d;
 }
 

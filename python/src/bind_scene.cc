@@ -241,15 +241,6 @@ void bind_scene_class(pyb::module_& m) {
   m.def("load_model_library", &load_model_library, pyb::arg("path"), "A model library file's entries.");
 }
 
-pyb::dict cloud_dict(const PointCloud& c, pyb::handle owner) {
-  pyb::dict d;
-  d["points"] = record_view<float>(c.points.data(), c.points.size(), sizeof(Eigen::Vector3f), 0, 3, owner);
-  d["intensity"] = record_view<float>(c.intensity.data(), c.intensity.size(), sizeof(float), 0, 0, owner);
-  d["ring"] = record_view<int>(c.ring.data(), c.ring.size(), sizeof(int), 0, 0, owner);
-  d["time_s"] = record_view<double>(c.time_s.data(), c.time_s.size(), sizeof(double), 0, 0, owner);
-  return d;
-}
-
 void bind_scene_data(pyb::module_& m) {
   using DataPtr = std::shared_ptr<SceneData>;
   pyb::class_<SceneData, DataPtr>(m, "SceneData",
@@ -277,12 +268,7 @@ void bind_scene_data(pyb::module_& m) {
           "ranges",
           [](const DataPtr& d) {
             pyb::dict out;
-            for (const auto& [name, r] : d->ranges) {
-              pyb::array_t<float> a({r.height, r.width}, {static_cast<pyb::ssize_t>(r.width * sizeof(float)),
-                                                          static_cast<pyb::ssize_t>(sizeof(float))},
-                                    r.range_m.data(), pyb::cast(d));
-              out[pyb::str(name)] = a;
-            }
+            for (const auto& [name, r] : d->ranges) out[pyb::str(name)] = range_view(r, pyb::cast(d));
             return out;
           },
           "{sensor name: (h, w) float32 range in metres, NaN = no return}, views.")
@@ -290,7 +276,7 @@ void bind_scene_data(pyb::module_& m) {
           "clouds",
           [](const DataPtr& d) {
             pyb::dict out;
-            for (const auto& [name, c] : d->clouds) out[pyb::str(name)] = cloud_dict(c, pyb::cast(d));
+            for (const auto& [name, c] : d->clouds) out[pyb::str(name)] = cloud_views(c, pyb::cast(d));
             return out;
           },
           "{sensor name: {points (n, 3) float32 in the lidar's frame (metres), intensity, ring, time_s}}, read-only views.")

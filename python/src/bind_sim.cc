@@ -103,12 +103,6 @@ SceneData frame_data(const PyFrame& f) {
   return d;
 }
 
-pyb::array range_view(const RangeImage& r, pyb::handle owner) {
-  return pyb::array_t<float>({r.height, r.width},
-                             {static_cast<pyb::ssize_t>(r.width * sizeof(float)), static_cast<pyb::ssize_t>(sizeof(float))},
-                             r.range_m.data(), owner);
-}
-
 void bind_frame(pyb::module_& m) {
   using FramePtr = std::shared_ptr<PyFrame>;
   pyb::class_<PyFrame, FramePtr>(m, "SimFrame",

@@ -17,6 +17,8 @@
 #include <pybind11/pybind11.h>
 
 #include "model/import.h"
+#include "sensor/point_cloud.h"
+#include "sensor/range_image.h"
 
 namespace mv::py {
 namespace pyb = pybind11;
@@ -56,6 +58,13 @@ pyb::array_t<T> record_view(const void* base_ptr, std::size_t n, std::size_t str
   a.attr("flags").attr("writeable") = false;
   return a;
 }
+
+// A range image as an (h, w) float32 view (metres, NaN = no return), `owner` kept alive; writable.
+pyb::array range_view(const RangeImage& image, pyb::handle owner);
+// A cloud's per-point fields as read-only views, `owner` kept alive: points (n, 3)
+// float32 (metres, the cloud's frame), intensity (n,), ring (n,) and time_s (n,), each
+// empty when the cloud has none.
+pyb::dict cloud_views(const PointCloud& cloud, pyb::handle owner);
 
 // (n, 3) float64 points from any array-like of that shape; ValueError naming `what`
 // otherwise (NaN entries are passed on: the callee says what they give).
