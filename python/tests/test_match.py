@@ -63,25 +63,35 @@ def test_progress_reports_each_step_and_an_exception_there_cancels_the_match(sav
     assert time.perf_counter() - t0 < 10
 
 
-def test_a_cancel_from_another_thread_ends_the_match_and_the_gil_is_free_meanwhile(saved):
+def test_the_gil_is_free_while_a_match_runs(saved):
+    scene = mv.Scene.load(str(saved))
+    worker = threading.Thread(target=lambda: mv.match(scene, PERTURB))
+    ticks = 0
+    worker.start()
+    while worker.is_alive():  # C++ holding the GIL would give this loop no turn until it returned
+        ticks += 1
+    assert ticks > 1000
+
+
+def test_a_cancel_from_another_thread_ends_the_match(saved):
     scene = mv.Scene.load(str(saved))
     token = mv.CancelToken()
+    started = threading.Event()
     done = {}
-    ticks = 0
 
     def run():
-        done["result"] = mv.match(scene, {"init": "perturb", "seed": 5, "restarts.count": 3}, cancel=token)
+        done["result"] = mv.match(scene, {"init": "perturb", "seed": 5, "restarts.count": 3}, cancel=token,
+                                  progress=lambda step: started.set())
 
     worker = threading.Thread(target=run)
     worker.start()
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 0.3:  # this thread runs Python while the match runs
-        ticks += 1
+    assert started.wait(timeout=60)  # the search's first step: most of it is still to come
     token.cancel()
     worker.join(timeout=60)
     assert not worker.is_alive()
-    assert ticks > 1000
     assert token.cancelled and done["result"].cancelled
+    full = mv.match(scene, {"init": "perturb", "seed": 5, "restarts.count": 3})
+    assert done["result"].evaluations < full.evaluations
 
 
 def test_options_come_as_dicts_or_files_and_bad_ones_are_named(tmp_path):
