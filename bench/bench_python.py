@@ -68,8 +68,9 @@ def main():
     baseline = sys.argv[1]
     rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 2
     rng = np.random.default_rng(90210)  # held out: no test or tuning used it
-    print("| vehicle | predict C++ / Python (us) | overhead (us) | empty call C++ / Python (us) | overhead (us) "
-          "| evaluation C++ / Python (us) | ratio | match C++ / Python (s, sum of 3) | ratio |")
+    print("| vehicle | predict C++ (result reused / fresh) / Python (us) | overhead on fresh (us) "
+          "| empty call C++ / Python (us) | overhead (us) | evaluation C++ / Python (us) | ratio "
+          "| match C++ / Python (s, sum of 3) | ratio |")
     print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for name, vehicle in vehicles():
@@ -86,11 +87,12 @@ def main():
                 cpp.append(json.loads(out))
                 py.append(python_side(scene_path))
             best = lambda runs, key: min(r[key] if key != "match_s" else sum(r[key]) for r in runs)  # noqa: E731
-            c = {k: best(cpp, k) for k in ("predict_s", "predict_empty_s", "evaluate_s", "match_s")}
+            c = {k: best(cpp, k) for k in ("predict_s", "predict_fresh_s", "predict_empty_s", "evaluate_s", "match_s")}
             p = {k: best(py, k) for k in ("predict_s", "predict_empty_s", "evaluate_s", "match_s")}
             us = 1e6
             print(f"| {name} ({cpp[0]['edges']} runs, {o.range_m:.0f} m) "
-                  f"| {c['predict_s'] * us:.1f} / {p['predict_s'] * us:.1f} | {(p['predict_s'] - c['predict_s']) * us:+.2f} "
+                  f"| {c['predict_s'] * us:.1f} / {c['predict_fresh_s'] * us:.1f} / {p['predict_s'] * us:.1f} "
+                  f"| {(p['predict_s'] - c['predict_fresh_s']) * us:+.2f} "
                   f"| {c['predict_empty_s'] * us:.2f} / {p['predict_empty_s'] * us:.2f} "
                   f"| {(p['predict_empty_s'] - c['predict_empty_s']) * us:+.2f} "
                   f"| {c['evaluate_s'] * us:.0f} / {p['evaluate_s'] * us:.0f} | {p['evaluate_s'] / c['evaluate_s']:.3f} "

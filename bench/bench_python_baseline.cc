@@ -1,8 +1,9 @@
 // bench_python_baseline: the C++ side of bench/bench_python.py (docs/python.md). The
 // same calls the Python module makes, from C++, on a saved scene, timed the same way:
 //   predict    FeaturePredictor::predict_edges for the colour camera at the scene's pose
-//              (one workspace, the result reused), and for a pose behind the camera
-//              (nothing to predict: the call's own cost)
+//              (one workspace; the result reused, and a fresh result each call as the
+//              module makes), and for a pose behind the camera (nothing to predict:
+//              the call's own cost)
 //   evaluate   one match-error evaluation (MatchError::evaluate) at the scene's pose
 //   match      run_match from a perturbed start, seeds 1..M
 // Prints one JSON object: per-call seconds (the median of `repeats` loops of n calls).
@@ -61,6 +62,11 @@ int main(int argc, char** argv) try {
     predictor.predict_edges(k, sensor_from_world, world_from_model, {}, workspace, out);
   });
   const std::size_t edges = out.edges.size();
+  // A fresh result each call, as the module makes (Python may keep the previous one).
+  const double predict_fresh_s = median_per_call(n_predict, repeats, [&](int) {
+    mv::PredictedEdges fresh;
+    predictor.predict_edges(k, sensor_from_world, world_from_model, {}, workspace, fresh);
+  });
   const double predict_empty_s = median_per_call(n_predict * 10, repeats, [&](int) {
     predictor.predict_edges(k, sensor_from_world, behind, {}, workspace, out);
   });
@@ -88,8 +94,9 @@ int main(int argc, char** argv) try {
     match_s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     sink += r.search.terms.total;
   }
-  std::printf("{\"predict_s\": %.9g, \"predict_empty_s\": %.9g, \"edges\": %zu, \"evaluate_s\": %.9g, \"match_s\": [",
-              predict_s, predict_empty_s, edges, evaluate_s);
+  std::printf("{\"predict_s\": %.9g, \"predict_fresh_s\": %.9g, \"predict_empty_s\": %.9g, \"edges\": %zu, "
+              "\"evaluate_s\": %.9g, \"match_s\": [",
+              predict_s, predict_fresh_s, predict_empty_s, edges, evaluate_s);
   for (std::size_t i = 0; i < match_s.size(); ++i) std::printf("%s%.9g", i ? ", " : "", match_s[i]);
   std::printf("], \"checksum\": %.6g}\n", sink);
   return 0;

@@ -23,6 +23,10 @@ struct Predictor {
   FeaturePredictor predictor;
   PredictionWorkspace workspace;
   std::mutex mutex;
+  // The last surface sample count: each call's fresh result (Python may keep the previous
+  // one) reserves that much, so it is not grown by repeated reallocation (predict_edges
+  // reserves its own).
+  std::size_t last_samples = 0;
 };
 
 template <typename Member>
@@ -122,7 +126,9 @@ void bind_predictor(pyb::module_& m) {
             auto out = std::make_shared<SampledSurface>();
             pyb::gil_scoped_release release;
             std::lock_guard lock(p.mutex);
+            out->samples.reserve(p.last_samples);
             p.predictor.sample_surface(range_sensor, range_from_world, world_from_model, SurfaceSampleOptions{}, p.workspace, *out);
+            p.last_samples = out->samples.size();
             return out;
           },
           pyb::arg("range_sensor"), pyb::arg("range_from_world"), pyb::arg("world_from_model") = Rigid3(),

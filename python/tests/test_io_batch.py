@@ -133,3 +133,33 @@ def test_batch_results_on_random_and_mangled_files_only_ever_raise_input_error(t
             assert "results.csv" in str(e)
             continue
         assert len({len(v) for v in columns.values()}) <= 1  # every column as long as the others
+
+
+def test_a_pcd_cloud_with_a_camera_projects_its_points_into_the_image(shared_dir, tmp_path):
+    d = shared_dir / "data" / "lidar-camera-pjlab" / "auto_calib"
+    if not d.is_dir():
+        pytest.skip("no lidar-camera frame in the shared data")
+    scene = mv.import_cloud_with_camera(str(d / "calib.pcd"), str(d / "calib.png"), str(d / "center_camera-intrinsic.json"),
+                                        str(d / "top_center_lidar-to-center_camera-extrinsic.json"),
+                                        str(tmp_path / "scene.yaml"))
+    rig = scene.rig()
+    cam = rig.sensor_names[0]
+    k = rig.sensor(cam).model
+    cloud = mv.read_point_cloud(str(d / "calib.pcd"))["points"].astype(float)
+    # The camera from the lidar through the rig (eq 5), applied to the sweep; the points
+    # in front must fall on the image in good number (the extrinsic is calibrated).
+    cam_from_lidar = rig.sensor_from_sensor(cam, rig.sensor_names[1])
+    p = cam_from_lidar.apply(cloud[np.isfinite(cloud).all(axis=1)])
+    uv = k.project(p[p[:, 2] > 1])
+    inside = (uv[:, 0] >= 0) & (uv[:, 0] < k.width) & (uv[:, 1] >= 0) & (uv[:, 1] < k.height)
+    assert inside.sum() > 1000
+
+
+def test_the_python_error_is_the_command_lines_message(tmp_path, modelview_exe):
+    path = tmp_path / "bad.yaml"
+    path.write_text(mv.default_scene().to_yaml().replace("su: ", "su: -", 1))
+    with pytest.raises(mv.InputError) as e:
+        mv.Scene.load(str(path))
+    r = subprocess.run([modelview_exe, "info", str(path)], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert f"error: {e.value}" in r.stderr
