@@ -231,9 +231,6 @@ void write_frame_files(const SimFrame& frame, const fs::path& root) {
   save_scene(frame_scene(frame, path(kSceneFile)), path(kSceneFile));
 }
 
-}  // namespace
-
-namespace {
 // A dataset root may be new, empty, or a previous dataset (only frame-NNNN folders).
 void check_dataset_root(const fs::path& root) {
   std::error_code ec;
