@@ -7,7 +7,7 @@ behind the camera (the call's own cost), one match-error evaluation, and whole m
 from perturbed starts. Rounds alternate C++ and Python; each figure is the best round's
 median.
 
-    PYTHONPATH=build/python python3 bench/bench_python.py build/bench/bench_python_baseline [rounds]
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_python.py build/bench/bench_python_baseline [rounds]
 """
 import json
 import pathlib

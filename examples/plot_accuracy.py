@@ -1,7 +1,7 @@
 """Match accuracy against range: simulated frames at several ranges and headings, each
 matched from a perturbed start, plotted with matplotlib (Debian's python3-matplotlib).
 
-    PYTHONPATH=build/python python3 examples/plot_accuracy.py accuracy.png [frames per range]
+    PYTHONPATH=build/python /usr/bin/python3 examples/plot_accuracy.py accuracy.png [frames per range]
 """
 import sys
 

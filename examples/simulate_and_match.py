@@ -1,6 +1,6 @@
 """Simulate a frame, start a match from a perturbed pose, and print how far it ends from the truth.
 
-    PYTHONPATH=build/python python3 examples/simulate_and_match.py
+    PYTHONPATH=build/python /usr/bin/python3 examples/simulate_and_match.py
 """
 import numpy as np
 

@@ -2,7 +2,7 @@
 from its own signatures and docstrings (pybind11 puts the signature on the first line
 of each docstring). Run it after changing a binding:
 
-    PYTHONPATH=build/python python3 python/tools/make_stubs.py python/modelview/_modelview.pyi
+    PYTHONPATH=build/python /usr/bin/python3 python/tools/make_stubs.py python/modelview/_modelview.pyi
 
 tests/test_stubs.py checks that the committed stubs are what this writes."""
 
