@@ -10,6 +10,16 @@ import modelview as mv
 LIBRARY = ["builtin:apc", "builtin:tank", "builtin:truck"]
 
 
+def near_edges(pixels_uv, edges, within_px):
+    """The share of pixels within `within_px` of a predicted edge segment."""
+    a, b = edges.a_pixel, edges.b_pixel
+    ab = b - a
+    t = np.einsum("pk,ek->pe", pixels_uv, ab) - np.einsum("ek,ek->e", a, ab)[None, :]
+    t = np.clip(t / np.maximum(np.einsum("ek,ek->e", ab, ab), 1e-12)[None, :], 0, 1)
+    closest = a[None, :, :] + t[:, :, None] * ab[None, :, :]
+    return np.mean(np.min(np.linalg.norm(closest - pixels_uv[:, None, :], axis=2), axis=1) < within_px)
+
+
 def test_recognition_names_the_simulated_vehicle_and_reports_its_search(frame):
     events = []
     lock = threading.Lock()
@@ -66,14 +76,7 @@ def test_image_displays_show_the_frames_pixels_and_overlays_change_only_edge_pix
     rig = frame.rig
     edges = mv.Predictor(mv.builtin_model("apc")).predict_edges(rig.sensor("color").model,
                                                                rig.sensor_from_world("color"), frame.world_from_model[0])
-    a, b = edges.a_pixel, edges.b_pixel
-    p = changed[:, ::-1].astype(float)  # (u, v)
-    ab = b - a
-    t = np.clip(np.einsum("pk,ek->pe", p, ab) - np.einsum("ek,ek->e", a, ab)[None, :], 0, None)
-    t = np.minimum(t / np.maximum(np.einsum("ek,ek->e", ab, ab), 1e-12)[None, :], 1)
-    closest = a[None, :, :] + t[:, :, None] * ab[None, :, :]
-    dist = np.min(np.linalg.norm(closest - p[:, None, :], axis=2), axis=1)
-    assert np.mean(dist < 3.0) > 0.9  # the overlay draws the predicted edges, nothing else
+    assert near_edges(changed[:, ::-1].astype(float), edges, 3.0) > 0.9  # the overlay draws the predicted edges, nothing else
     model = renderer.render(views, "model", 320, 240, azimuth_deg=30, elevation_deg=20)
     assert model.shape == (240, 320, 3) and model.std() > 5
     assert views.unavailable_reason("lidar-3d")
@@ -95,3 +98,24 @@ def test_fuse_hsv_on_arrays_equals_the_fusion_display(frame, renderer):
                         rig.sensor_from_sensor("flir", "color"), depth, "value", 0.4)
     assert fused.shape == shown.shape
     assert np.abs(fused.astype(int) - shown).mean() < 1.0
+
+
+def test_moving_the_rig_moves_the_overlay_to_the_moved_edges(frame, renderer):
+    views = mv.Views(frame.scene("f/scene.yaml"), frame.data())
+    color = renderer.render(views, "color").astype(int)
+    rig = views.rig
+    k = rig.sensor("color").model
+    predictor = mv.Predictor(mv.builtin_model("apc"))
+    old = predictor.predict_edges(k, rig.sensor_from_world("color"), frame.world_from_model[0])
+    # The camera 1 m to the left: the vehicle 11 px to the right (eq 1, su dX / Z), through
+    # the coupled network (every other sensor follows).
+    rig.set_sensor_from_world("color", mv.Rigid3(None, [1.0, 0.0, 0.0]) * rig.sensor_from_world("color"))
+    views.set_rig(rig)
+    new = predictor.predict_edges(k, rig.sensor_from_world("color"), frame.world_from_model[0])
+    shift = np.median(new.a_pixel[:, 0]) - np.median(old.a_pixel[:, 0])
+    assert shift == pytest.approx(k.su * 1.0 / views.model_depth, rel=0.05)
+    overlay = renderer.render(views, "color-overlay").astype(int)
+    drawn = np.argwhere(np.abs(overlay - color).sum(axis=2) > 60)[:, ::-1].astype(float)
+    on_new, on_old = near_edges(drawn, new, 3.0), near_edges(drawn, old, 3.0)
+    assert on_new > 0.9
+    assert on_old < on_new - 0.2  # the horizontal edges still lie near their old places
