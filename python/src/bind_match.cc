@@ -87,7 +87,6 @@ MatchParams params_argument(const pyb::handle& value) {
 struct PyMatchResult {
   MatchResult result;
   std::string model_name;
-  bool cancelled = false;  // a cancel reached the match before it returned
 };
 
 // One match-error function at a scene's pose: what the search minimises.
@@ -183,7 +182,7 @@ void bind_result(pyb::module_& m) {
            },
            "The coregistration success rule against the truth (docs/matching.md), or None without truth.")
       .def_property_readonly("evaluations", [](const PyMatchResult& r) { return r.result.search.evaluations; })
-      .def_property_readonly("cancelled", [](const PyMatchResult& r) { return r.cancelled; },
+      .def_property_readonly("cancelled", [](const PyMatchResult& r) { return r.result.search.cancelled; },
                              "A cancel reached the match before it returned: the result is the best found by then.")
       .def_property_readonly("seconds", [](const PyMatchResult& r) { return r.result.seconds; })
       .def("save", [](const PyMatchResult& r, const std::string& path) { save_match_result(r.result, path); },
@@ -216,9 +215,6 @@ void bind_run(pyb::module_& m) {
           out->result = data_copy ? run_match(scene_copy, *data_copy, o, sink, relay.flag())
                                   : run_match(scene_copy, o, sink, relay.flag());
         }
-        // The flag, not search.cancelled: a cancel during one restart of the coarse pass can
-        // leave the final stage's SearchResult uncancelled although later stages were cut.
-        out->cancelled = out->result.search.cancelled || relay.flag()->load();
         relay.rethrow();
         return out;
       },

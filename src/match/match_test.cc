@@ -757,6 +757,23 @@ TEST(MatchJob, CancellingEndsTheRunEarlyWithACancelledResult) {
   EXPECT_TRUE(r.search.cancelled);
 }
 
+// A cancel during the coarse pass's restarts (the sink's first step) marks the whole
+// result cancelled, although the restart the stages keep ran to its end (session 20:
+// the last stage's SearchResult said "not cancelled").
+TEST(MatchJob, ACancelDuringTheRestartsMarksTheResultCancelled) {
+  const Frame& f = apc_frame();
+  const SimScene s = scene_from_sim(f.sim, f.model);
+  MatchOptions o;
+  o.init = MatchInit::pose;  // this scene has no truth to perturb
+  o.restarts = 3;
+  std::atomic<bool> cancel{false};
+  const MatchResult r = run_match(s.scene, s.data, o, [&](const TraceStep&) { cancel.store(true); }, &cancel);
+  EXPECT_TRUE(r.search.cancelled);
+  const MatchResult full = run_match(s.scene, s.data, o);
+  EXPECT_FALSE(full.search.cancelled);
+  EXPECT_LT(r.search.evaluations, full.search.evaluations);
+}
+
 // ---------------------------------------------------------------- stages
 
 // The search's trap on detailed meshes: the object slid across the line of sight with

@@ -160,6 +160,9 @@ MatchResult match_frame(const Model& model, const MatchInputs& in, const MatchOp
   } else {
     r.search = stages.search_headings(sink, at_start);
   }
+  // A cancel that cut an earlier stage (one restart of the coarse pass) can leave the last
+  // stage's result uncancelled: the run as a whole was cancelled all the same.
+  if (cancel && cancel->load()) r.search.cancelled = true;
   if (!r.search.cancelled)
     r.confidence = assess_match(error, r.search, stages.local_search_options().free, stages.local_search_options().floor_steps,
                                 stages.rivals(), o.confidence);
