@@ -321,13 +321,7 @@ PointReport ViewerModel::describe(const Eigen::Vector3d& p) const {
 
 Scene ViewerModel::current_scene() const {
   Scene s = views_->scene();
-  const Rig& r = views_->rig();
-  s.platform_from_world = r.platform_from_world();
-  for (SensorEntry& e : s.sensors)
-    if (const auto i = r.find(e.sensor.name)) {
-      e.sensor.model = r.sensor(*i).model;
-      e.sensor.sensor_from_platform = r.sensor(*i).sensor_from_platform;
-    }
+  s.set_rig(views_->rig());
   return s;
 }
 

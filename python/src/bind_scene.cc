@@ -43,19 +43,6 @@ Rigid3 checked(const Rigid3& pose, const std::string& what) {
   return pose;
 }
 
-// The rig's pose and mountings written back into the scene (what run_match does with its result).
-void set_scene_rig(Scene& scene, const Rig& rig) {
-  if (rig.sensors().size() != scene.sensors.size())
-    throw InputError("<argument>", "rig", "has " + std::to_string(rig.sensors().size()) + " sensors, the scene " +
-                                              std::to_string(scene.sensors.size()));
-  for (std::size_t i = 0; i < rig.sensors().size(); ++i)
-    if (rig.sensor(i).name != scene.sensors[i].sensor.name)
-      throw InputError("<argument>", "rig", "sensor " + std::to_string(i) + " is '" + rig.sensor(i).name + "', the scene's '" +
-                                                scene.sensors[i].sensor.name + "'");
-  scene.platform_from_world = rig.platform_from_world();
-  for (std::size_t i = 0; i < rig.sensors().size(); ++i) scene.sensors[i].sensor = rig.sensor(i);
-}
-
 pyb::object truth_dict(const Scene& scene) {
   if (!scene.truth) return pyb::none();
   pyb::dict d;
@@ -171,7 +158,7 @@ void bind_scene_class(pyb::module_& m) {
           "platform_from_world", [](const Scene& s) { return s.platform_from_world; },
           [](Scene& s, const Rigid3& p) { s.platform_from_world = checked(p, "platform_from_world"); })
       .def("rig", &Scene::rig, "The rig of the scene's sensors at its platform_from_world (a copy).")
-      .def("set_rig", &set_scene_rig, pyb::arg("rig"),
+      .def("set_rig", &Scene::set_rig, pyb::arg("rig"),
            "Writes a rig's platform_from_world and sensors (mountings, models) back; same sensors, same order.")
       .def_property_readonly("sensor_names",
                              [](const Scene& s) {

@@ -28,6 +28,8 @@ def test_setting_one_sensors_pose_keeps_every_sensor_to_sensor_transform():
     again = scene.rig()
     np.testing.assert_allclose(again.xy_offset("flir"), [-0.4, 0.05])
     np.testing.assert_allclose(again.sensor_from_world("ladar").matrix, target.matrix, atol=1e-12)
+    with pytest.raises(mv.InputError, match="the rig has 0 sensors, the scene 3"):
+        scene.set_rig(mv.Rig())
     with pytest.raises(mv.InputError, match="no sensor 'lidar'"):
         rig.sensor_from_world("lidar")
     with pytest.raises(IndexError):

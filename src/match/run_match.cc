@@ -228,11 +228,7 @@ MatchResult run_match(const Scene& scene, const SceneData& data, const MatchOpti
   // A record the input scene carried is this run's no longer: replaced, or dropped when cancelled.
   r.scene.match.reset();
   if (!r.search.cancelled) r.scene.match = match_record(r, scene.models[o.model].name);
-  r.scene.platform_from_world = r.rig.platform_from_world();
-  for (std::size_t i = 0; i < r.scene.sensors.size() && i < r.rig.sensors().size(); ++i) {
-    r.scene.sensors[i].sensor.sensor_from_platform = r.rig.sensor(i).sensor_from_platform;
-    r.scene.sensors[i].sensor.model = r.rig.sensor(i).model;
-  }
+  r.scene.set_rig(r.rig);
   return r;
 }
 

@@ -807,6 +807,22 @@ std::string rebased(const std::string& relative, const fs::path& from_dir, const
 
 // ---- Scene ----
 
+void Scene::set_rig(const Rig& rig) {
+  const std::string file = path.empty() ? "<scene>" : path;
+  if (rig.sensors().size() != sensors.size())
+    throw InputError(file, "sensors", "the rig has " + std::to_string(rig.sensors().size()) + " sensors, the scene " +
+                                          std::to_string(sensors.size()));
+  for (std::size_t i = 0; i < sensors.size(); ++i)
+    if (rig.sensor(i).name != sensors[i].sensor.name)
+      throw InputError(file, "sensors[" + std::to_string(i) + "]",
+                       "the rig's sensor is '" + rig.sensor(i).name + "', the scene's '" + sensors[i].sensor.name + "'");
+  platform_from_world = rig.platform_from_world();
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    sensors[i].sensor.sensor_from_platform = rig.sensor(i).sensor_from_platform;
+    sensors[i].sensor.model = rig.sensor(i).model;
+  }
+}
+
 Rig Scene::rig() const {
   const std::string file = path.empty() ? "<scene>" : path;
   Rig rig(rig_mode);

@@ -85,6 +85,10 @@ struct Scene {
   // when a sensor is invalid for the rig (duplicate name, constrained-mode mounting that is
   // not a pure XY translation, bad intrinsics).
   Rig rig() const;
+  // The inverse of rig(): `rig`'s platform_from_world and each sensor's mounting and model
+  // written back (a refined or edited rig into the scene it came from). Throws
+  // InputError(path, "sensors", ...) unless `rig` has this scene's sensors, by name, in order.
+  void set_rig(const Rig& rig);
   // `relative` unchanged when empty or absolute; otherwise joined to the folder of `path`
   // (the working directory when `path` is empty).
   std::string resolve(const std::string& relative) const;
