@@ -2,12 +2,18 @@
 #include <cmath>
 #include <sstream>
 
+#include "geometry/error.h"
 #include "py_common.h"
 
 namespace mv::py {
 
 void value_error(const std::string& what, const std::string& problem) {
   throw pyb::value_error(what + ": " + problem);
+}
+
+Rigid3 checked_pose(const Rigid3& pose, const std::string& what) {
+  if (auto problem = pose_problem(pose)) throw InputError("<argument>", what, *problem);
+  return pose;
 }
 
 Axis axis_argument(const std::string& text, const std::string& what) {
@@ -122,12 +128,8 @@ std::vector<double> values1(const pyb::array_t<double, pyb::array::c_style | pyb
 }
 
 Eigen::VectorXd fixed_vector(const pyb::handle& value, int size, const std::string& what) {
-  pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast> a;
-  try {
-    a = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>::ensure(value);
-  } catch (const pyb::error_already_set&) {
-    a = {};
-  }
+  // ensure() gives an empty array (and clears Python's error) for what cannot convert.
+  const auto a = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>::ensure(value);
   if (!a || a.ndim() != 1 || a.shape(0) != size)
     value_error(what, "expected " + std::to_string(size) + " numbers");
   Eigen::VectorXd v(size);

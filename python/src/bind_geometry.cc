@@ -1,6 +1,7 @@
 // python/src/bind_geometry.cc: poses (Rigid3), the sensor models (pinhole, spinning
 // lidar, unordered points) with projection, pixel rays and range back-projection
 // (eq 1, eq 16), the eq 19 pixel mapping and HSV fusion (eq 20-21) on arrays.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -23,11 +24,6 @@ namespace {
 using Points = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Rigid3 checked_pose(const Rigid3& pose, const std::string& what) {
-  if (auto problem = pose_problem(pose)) value_error(what, *problem);
-  return pose;
-}
-
 // A rotation from a 3x3 matrix (orthonormal, det +1, within 1e-6) or a quaternion
 // (w, x, y, z), normalised.
 Eigen::Quaterniond rotation_argument(const pyb::handle& value) {
@@ -48,18 +44,15 @@ Eigen::Quaterniond rotation_argument(const pyb::handle& value) {
 // Sensor-model methods shared by the three models (geometry/sensor_model.h).
 template <typename Sensor, typename Class>
 void add_sensor_methods(Class& c) {
+  // Each call makes the variant once: a SpinningLidar's copy holds its beam table.
   c.def(
        "project",
        [](const Sensor& s, const Points& points) {
          const auto p = points3(points, "points");
-         pyb::array_t<double> out({static_cast<pyb::ssize_t>(p.size()), pyb::ssize_t(2)});
-         auto o = out.mutable_unchecked<2>();
-         for (std::size_t i = 0; i < p.size(); ++i) {
-           const auto px = project(SensorModel(s), p[i]);
-           o(i, 0) = px ? px->x() : kNaN;
-           o(i, 1) = px ? px->y() : kNaN;
-         }
-         return out;
+         const SensorModel model(s);
+         return rows_array<2>(p.size(), [&](std::size_t i) {
+           return project(model, p[i]).value_or(Eigen::Vector2d::Constant(kNaN));
+         });
        },
        pyb::arg("points_in_sensor"),
        "Pixels (n, 2) (u column, v row) of points (n, 3) in the sensor frame (metres); NaN rows for points\n"
@@ -68,13 +61,10 @@ void add_sensor_methods(Class& c) {
           "pixel_ray",
           [](const Sensor& s, const Points& pixels) {
             const auto p = points2(pixels, "pixels");
-            pyb::array_t<double> out({static_cast<pyb::ssize_t>(p.size()), pyb::ssize_t(3)});
-            auto o = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < p.size(); ++i) {
-              const Eigen::Vector3d d = p[i].allFinite() ? pixel_ray(SensorModel(s), p[i]) : Eigen::Vector3d::Constant(kNaN);
-              for (int k = 0; k < 3; ++k) o(i, k) = d[k];
-            }
-            return out;
+            const SensorModel model(s);
+            return rows_array<3>(p.size(), [&](std::size_t i) {
+              return p[i].allFinite() ? pixel_ray(model, p[i]) : Eigen::Vector3d::Constant(kNaN);
+            });
           },
           pyb::arg("pixels"), "Unit ray directions (n, 3), sensor frame, through pixels (n, 2); NaN rows for NaN pixels.")
       .def(
@@ -82,14 +72,11 @@ void add_sensor_methods(Class& c) {
           [](const Sensor& s, const Points& pixels, const Points& ranges) {
             const auto p = points2(pixels, "pixels");
             const auto r = values1(ranges, p.size(), "ranges_m");
-            pyb::array_t<double> out({static_cast<pyb::ssize_t>(p.size()), pyb::ssize_t(3)});
-            auto o = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < p.size(); ++i) {
-              const bool ok = p[i].allFinite() && std::isfinite(r[i]);
-              const Eigen::Vector3d x = ok ? back_project(SensorModel(s), p[i], r[i]) : Eigen::Vector3d::Constant(kNaN);
-              for (int k = 0; k < 3; ++k) o(i, k) = x[k];
-            }
-            return out;
+            const SensorModel model(s);
+            return rows_array<3>(p.size(), [&](std::size_t i) {
+              return p[i].allFinite() && std::isfinite(r[i]) ? back_project(model, p[i], r[i])
+                                                             : Eigen::Vector3d::Constant(kNaN);
+            });
           },
           pyb::arg("pixels"), pyb::arg("ranges_m"),
           "Eq 16's D(u, v, D): the points (n, 3), sensor frame, metres, at distance ranges_m (n,) from the\n"
@@ -156,13 +143,7 @@ void bind_pose(pyb::module_& m) {
           "apply",
           [](const Rigid3& p, const Points& points) {
             const auto x = points3(points, "points");
-            pyb::array_t<double> out({static_cast<pyb::ssize_t>(x.size()), pyb::ssize_t(3)});
-            auto o = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < x.size(); ++i) {
-              const Eigen::Vector3d y = p * x[i];
-              for (int k = 0; k < 3; ++k) o(i, k) = y[k];
-            }
-            return out;
+            return rows_array<3>(x.size(), [&](std::size_t i) { return Eigen::Vector3d(p * x[i]); });
           },
           pyb::arg("points"), "x_in_b (n, 3) for points x_in_a (n, 3), metres.")
       .def("is_approx", &Rigid3::is_approx, pyb::arg("other"), pyb::arg("tol") = 1e-12,
@@ -257,15 +238,11 @@ void bind_fusion(pyb::module_& m) {
         const auto p = points2(pixels, "pixels");
         std::vector<double> z = depth_m.ndim() == 0 ? std::vector<double>(p.size(), depth_m.data()[0])
                                                     : values1(depth_m, p.size(), "depth_m");
-        pyb::array_t<double> out({static_cast<pyb::ssize_t>(p.size()), pyb::ssize_t(2)});
-        auto o = out.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < p.size(); ++i) {
+        return rows_array<2>(p.size(), [&](std::size_t i) {
           std::optional<Eigen::Vector2d> q;
           if (p[i].allFinite() && std::isfinite(z[i]) && z[i] > 0) q = map_pixel(a, b, b_from_a, p[i], z[i]);
-          o(i, 0) = q ? q->x() : kNaN;
-          o(i, 1) = q ? q->y() : kNaN;
-        }
-        return out;
+          return q.value_or(Eigen::Vector2d::Constant(kNaN));
+        });
       },
       pyb::arg("a"), pyb::arg("b"), pyb::arg("b_from_a"), pyb::arg("pixels"), pyb::arg("depth_m"),
       "Eq 19: where pixels (n, 2) of sensor a, seen at depth_m (metres along a's axis; one value or (n,)),\n"
@@ -275,10 +252,9 @@ void bind_fusion(pyb::module_& m) {
       [](const Pinhole& a, const Pinhole& b, const Rigid3& b_from_a, double depth_m) {
         if (!(std::isfinite(depth_m) && depth_m > 0)) value_error("depth_m", "must be positive and finite");
         const PixelMap map = constant_depth_map(a, b, b_from_a, depth_m);
+        const std::vector<std::int32_t> index = map.indices();
         pyb::array_t<std::int32_t> out({map.height, map.width});
-        auto o = out.mutable_unchecked<2>();
-        for (int v = 0; v < map.height; ++v)
-          for (int u = 0; u < map.width; ++u) o(v, u) = map.at(u, v);
+        std::copy(index.begin(), index.end(), out.mutable_data());
         return out;
       },
       pyb::arg("a"), pyb::arg("b"), pyb::arg("b_from_a"), pyb::arg("depth_m"),

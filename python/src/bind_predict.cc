@@ -3,6 +3,8 @@
 // Results are numpy views of the C++ result (no copy), so a call costs the prediction
 // and little more (docs/python.md has the overhead figures).
 #include <mutex>
+#include <type_traits>
+#include <utility>
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -29,42 +31,41 @@ struct Predictor {
   std::size_t last_samples = 0;
 };
 
-template <typename Member>
-std::size_t offset_in(const Member& member, const void* record) {
-  return static_cast<std::size_t>(reinterpret_cast<const char*>(&member) - static_cast<const char*>(record));
+// One field of every record as a view: (n, cols), or (n,) for cols 0, with the records'
+// stride; `field` gives the field's first scalar in a record.
+template <typename Record, typename Field>
+pyb::array field_view(const std::vector<Record>& records, Field field, int cols, pyb::handle owner) {
+  using T = std::remove_cv_t<std::remove_pointer_t<decltype(field(std::declval<const Record&>()))>>;
+  static const Record probe{};
+  const auto offset = static_cast<std::size_t>(reinterpret_cast<const char*>(field(probe)) -
+                                               reinterpret_cast<const char*>(&probe));
+  return record_view<T>(records.data(), records.size(), sizeof(Record), offset, cols, owner);
 }
 
 void bind_edges(pyb::module_& m) {
   using EdgesPtr = std::shared_ptr<PredictedEdges>;
-  // Every view reads the records of one PredictedEdge vector: (n, k) with the record's stride.
-  auto view = [](const EdgesPtr& e, auto field, int cols) {
-    using T = std::remove_cv_t<std::remove_reference_t<decltype(*field(PredictedEdge{}))>>;
-    static const PredictedEdge probe{};
-    const std::size_t offset = offset_in(*field(probe), &probe);
-    return record_view<T>(e->edges.data(), e->edges.size(), sizeof(PredictedEdge), offset, cols, pyb::cast(e));
-  };
   pyb::class_<PredictedEdges, EdgesPtr>(m, "PredictedEdges",
                                         "Visible model edge runs for one sensor and pose. Arrays (one row per run) are\n"
                                         "read-only views of the result.")
       .def("__len__", [](const PredictedEdges& e) { return e.edges.size(); })
-      .def_property_readonly("a_pixel", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return r.a_pixel.data(); }, 2); },
+      .def_property_readonly("a_pixel", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return r.a_pixel.data(); }, 2, pyb::cast(e)); },
                              "(n, 2) segment start, pixels (eq 8).")
-      .def_property_readonly("b_pixel", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return r.b_pixel.data(); }, 2); },
+      .def_property_readonly("b_pixel", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return r.b_pixel.data(); }, 2, pyb::cast(e)); },
                              "(n, 2) segment end, pixels.")
-      .def_property_readonly("a_world", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return r.a_in_world.data(); }, 3); },
+      .def_property_readonly("a_world", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return r.a_in_world.data(); }, 3, pyb::cast(e)); },
                              "(n, 3) segment start, world frame, metres.")
-      .def_property_readonly("b_world", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return r.b_in_world.data(); }, 3); })
-      .def_property_readonly("outward_normal", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return r.outward_normal_pixel.data(); }, 2); },
+      .def_property_readonly("b_world", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return r.b_in_world.data(); }, 3, pyb::cast(e)); })
+      .def_property_readonly("outward_normal", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return r.outward_normal_pixel.data(); }, 2, pyb::cast(e)); },
                              "(n, 2) unit image normal away from the model's interior side.")
-      .def_property_readonly("edge", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return &r.edge; }, 0); },
+      .def_property_readonly("edge", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return &r.edge; }, 0, pyb::cast(e)); },
                              "(n,) int32 index into Model.edges.")
-      .def_property_readonly("s", [view](const EdgesPtr& e) { return view(e, [](const PredictedEdge& r) { return &r.s0; }, 2); },
+      .def_property_readonly("s", [](const EdgesPtr& e) { return field_view(e->edges, [](const PredictedEdge& r) { return &r.s0; }, 2, pyb::cast(e)); },
                              "(n, 2) where the run lies on its model edge, 0 <= s0 <= s1 <= 1.")
       .def_property_readonly("kind",
                              [](const EdgesPtr& e) {
-                               static const PredictedEdge probe{};
-                               return record_view<std::int32_t>(e->edges.data(), e->edges.size(), sizeof(PredictedEdge),
-                                                                offset_in(probe.kind, &probe), 0, pyb::cast(e));
+                               return field_view(e->edges, [](const PredictedEdge& r) {
+                                 return reinterpret_cast<const std::int32_t*>(&r.kind);
+                               }, 0, pyb::cast(e));
                              },
                              "(n,) int32: 0 silhouette, 1 internal.")
       .def_readonly("hidden_edges", &PredictedEdges::hidden_edges)
@@ -72,28 +73,22 @@ void bind_edges(pyb::module_& m) {
       .def_readonly("rays_cast", &PredictedEdges::rays_cast);
 
   using SamplesPtr = std::shared_ptr<SampledSurface>;
-  auto sview = [](const SamplesPtr& s, auto field, int cols) {
-    using T = std::remove_cv_t<std::remove_reference_t<decltype(*field(SurfaceSample{}))>>;
-    static const SurfaceSample probe{};
-    const std::size_t offset = offset_in(*field(probe), &probe);
-    return record_view<T>(s->samples.data(), s->samples.size(), sizeof(SurfaceSample), offset, cols, pyb::cast(s));
-  };
   pyb::class_<SampledSurface, SamplesPtr>(m, "SampledSurface",
                                           "The model hit through each range pixel centre (one row per hit pixel, row-major);\n"
                                           "read-only views.")
       .def("__len__", [](const SampledSurface& s) { return s.samples.size(); })
       .def_readonly("width", &SampledSurface::width)
       .def_readonly("height", &SampledSurface::height)
-      .def_property_readonly("uv", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return &r.u; }, 2); },
+      .def_property_readonly("uv", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return &r.u; }, 2, pyb::cast(s)); },
                              "(n, 2) int32 range pixel (column, row).")
-      .def_property_readonly("p_world", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return r.p_in_world.data(); }, 3); },
+      .def_property_readonly("p_world", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return r.p_in_world.data(); }, 3, pyb::cast(s)); },
                              "(n, 3) hit points, world frame, metres.")
-      .def_property_readonly("p_sensor", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return r.p_in_sensor.data(); }, 3); },
+      .def_property_readonly("p_sensor", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return r.p_in_sensor.data(); }, 3, pyb::cast(s)); },
                              "(n, 3) the same in the range sensor's frame.")
-      .def_property_readonly("range_m", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return &r.range_m; }, 0); },
+      .def_property_readonly("range_m", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return &r.range_m; }, 0, pyb::cast(s)); },
                              "(n,) distance from the sensor centre, metres (eq 13's D).")
-      .def_property_readonly("face", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return &r.face; }, 0); })
-      .def_property_readonly("surface", [sview](const SamplesPtr& s) { return sview(s, [](const SurfaceSample& r) { return &r.surface; }, 0); })
+      .def_property_readonly("face", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return &r.face; }, 0, pyb::cast(s)); })
+      .def_property_readonly("surface", [](const SamplesPtr& s) { return field_view(s->samples, [](const SurfaceSample& r) { return &r.surface; }, 0, pyb::cast(s)); })
       .def_readonly("rays_cast", &SampledSurface::rays_cast);
 }
 

@@ -38,11 +38,6 @@ std::size_t model_index(const Scene& scene, const pyb::handle& which) {
   return static_cast<std::size_t>(i);
 }
 
-Rigid3 checked(const Rigid3& pose, const std::string& what) {
-  if (auto problem = pose_problem(pose)) throw InputError("<argument>", what, *problem);
-  return pose;
-}
-
 pyb::object truth_dict(const Scene& scene) {
   if (!scene.truth) return pyb::none();
   pyb::dict d;
@@ -75,7 +70,7 @@ void bind_rig(pyb::module_& m) {
       .def(pyb::init([](std::string name, SensorKind kind, SensorModel model, const Rigid3& sensor_from_platform) {
              RigSensor s;
              s.name = std::move(name), s.kind = kind, s.model = std::move(model);
-             s.sensor_from_platform = checked(sensor_from_platform, "sensor_from_platform");
+             s.sensor_from_platform = checked_pose(sensor_from_platform, "sensor_from_platform");
              validate(s.model, "<argument>", s.name);
              return s;
            }),
@@ -156,7 +151,7 @@ void bind_scene_class(pyb::module_& m) {
       .def_readonly("rig_mode", &Scene::rig_mode)
       .def_property(
           "platform_from_world", [](const Scene& s) { return s.platform_from_world; },
-          [](Scene& s, const Rigid3& p) { s.platform_from_world = checked(p, "platform_from_world"); })
+          [](Scene& s, const Rigid3& p) { s.platform_from_world = checked_pose(p, "platform_from_world"); })
       .def("rig", &Scene::rig, "The rig of the scene's sensors at its platform_from_world (a copy).")
       .def("set_rig", &Scene::set_rig, pyb::arg("rig"),
            "Writes a rig's platform_from_world and sensors (mountings, models) back; same sensors, same order.")
@@ -192,7 +187,7 @@ void bind_scene_class(pyb::module_& m) {
               if (e.name == name) throw InputError("<argument>", "name", "the scene has a model '" + name + "' already");
             if (name.empty()) throw InputError("<argument>", "name", "must not be empty");
             ModelEntry e;
-            e.name = name, e.source = source, e.world_from_model = checked(world_from_model, "world_from_model");
+            e.name = name, e.source = source, e.world_from_model = checked_pose(world_from_model, "world_from_model");
             if (source.rfind("builtin:", 0) != 0) e.import = import_defaults_for(source);
             s.models.push_back(std::move(e));
           },
@@ -201,7 +196,7 @@ void bind_scene_class(pyb::module_& m) {
       .def(
           "set_model_pose",
           [](Scene& s, const pyb::handle& which, const Rigid3& pose) {
-            s.models[model_index(s, which)].world_from_model = checked(pose, "world_from_model");
+            s.models[model_index(s, which)].world_from_model = checked_pose(pose, "world_from_model");
           },
           pyb::arg("model"), pyb::arg("world_from_model"))
       .def_property_readonly("truth", &truth_dict,

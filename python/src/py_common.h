@@ -16,6 +16,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "geometry/rigid3.h"
 #include "model/import.h"
 #include "sensor/point_cloud.h"
 #include "sensor/range_image.h"
@@ -87,6 +88,22 @@ std::vector<std::pair<std::string, std::string>> flatten_options(const pyb::dict
 
 // An axis from text ("+z"); ValueError naming `what` otherwise.
 Axis axis_argument(const std::string& text, const std::string& what);
+
+// `pose` when pose_problem finds nothing (finite, within 10 km); InputError("<argument>",
+// what, problem) otherwise.
+Rigid3 checked_pose(const Rigid3& pose, const std::string& what);
+
+// An (n, K) float64 array whose row i is row(i), an Eigen K-vector.
+template <int K, typename Row>
+pyb::array_t<double> rows_array(std::size_t n, Row&& row) {
+  pyb::array_t<double> out({static_cast<pyb::ssize_t>(n), static_cast<pyb::ssize_t>(K)});
+  auto o = out.template mutable_unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Matrix<double, K, 1> r = row(i);
+    for (int k = 0; k < K; ++k) o(i, k) = r[k];
+  }
+  return out;
+}
 
 // Raises ValueError(what + ": " + problem).
 [[noreturn]] void value_error(const std::string& what, const std::string& problem);
