@@ -91,7 +91,7 @@ class MatchResult:
     def seconds(self) -> float:
         ...
     def save(self, path: str) -> None:
-        """Writes the result scene atomically."""
+        """Writes the result scene atomically; refused when path is a file the scene reads."""
 
 class Model:
     """A CAD model as a boundary representation: vertices, planar faces (triangulated), edges
@@ -479,8 +479,9 @@ coupled network), set_model_pose, add_sensor and add_model; save writes it atomi
         """Every file this scene reads, resolved."""
     def to_yaml(self) -> str:
         ...
-    def save(self, path: str) -> None:
-        """Writes the scene atomically; relative paths are rewritten for the new folder."""
+    def save(self, path: str, overwrite_scene_file: bool = ...) -> None:
+        """Writes the scene atomically; relative paths are rewritten for the new folder. Refused (InputError):
+a path that is one of its data or model files, or its own file unless overwrite_scene_file."""
 
 class SceneData:
     """A scene's models and sensor data in memory. images, ranges and clouds are numpy views

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "geometry/error.h"
+#include "geometry/file_io.h"
 #include "py_common.h"
 
 namespace mv::py {
@@ -14,6 +15,13 @@ void value_error(const std::string& what, const std::string& problem) {
 Rigid3 checked_pose(const Rigid3& pose, const std::string& what) {
   if (auto problem = pose_problem(pose)) throw InputError("<argument>", what, *problem);
   return pose;
+}
+
+void require_not_an_input(const Scene& scene, const std::string& path, bool overwrite_scene_file) {
+  std::vector<std::string> inputs = scene.input_files();
+  if (overwrite_scene_file && !scene.path.empty())
+    std::erase(inputs, scene.path);  // input_files() lists the scene file as its path
+  require_output_distinct(path, inputs, "path");
 }
 
 Axis axis_argument(const std::string& text, const std::string& what) {

@@ -185,8 +185,12 @@ void bind_result(pyb::module_& m) {
       .def_property_readonly("cancelled", [](const PyMatchResult& r) { return r.result.search.cancelled; },
                              "A cancel reached the match before it returned: the result is the best found by then.")
       .def_property_readonly("seconds", [](const PyMatchResult& r) { return r.result.seconds; })
-      .def("save", [](const PyMatchResult& r, const std::string& path) { save_match_result(r.result, path); },
-           pyb::arg("path"), "Writes the result scene atomically.");
+      .def("save",
+           [](const PyMatchResult& r, const std::string& path) {
+             require_not_an_input(r.result.scene, path, false);
+             save_match_result(r.result, path);
+           },
+           pyb::arg("path"), "Writes the result scene atomically; refused when path is a file the scene reads.");
 }
 
 void bind_run(pyb::module_& m) {

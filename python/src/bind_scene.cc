@@ -207,12 +207,15 @@ void bind_scene_class(pyb::module_& m) {
       .def("to_yaml", [](const Scene& s) { return to_yaml(s); })
       .def(
           "save",
-          [](const Scene& s, const std::string& path) {
+          [](const Scene& s, const std::string& path, bool overwrite_scene_file) {
+            require_not_an_input(s, path, overwrite_scene_file);
             const Scene copy = s;  // another thread may edit s meanwhile
             pyb::gil_scoped_release release;
             save_scene(copy, path);
           },
-          pyb::arg("path"), "Writes the scene atomically; relative paths are rewritten for the new folder.")
+          pyb::arg("path"), pyb::arg("overwrite_scene_file") = false,
+          "Writes the scene atomically; relative paths are rewritten for the new folder. Refused (InputError):\n"
+          "a path that is one of its data or model files, or its own file unless overwrite_scene_file.")
       .def("__repr__", [](const Scene& s) {
         return "Scene('" + s.path + "', " + std::to_string(s.sensors.size()) + " sensors, " + std::to_string(s.models.size()) +
                " models)";

@@ -18,6 +18,7 @@
 
 #include "geometry/rigid3.h"
 #include "model/import.h"
+#include "scene/scene.h"
 #include "sensor/point_cloud.h"
 #include "sensor/range_image.h"
 
@@ -92,6 +93,11 @@ Axis axis_argument(const std::string& text, const std::string& what);
 // `pose` when pose_problem finds nothing (finite, within 10 km); InputError("<argument>",
 // what, problem) otherwise.
 Rigid3 checked_pose(const Rigid3& pose, const std::string& what);
+
+// Refuses (InputError naming `path`) an output that is one of `scene`'s data or model
+// files, or its own scene file unless `overwrite_scene_file`: nothing a scene reads is
+// replaced by accident.
+void require_not_an_input(const Scene& scene, const std::string& path, bool overwrite_scene_file);
 
 // An (n, K) float64 array whose row i is row(i), an Eigen K-vector.
 template <int K, typename Row>

@@ -160,3 +160,24 @@ def test_a_brlcad_database_loads_its_regions_as_parts_in_metres(tmp_path):
     assert model.size[2] == pytest.approx(2.2, abs=0.01)
     with pytest.raises(mv.InputError, match="nothing"):
         mv.load_model(str(path), object="nothing", cache_dir="")
+
+
+def test_saving_never_replaces_a_file_the_scene_reads(tmp_path, frame):
+    frame.write(str(tmp_path / "f"))
+    path = tmp_path / "f" / "scene.yaml"
+    scene = mv.Scene.load(str(path))
+    png = tmp_path / "f" / "color.png"
+    before = png.read_bytes()
+    with pytest.raises(mv.InputError, match="color.png"):
+        scene.save(str(png))
+    assert png.read_bytes() == before
+    text = path.read_text()
+    with pytest.raises(mv.InputError, match="scene.yaml"):
+        scene.save(str(path))
+    assert path.read_text() == text
+    scene.save(str(path), overwrite_scene_file=True)  # an edit in place, asked for
+    assert mv.Scene.load(str(path)).to_yaml() == scene.to_yaml()
+    result = mv.match(scene, {"init": "truth"})
+    with pytest.raises(mv.InputError, match="scene.yaml"):
+        result.save(str(path))
+    result.save(str(tmp_path / "result.yaml"))
